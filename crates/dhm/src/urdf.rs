@@ -1,0 +1,348 @@
+//! URDF export (urdf-rs) and import of floating-base revolute trees.
+//!
+//! Export: every link of the [`Model`] is a URDF link (intermediate links of multi-DoF
+//! joints are massless, named `{dof}_link`), every DoF a `revolute` joint with its limits
+//! (effort = τ_max, velocity bound), every extra frame a massless link on a `fixed` joint.
+//! The root link is `pelvis`; load it with a free-flyer root joint (Pinocchio:
+//! `pin.buildModelFromXML(urdf, pin.JointModelFreeFlyer())`). Capsules are written as
+//! cylinders (URDF has no capsule).
+//!
+//! Import: revolute and continuous joints become DoFs, fixed joints are merged into their
+//! parent (mass properties combined, the child becomes a frame), as Pinocchio does.
+
+use std::collections::HashMap;
+
+use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use urdf_rs::{
+    Axis, Collision, Geometry, Inertial, JointLimit, JointType, LinkName, Mass, Pose, Robot, Vec3,
+    Visual,
+};
+
+use crate::model::{Body, Dof, Frame, Inertia, Link, Model, Shape, Side};
+
+/// URDF reading errors.
+#[derive(Debug, thiserror::Error)]
+pub enum UrdfError {
+    /// The XML could not be parsed.
+    #[error("URDF parse error: {0}")]
+    Parse(String),
+    /// The tree is not a single-rooted tree of revolute/fixed joints.
+    #[error("unsupported URDF: {0}")]
+    Unsupported(String),
+}
+
+fn pose(iso: &Isometry3<f64>) -> Pose {
+    let (r, p, y) = iso.rotation.euler_angles();
+    let t = iso.translation.vector;
+    Pose {
+        xyz: Vec3([t.x, t.y, t.z]),
+        rpy: Vec3([r, p, y]),
+    }
+}
+
+fn iso(p: &Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
+        UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
+    )
+}
+
+fn inertial(i: &Inertia) -> Inertial {
+    let m = &i.inertia;
+    Inertial {
+        origin: Pose {
+            xyz: Vec3([i.com.x, i.com.y, i.com.z]),
+            rpy: Vec3([0.0; 3]),
+        },
+        mass: Mass { value: i.mass },
+        inertia: urdf_rs::Inertia {
+            ixx: m[(0, 0)],
+            ixy: m[(0, 1)],
+            ixz: m[(0, 2)],
+            iyy: m[(1, 1)],
+            iyz: m[(1, 2)],
+            izz: m[(2, 2)],
+        },
+    }
+}
+
+fn empty_link(name: &str) -> urdf_rs::Link {
+    urdf_rs::Link {
+        name: name.to_string(),
+        inertial: inertial(&Inertia::zero()),
+        visual: vec![],
+        collision: vec![],
+    }
+}
+
+/// The model as a urdf-rs [`Robot`].
+pub fn to_urdf(model: &Model) -> Robot {
+    let mut links: Vec<urdf_rs::Link> = Vec::new();
+    let mut joints: Vec<urdf_rs::Joint> = Vec::new();
+    let mut by_link: HashMap<usize, usize> = HashMap::new();
+    for (i, l) in model.links.iter().enumerate() {
+        let mut ul = empty_link(&l.name);
+        ul.inertial = inertial(&l.inertia);
+        for b in model.bodies.iter().filter(|b| b.link == i) {
+            for c in &b.collision {
+                let geometry = match c.shape {
+                    Shape::Capsule {
+                        radius,
+                        half_length,
+                    } => Geometry::Cylinder {
+                        radius,
+                        length: 2.0 * half_length,
+                    },
+                    Shape::Box { half_extents: e } => Geometry::Box {
+                        size: Vec3([2.0 * e.x, 2.0 * e.y, 2.0 * e.z]),
+                    },
+                    Shape::Sphere { radius } => Geometry::Sphere { radius },
+                };
+                ul.collision.push(Collision {
+                    name: None,
+                    origin: pose(&c.placement),
+                    geometry: geometry.clone(),
+                });
+                ul.visual.push(Visual {
+                    name: None,
+                    origin: pose(&c.placement),
+                    geometry,
+                    material: None,
+                });
+            }
+        }
+        by_link.insert(i, links.len());
+        links.push(ul);
+        if let (Some(p), Some(d)) = (l.parent, l.dof) {
+            let dof = &model.dofs[d];
+            joints.push(urdf_rs::Joint {
+                name: dof.name.clone(),
+                joint_type: JointType::Revolute,
+                origin: pose(&l.placement),
+                parent: LinkName {
+                    link: model.links[p].name.clone(),
+                },
+                child: LinkName {
+                    link: l.name.clone(),
+                },
+                axis: Axis {
+                    xyz: Vec3([l.axis.x, l.axis.y, l.axis.z]),
+                },
+                limit: JointLimit {
+                    lower: dof.lower,
+                    upper: dof.upper,
+                    effort: dof.tau_max,
+                    velocity: dof.velocity_max,
+                    ..JointLimit::default()
+                },
+                calibration: None,
+                dynamics: None,
+                mimic: None,
+                safety_controller: None,
+            });
+        }
+    }
+    for f in &model.frames {
+        let is_body_frame =
+            model.links[f.link].name == f.name && f.placement == Isometry3::identity();
+        if is_body_frame {
+            continue;
+        }
+        links.push(empty_link(&f.name));
+        joints.push(urdf_rs::Joint {
+            name: format!("{}_fixed", f.name),
+            joint_type: JointType::Fixed,
+            origin: pose(&f.placement),
+            parent: LinkName {
+                link: model.links[f.link].name.clone(),
+            },
+            child: LinkName {
+                link: f.name.clone(),
+            },
+            axis: Axis::default(),
+            limit: JointLimit::default(),
+            calibration: None,
+            dynamics: None,
+            mimic: None,
+            safety_controller: None,
+        });
+    }
+    Robot {
+        name: model.name.clone(),
+        version: None,
+        links,
+        joints,
+        materials: vec![],
+    }
+}
+
+impl Model {
+    /// URDF text of the model (see [`crate::urdf`]).
+    pub fn to_urdf(&self) -> String {
+        urdf_rs::write_to_string(&to_urdf(self)).expect("urdf-rs serialises a well-formed robot")
+    }
+
+    /// Reads a floating-base tree of revolute and fixed joints from URDF text.
+    pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
+        from_urdf(text)
+    }
+}
+
+fn link_inertia(l: &urdf_rs::Link) -> Inertia {
+    let i = &l.inertial;
+    let r = iso(&i.origin).rotation.to_rotation_matrix();
+    let t = &i.inertia;
+    let local = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+    );
+    Inertia {
+        mass: i.mass.value,
+        com: Vector3::new(i.origin.xyz[0], i.origin.xyz[1], i.origin.xyz[2]),
+        inertia: r.matrix() * local * r.matrix().transpose(),
+    }
+}
+
+fn transformed(i: &Inertia, by: &Isometry3<f64>) -> Inertia {
+    let r = by.rotation.to_rotation_matrix();
+    Inertia {
+        mass: i.mass,
+        com: by * nalgebra::Point3::from(i.com).coords,
+        inertia: r.matrix() * i.inertia * r.matrix().transpose(),
+    }
+}
+
+/// Reads a floating-base tree of revolute and fixed joints from URDF text.
+pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
+    let robot = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Parse(e.to_string()))?;
+    let link_by_name: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let is_child: std::collections::HashSet<&str> =
+        robot.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let roots: Vec<&urdf_rs::Link> = robot
+        .links
+        .iter()
+        .filter(|l| !is_child.contains(l.name.as_str()))
+        .collect();
+    if roots.len() != 1 {
+        return Err(UrdfError::Unsupported(format!(
+            "{} root links",
+            roots.len()
+        )));
+    }
+    let mut model = Model {
+        name: robot.name.clone(),
+        morphology: None,
+        links: vec![],
+        dofs: vec![],
+        joints: vec![],
+        bodies: vec![],
+        frames: vec![],
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+        neutral: DVector::zeros(0),
+        sole: None,
+    };
+    model.links.push(Link {
+        name: roots[0].name.clone(),
+        parent: None,
+        placement: Isometry3::identity(),
+        axis: Vector3::z(),
+        inertia: link_inertia(roots[0]),
+        dof: None,
+    });
+    model.frames.push(Frame {
+        name: roots[0].name.clone(),
+        link: 0,
+        placement: Isometry3::identity(),
+    });
+    // Depth-first, children in file order: (urdf link name, model link, placement in it).
+    let mut stack: Vec<(String, usize, Isometry3<f64>)> =
+        vec![(roots[0].name.clone(), 0, Isometry3::identity())];
+    while let Some((name, mlink, offset)) = stack.pop() {
+        let kids: Vec<&urdf_rs::Joint> = robot
+            .joints
+            .iter()
+            .filter(|j| j.parent.link == name)
+            .collect();
+        for j in kids.into_iter().rev() {
+            let child = *link_by_name.get(j.child.link.as_str()).ok_or_else(|| {
+                UrdfError::Unsupported(format!(
+                    "joint {} names unknown link {}",
+                    j.name, j.child.link
+                ))
+            })?;
+            let placement = offset * iso(&j.origin);
+            match j.joint_type {
+                JointType::Fixed => {
+                    let inertia = transformed(&link_inertia(child), &placement);
+                    model.links[mlink].inertia = model.links[mlink].inertia.combine(&inertia);
+                    model.frames.push(Frame {
+                        name: child.name.clone(),
+                        link: mlink,
+                        placement,
+                    });
+                    stack.push((child.name.clone(), mlink, placement));
+                }
+                JointType::Revolute | JointType::Continuous => {
+                    let id = model.links.len();
+                    let d = model.dofs.len();
+                    let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+                    let (lower, upper) = if j.joint_type == JointType::Continuous {
+                        (f64::NEG_INFINITY, f64::INFINITY)
+                    } else {
+                        (j.limit.lower, j.limit.upper)
+                    };
+                    model.links.push(Link {
+                        name: child.name.clone(),
+                        parent: Some(mlink),
+                        placement,
+                        axis: a.normalize(),
+                        inertia: link_inertia(child),
+                        dof: Some(d),
+                    });
+                    model.dofs.push(Dof {
+                        name: j.name.clone(),
+                        link: id,
+                        joint: d,
+                        idx_q: 7 + d,
+                        idx_v: 6 + d,
+                        lower,
+                        upper,
+                        velocity_max: j.limit.velocity,
+                        tau_max: j.limit.effort,
+                        region: None,
+                    });
+                    model.frames.push(Frame {
+                        name: child.name.clone(),
+                        link: id,
+                        placement: Isometry3::identity(),
+                    });
+                    stack.push((child.name.clone(), id, Isometry3::identity()));
+                }
+                _ => {
+                    return Err(UrdfError::Unsupported(format!(
+                        "joint {} of type {:?}",
+                        j.name, j.joint_type
+                    )));
+                }
+            }
+        }
+    }
+    // Depth-first order from a stack is already parents-before-children.
+    for (i, l) in model.links.iter().enumerate() {
+        if l.inertia.mass > 0.0 {
+            model.bodies.push(Body {
+                name: l.name.clone(),
+                segment: None,
+                side: Side::Midline,
+                link: i,
+                length: 0.0,
+                collision: vec![],
+            });
+        }
+    }
+    let mut q = DVector::zeros(model.nq());
+    q[6] = 1.0;
+    model.neutral = q;
+    model.check().map_err(UrdfError::Unsupported)?;
+    Ok(model)
+}

@@ -1,0 +1,240 @@
+//! The campaign driver: ask → parallel evaluation → tell, logging and checkpointing.
+//!
+//! * Batches are asked sequentially (one seeded generator per optimiser), evaluated in
+//!   parallel in a dedicated rayon pool of `threads` threads, and told in batch order, so the
+//!   result depends on the seed only, not on the thread count (provided the evaluator is a
+//!   pure function).
+//! * The campaign stops exactly at the budget: the last batch is truncated to the remaining
+//!   evaluations (its prefix is kept).
+//! * After each batch a [`LogRow`] is appended to the log and passed to the progress
+//!   callback; returning [`ControlFlow::Break`] stops the campaign after a checkpoint.
+//! * A checkpoint ([`CampaignState`] as JSON: optimiser state with its generator, bandit or
+//!   CMA-ES states and archive, the budget, the log) is written atomically at the first batch
+//!   boundary at or past every multiple of `checkpoint_every` evaluations, when the campaign
+//!   stops early, and at the end. [`resume`] continues exactly as if never stopped.
+//! * An evaluation that panics is caught and recorded with [`crate::WORST_COST`], infeasible,
+//!   default metadata and `error = "panic: ..."` (see [`crate::evaluate_safely`]).
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use crate::archive::ArchiveStats;
+use crate::checkpoint::{load_json, save_json};
+use crate::error::MtmeError;
+use crate::eval::{Evaluator, evaluate_safely};
+use crate::optimizer::Optimizer;
+
+/// Version of the checkpoint format.
+pub const CHECKPOINT_FORMAT: u32 = 1;
+
+/// How to run a campaign (none of these options changes its result).
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct CampaignOptions {
+    /// Evaluation threads; 0 (default) lets rayon choose (number of cores).
+    pub threads: usize,
+    /// Write a checkpoint every this many evaluations (at the next batch boundary).
+    pub checkpoint_every: Option<u64>,
+    /// Checkpoint file; `None` disables checkpoints.
+    pub checkpoint_path: Option<PathBuf>,
+    /// Stop (with a checkpoint) at the first batch boundary at or past this many evaluations,
+    /// leaving the campaign resumable.
+    pub stop_after: Option<u64>,
+}
+
+/// One row of the evaluation log, written after every batch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LogRow {
+    /// Batch index, from 0.
+    pub batch: u64,
+    /// Evaluations so far (including this batch).
+    pub evaluations: u64,
+    /// Evaluations in this batch.
+    pub batch_evaluations: usize,
+    /// Archive improvements in this batch.
+    pub improvements: usize,
+    /// Failed evaluations (panic, non-finite cost) in this batch.
+    pub errors: usize,
+    /// Tournament size of the batch (MTME variation batches only).
+    pub t_size: Option<usize>,
+    /// Archive statistics after the batch (fill, fail rate, cost mean/median/p5/p95).
+    #[serde(flatten)]
+    pub stats: ArchiveStats,
+}
+
+/// Everything a checkpoint holds; also what a campaign returns.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct CampaignState<O> {
+    /// [`CHECKPOINT_FORMAT`] of the writer.
+    pub format: u32,
+    /// Total evaluation budget.
+    pub budget: u64,
+    /// The optimiser (archive, generator, bandit/CMA-ES states, evaluation count).
+    pub optimizer: O,
+    /// One row per batch so far.
+    pub log: Vec<LogRow>,
+    /// Whether the budget is spent (or the optimiser had nothing left to propose).
+    pub finished: bool,
+}
+
+impl<O> CampaignState<O> {
+    /// A campaign that has not started.
+    pub fn new(optimizer: O, budget: u64) -> Self {
+        Self {
+            format: CHECKPOINT_FORMAT,
+            budget,
+            optimizer,
+            log: Vec::new(),
+            finished: false,
+        }
+    }
+}
+
+/// Runs a campaign of `budget` evaluations from a fresh optimiser.
+///
+/// # Errors
+/// Mismatched evaluator/optimiser dimensions, thread-pool or checkpoint failures.
+pub fn run_campaign<E, O, P>(
+    optimizer: O,
+    evaluator: &E,
+    budget: u64,
+    options: &CampaignOptions,
+    progress: P,
+) -> Result<CampaignState<O>, MtmeError>
+where
+    E: Evaluator,
+    O: Optimizer<E::Meta> + Serialize,
+    P: FnMut(&LogRow) -> ControlFlow<()>,
+{
+    continue_campaign(
+        CampaignState::new(optimizer, budget),
+        evaluator,
+        options,
+        progress,
+    )
+}
+
+/// Loads a checkpoint and continues its campaign to the stored budget.
+///
+/// # Errors
+/// As [`load_checkpoint`] and [`continue_campaign`].
+pub fn resume<E, O, P>(
+    checkpoint_path: &Path,
+    evaluator: &E,
+    options: &CampaignOptions,
+    progress: P,
+) -> Result<CampaignState<O>, MtmeError>
+where
+    E: Evaluator,
+    O: Optimizer<E::Meta> + Serialize + DeserializeOwned,
+    P: FnMut(&LogRow) -> ControlFlow<()>,
+{
+    let state = load_checkpoint(checkpoint_path)?;
+    continue_campaign(state, evaluator, options, progress)
+}
+
+/// Reads a checkpoint written by a campaign.
+///
+/// # Errors
+/// [`MtmeError::Io`], [`MtmeError::Serde`], or [`MtmeError::InvalidConfig`] for an unknown
+/// format version.
+pub fn load_checkpoint<O: DeserializeOwned>(path: &Path) -> Result<CampaignState<O>, MtmeError> {
+    let state: CampaignState<O> = load_json(path)?;
+    if state.format != CHECKPOINT_FORMAT {
+        return Err(MtmeError::InvalidConfig(format!(
+            "checkpoint format {} (expected {CHECKPOINT_FORMAT})",
+            state.format
+        )));
+    }
+    Ok(state)
+}
+
+/// Continues a campaign from `state` until its budget is spent, the optimiser has nothing
+/// left to propose, `options.stop_after` is reached or `progress` breaks.
+///
+/// # Errors
+/// [`MtmeError::InvalidConfig`] if the evaluator's dimensions differ from the optimiser's;
+/// thread-pool, `tell` or checkpoint failures.
+pub fn continue_campaign<E, O, P>(
+    mut state: CampaignState<O>,
+    evaluator: &E,
+    options: &CampaignOptions,
+    mut progress: P,
+) -> Result<CampaignState<O>, MtmeError>
+where
+    E: Evaluator,
+    O: Optimizer<E::Meta> + Serialize,
+    P: FnMut(&LogRow) -> ControlFlow<()>,
+{
+    let opt = &state.optimizer;
+    if opt.archive().n_tasks() != evaluator.n_tasks() || opt.genome_dim() != evaluator.genome_dim()
+    {
+        return Err(MtmeError::InvalidConfig(format!(
+            "optimiser has {} tasks x {} genes, evaluator {} x {}",
+            opt.archive().n_tasks(),
+            opt.genome_dim(),
+            evaluator.n_tasks(),
+            evaluator.genome_dim()
+        )));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()?;
+    let checkpoint = |s: &CampaignState<O>| match &options.checkpoint_path {
+        Some(path) => save_json(s, path),
+        None => Ok(()),
+    };
+    let every = options.checkpoint_every.filter(|&n| n > 0);
+    let mut next_checkpoint = every.map(|n| (state.optimizer.evaluations() / n + 1) * n);
+    loop {
+        let done = state.optimizer.evaluations();
+        if done >= state.budget {
+            state.finished = true;
+            break;
+        }
+        if options.stop_after.is_some_and(|s| done >= s) {
+            break;
+        }
+        let mut batch = state.optimizer.ask();
+        if batch.is_empty() {
+            state.finished = true;
+            break;
+        }
+        batch.truncate(usize::try_from(state.budget - done).unwrap_or(usize::MAX));
+        let results = pool.install(|| {
+            batch
+                .par_iter()
+                .map(|c| evaluate_safely(evaluator, c))
+                .collect::<Vec<_>>()
+        });
+        let report = state.optimizer.tell(batch, results)?;
+        let row = LogRow {
+            batch: state.log.len() as u64,
+            evaluations: state.optimizer.evaluations(),
+            batch_evaluations: report.evaluations,
+            improvements: report.improvements,
+            errors: report.errors,
+            t_size: report.t_size,
+            stats: state.optimizer.archive().stats(),
+        };
+        state.log.push(row.clone());
+        let stop = progress(&row).is_break();
+        if let (Some(n), Some(next)) = (every, next_checkpoint)
+            && row.evaluations >= next
+            && row.evaluations < state.budget
+            && !stop
+        {
+            checkpoint(&state)?;
+            next_checkpoint = Some((row.evaluations / n + 1) * n);
+        }
+        if stop {
+            break;
+        }
+    }
+    checkpoint(&state)?;
+    Ok(state)
+}

@@ -1,0 +1,51 @@
+//! Behaviour adaptation for `wsm`: Multi-Task MAP-Elites and its baselines, on any
+//! multi-task problem.
+//!
+//! The crate knows nothing of humans. A problem is an [`Evaluator`]: genomes in `[0, 1]^d`,
+//! tasks `0..n_tasks` with normalised coordinates, an evaluation returning a cost to
+//! minimise, a feasibility flag and metadata. Optimisers share the ask/tell [`Optimizer`]
+//! trait and keep an [`Archive`] of one elite per task:
+//!
+//! * [`Mtme`] — Multi-Task MAP-Elites (Mouret & Maguire, GECCO 2020);
+//! * [`RandomSearch`] — random genome, random task;
+//! * [`CmaSingle`] — one [`CmaEs`] per task, budget split evenly;
+//! * [`CmaAll`] — one [`CmaEs`] on the mean cost over all tasks.
+//!
+//! [`run_campaign`] drives an optimiser for a budget of evaluations, evaluating batches in
+//! parallel (results independent of the thread count), logging per batch and writing atomic
+//! checkpoints from which [`resume`] continues exactly. [`problems`] holds synthetic test
+//! problems (the multi-task planar arm, a multi-task sphere).
+
+#![warn(missing_docs)]
+
+pub mod any;
+pub mod archive;
+pub mod bandit;
+pub mod campaign;
+pub mod checkpoint;
+pub mod cma_all;
+pub mod cma_single;
+pub mod cmaes;
+pub mod error;
+pub mod eval;
+pub mod mtme;
+pub mod optimizer;
+pub mod problems;
+pub mod random_search;
+pub mod sampling;
+
+pub use any::{AlgorithmConfig, AnyOptimizer};
+pub use archive::{Archive, ArchiveStats, Elite};
+pub use bandit::Ucb1;
+pub use campaign::{
+    CampaignOptions, CampaignState, LogRow, continue_campaign, load_checkpoint, resume,
+    run_campaign,
+};
+pub use cma_all::CmaAll;
+pub use cma_single::{CmaSingle, CmaSingleConfig};
+pub use cmaes::{CmaConfig, CmaEs};
+pub use error::MtmeError;
+pub use eval::{Candidate, Evaluation, Evaluator, Meta, WORST_COST, evaluate_safely};
+pub use mtme::{Mtme, MtmeConfig};
+pub use optimizer::{Optimizer, TellReport};
+pub use random_search::{RandomSearch, RandomSearchConfig};
