@@ -1,8 +1,11 @@
 //! UCB1 bandit choosing MTME's tournament size.
 //!
 //! Arms are tournament sizes; the reward of a pull is the number of archive improvements of
-//! the batch divided by the batch size (in `[0, 1]`, the normalisation of early
-//! pymap_elites, which keeps UCB1's exploration term on the scale it assumes).
+//! the batch per 100 candidates (`100 · improvements / batch size`), the normalisation of
+//! pymap_elites (`multitask.py` divides by the batch size and multiplies the mean by 100;
+//! its later version uses the raw count with batches of 100, which is the same). On this
+//! scale UCB1's exploration term `sqrt(2 ln N / n)` is small against differences in mean
+//! reward, so the bandit mostly exploits the best size after a few pulls of each.
 //! Untried arms are pulled first (uniformly at random among them; pymap_elites draws among
 //! all arms until each has been tried once); then the arm maximising
 //! `mean_reward + sqrt(2 ln N / n_arm)` is pulled, ties going to the smaller size.
@@ -107,13 +110,13 @@ mod tests {
             let a = b.select(&mut rng);
             assert!(!seen[a]);
             seen[a] = true;
-            b.update(a, if a == 1 { 0.9 } else { 0.1 });
+            b.update(a, if a == 1 { 30.0 } else { 10.0 });
         }
         let mut count = [0; 3];
         for _ in 0..200 {
             let a = b.select(&mut rng);
             count[a] += 1;
-            b.update(a, if a == 1 { 0.9 } else { 0.1 });
+            b.update(a, if a == 1 { 30.0 } else { 10.0 });
         }
         assert!(count[1] > 150, "{count:?}");
     }

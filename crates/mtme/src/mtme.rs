@@ -9,7 +9,7 @@
 //!   is evaluated on the one closest (Euclidean, in task coordinates) to the task of `x`
 //!   (ties: first drawn). `t_size` is chosen once per batch by a [`Ucb1`] bandit over
 //!   `tournament_sizes` (capped at the number of tasks), rewarded by the batch's
-//!   improvements / batch size.
+//!   improvements per 100 candidates.
 //! * **Selection**: an elite is replaced when a child's cost is strictly lower.
 //!
 //! Draw order per child (fixed, part of the reproducibility contract): parent `x`, parent
