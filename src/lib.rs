@@ -1,1 +1,16 @@
-//! wsm library
+//! # wsm — Workstation Suitability Maps
+//!
+//! Does a workstation suit the *whole population* of its future workers? For every
+//! morphology (height × BMI) a physics-based virtual human performs the activity under a
+//! QP whole-body controller, Multi-Task MAP-Elites tunes the controller per morphology,
+//! and the result is a suitability map.
+//!
+//! Data flows one way: scenario → model ([`dhm`]) → controller ([`wbc`]) → simulation →
+//! costs → optimiser ([`mtme`]) → outputs. This crate holds the application layer
+//! (scenarios, activity, campaign, outputs) and the `wsm` command-line tool.
+
+pub use dhm;
+pub use mtme;
+pub use wbc;
+
+pub mod human_summary;

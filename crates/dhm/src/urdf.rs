@@ -254,76 +254,78 @@ pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
         link: 0,
         placement: Isometry3::identity(),
     });
-    // Depth-first, children in file order: (urdf link name, model link, placement in it).
-    let mut stack: Vec<(String, usize, Isometry3<f64>)> =
-        vec![(roots[0].name.clone(), 0, Isometry3::identity())];
-    while let Some((name, mlink, offset)) = stack.pop() {
-        let kids: Vec<&urdf_rs::Joint> = robot
+    // Depth-first pre-order, children in file order (as Pinocchio's parser): a stack of
+    // (joint, model link of its parent, placement of the parent URDF link in that link).
+    let children = |name: &str, mlink: usize, offset: Isometry3<f64>| {
+        robot
             .joints
             .iter()
             .filter(|j| j.parent.link == name)
-            .collect();
-        for j in kids.into_iter().rev() {
-            let child = *link_by_name.get(j.child.link.as_str()).ok_or_else(|| {
-                UrdfError::Unsupported(format!(
-                    "joint {} names unknown link {}",
-                    j.name, j.child.link
-                ))
-            })?;
-            let placement = offset * iso(&j.origin);
-            match j.joint_type {
-                JointType::Fixed => {
-                    let inertia = transformed(&link_inertia(child), &placement);
-                    model.links[mlink].inertia = model.links[mlink].inertia.combine(&inertia);
-                    model.frames.push(Frame {
-                        name: child.name.clone(),
-                        link: mlink,
-                        placement,
-                    });
-                    stack.push((child.name.clone(), mlink, placement));
-                }
-                JointType::Revolute | JointType::Continuous => {
-                    let id = model.links.len();
-                    let d = model.dofs.len();
-                    let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
-                    let (lower, upper) = if j.joint_type == JointType::Continuous {
-                        (f64::NEG_INFINITY, f64::INFINITY)
-                    } else {
-                        (j.limit.lower, j.limit.upper)
-                    };
-                    model.links.push(Link {
-                        name: child.name.clone(),
-                        parent: Some(mlink),
-                        placement,
-                        axis: a.normalize(),
-                        inertia: link_inertia(child),
-                        dof: Some(d),
-                    });
-                    model.dofs.push(Dof {
-                        name: j.name.clone(),
-                        link: id,
-                        joint: d,
-                        idx_q: 7 + d,
-                        idx_v: 6 + d,
-                        lower,
-                        upper,
-                        velocity_max: j.limit.velocity,
-                        tau_max: j.limit.effort,
-                        region: None,
-                    });
-                    model.frames.push(Frame {
-                        name: child.name.clone(),
-                        link: id,
-                        placement: Isometry3::identity(),
-                    });
-                    stack.push((child.name.clone(), id, Isometry3::identity()));
-                }
-                _ => {
-                    return Err(UrdfError::Unsupported(format!(
-                        "joint {} of type {:?}",
-                        j.name, j.joint_type
-                    )));
-                }
+            .rev()
+            .map(move |j| (j, mlink, offset))
+            .collect::<Vec<_>>()
+    };
+    let mut stack = children(&roots[0].name, 0, Isometry3::identity());
+    while let Some((j, mlink, offset)) = stack.pop() {
+        let child = *link_by_name.get(j.child.link.as_str()).ok_or_else(|| {
+            UrdfError::Unsupported(format!(
+                "joint {} names unknown link {}",
+                j.name, j.child.link
+            ))
+        })?;
+        let placement = offset * iso(&j.origin);
+        match j.joint_type {
+            JointType::Fixed => {
+                let inertia = transformed(&link_inertia(child), &placement);
+                model.links[mlink].inertia = model.links[mlink].inertia.combine(&inertia);
+                model.frames.push(Frame {
+                    name: child.name.clone(),
+                    link: mlink,
+                    placement,
+                });
+                stack.extend(children(&child.name, mlink, placement));
+            }
+            JointType::Revolute | JointType::Continuous => {
+                let id = model.links.len();
+                let d = model.dofs.len();
+                let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+                let (lower, upper) = if j.joint_type == JointType::Continuous {
+                    (f64::NEG_INFINITY, f64::INFINITY)
+                } else {
+                    (j.limit.lower, j.limit.upper)
+                };
+                model.links.push(Link {
+                    name: child.name.clone(),
+                    parent: Some(mlink),
+                    placement,
+                    axis: a.normalize(),
+                    inertia: link_inertia(child),
+                    dof: Some(d),
+                });
+                model.dofs.push(Dof {
+                    name: j.name.clone(),
+                    link: id,
+                    joint: d,
+                    idx_q: 7 + d,
+                    idx_v: 6 + d,
+                    lower,
+                    upper,
+                    velocity_max: j.limit.velocity,
+                    tau_max: j.limit.effort,
+                    region: None,
+                });
+                model.frames.push(Frame {
+                    name: child.name.clone(),
+                    link: id,
+                    placement: Isometry3::identity(),
+                });
+                stack.extend(children(&child.name, id, Isometry3::identity()));
+            }
+            _ => {
+                return Err(UrdfError::Unsupported(format!(
+                    "joint {} of type {:?}",
+                    j.name, j.joint_type
+                )));
             }
         }
     }

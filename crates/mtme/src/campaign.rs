@@ -73,6 +73,8 @@ pub struct CampaignState<O> {
     pub format: u32,
     /// Total evaluation budget.
     pub budget: u64,
+    /// Evaluations done so far (always equal to `optimizer.evaluations()`).
+    pub evaluations: u64,
     /// The optimiser (archive, generator, bandit/CMA-ES states, evaluation count).
     pub optimizer: O,
     /// One row per batch so far.
@@ -87,6 +89,7 @@ impl<O> CampaignState<O> {
         Self {
             format: CHECKPOINT_FORMAT,
             budget,
+            evaluations: 0,
             optimizer,
             log: Vec::new(),
             finished: false,
@@ -181,6 +184,13 @@ where
             evaluator.genome_dim()
         )));
     }
+    if state.evaluations != state.optimizer.evaluations() {
+        return Err(MtmeError::InvalidConfig(format!(
+            "inconsistent state: {} evaluations recorded, the optimiser has {}",
+            state.evaluations,
+            state.optimizer.evaluations()
+        )));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()?;
@@ -221,6 +231,7 @@ where
             t_size: report.t_size,
             stats: state.optimizer.archive().stats(),
         };
+        state.evaluations = row.evaluations;
         state.log.push(row.clone());
         let stop = progress(&row).is_break();
         if let (Some(n), Some(next)) = (every, next_checkpoint)

@@ -15,6 +15,45 @@
 //! parallel (results independent of the thread count), logging per batch and writing atomic
 //! checkpoints from which [`resume`] continues exactly. [`problems`] holds synthetic test
 //! problems (the multi-task planar arm, a multi-task sphere).
+//!
+//! ```
+//! use std::ops::ControlFlow;
+//! use mtme::problems::PlanarArm;
+//! use mtme::{AlgorithmConfig, CampaignOptions, Evaluator, Optimizer, run_campaign};
+//!
+//! let arm = PlanarArm::default(); // 100 morphologies, 10 joints
+//! let config = AlgorithmConfig::default(); // MTME with the paper's parameters
+//! let optimizer = config.build(arm.genome_dim(), arm.all_task_coords(), 2_000, 42)?;
+//! let options = CampaignOptions { threads: 2, ..CampaignOptions::default() };
+//! let state = run_campaign(optimizer, &arm, 2_000, &options, |row| {
+//!     // row.evaluations, row.stats.fail_rate, row.t_size, ...
+//!     ControlFlow::Continue(())
+//! })?;
+//! assert_eq!(state.optimizer.evaluations(), 2_000);
+//! let archive = state.optimizer.archive();
+//! println!("fail rate {}, mean cost {:?}", archive.fail_rate(), archive.mean_cost());
+//! # Ok::<(), mtme::MtmeError>(())
+//! ```
+//!
+//! Driving an optimiser by hand (what a Python binding does):
+//!
+//! ```
+//! use mtme::problems::MultiSphere;
+//! use mtme::{Evaluator, Mtme, MtmeConfig, Optimizer};
+//!
+//! let problem = MultiSphere::new(4, [5, 5], 1e-3);
+//! let mut mtme = Mtme::new(MtmeConfig::default(), 4, problem.all_task_coords(), 7)?;
+//! for _ in 0..10 {
+//!     let batch = mtme.ask();
+//!     let results = batch.iter().map(|c| problem.evaluate(&c.genome, c.task)).collect();
+//!     let report = mtme.tell(batch, results)?;
+//!     let _ = (report.improvements, report.t_size);
+//! }
+//! let checkpoint = serde_json::to_string(&mtme).unwrap(); // generator included
+//! let mut restored: Mtme<()> = serde_json::from_str(&checkpoint).unwrap();
+//! assert_eq!(restored.ask(), mtme.ask());
+//! # Ok::<(), mtme::MtmeError>(())
+//! ```
 
 #![warn(missing_docs)]
 

@@ -225,7 +225,7 @@ impl<M: Meta> Optimizer<M> for Mtme<M> {
         let t_size = self.pending_arm.take().map(|arm| {
             if !candidates.is_empty() {
                 self.bandit
-                    .update(arm, improvements as f64 / candidates.len() as f64);
+                    .update(arm, 100.0 * improvements as f64 / candidates.len() as f64);
             }
             let size = self.bandit.arms()[arm];
             self.t_size_history.push(size);

@@ -37,10 +37,3 @@ pub fn index(rng: &mut ChaCha8Rng, n: usize) -> usize {
 pub fn uniform_genome(rng: &mut ChaCha8Rng, dim: usize) -> Vec<f64> {
     (0..dim).map(|_| uniform(rng)).collect()
 }
-
-/// Clips every coordinate into `[lo, hi]`.
-pub fn clip(x: &mut [f64], lo: f64, hi: f64) {
-    for v in x {
-        *v = v.clamp(lo, hi);
-    }
-}
