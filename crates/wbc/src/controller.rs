@@ -1,0 +1,536 @@
+//! [`Controller`]: the per-step whole-body controller. It holds the tasks, the contact
+//! states and one QP solver; [`Controller::step`] turns a `dhm::Data` (filled by
+//! `dhm::compute_all_terms` at the current state) into torques.
+
+use std::time::Instant;
+
+use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
+use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3, Vector6};
+
+use crate::constraints::bounds::{JointBounds, acceleration_bounds};
+use crate::constraints::contact::{placement_error, wrench_constraints, wrench_violation};
+use crate::error::WbcError;
+use crate::formulation::{Formulation, Terms};
+use crate::params::ControllerParams;
+use crate::reference::{Foot, HandReference};
+use crate::solver::{ClarabelQp, QpProblem, QpSolver, SolveStatus};
+use crate::tasks::com::{ComTask, com_target, support_extent};
+use crate::tasks::gaze::GazeTask;
+use crate::tasks::hand::HandTask;
+use crate::tasks::posture::PostureTask;
+use crate::tasks::torque::TorqueTask;
+use crate::tasks::{TaskErrors, frame_support};
+
+/// Relative tolerance of the wrench-constraint output check.
+pub const OUTPUT_TOLERANCE: f64 = 1e-6;
+/// Relative excess over ±τ_max (interior-point residual) that is clamped; more is an error.
+pub const CLAMP_TOLERANCE: f64 = 1e-4;
+
+/// Wall-clock breakdown of a step [s].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepTiming {
+    /// Tasks, constraints and QP assembly from `dhm::Data`.
+    pub assembly: f64,
+    /// Solver data update and interior-point solve (and a setup after a structure change).
+    pub solve: f64,
+    /// Polishing, checks and output.
+    pub post: f64,
+}
+
+/// Result of a solved control step.
+#[derive(Debug, Clone)]
+pub struct StepOutput {
+    /// Joint torques (na) [N·m], within ±τ_max.
+    pub tau: DVector<f64>,
+    /// Generalized accelerations ν̇ (nv).
+    pub dv: DVector<f64>,
+    /// Contact wrench per foot (left, right): (force, moment about the sole origin),
+    /// world axes; `None` for a foot without contact.
+    pub wrenches: [Option<Vector6<f64>>; 2],
+    /// Solver status (always `Solved` in an `Ok`).
+    pub status: SolveStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Task errors.
+    pub errors: TaskErrors,
+    /// Largest |M ν̇ + h − S τ − Σ Jᵀ f| of the returned solution.
+    pub dynamics_residual: f64,
+    /// Largest violation of the wrench inequalities [N, N·m].
+    pub wrench_violation: f64,
+    /// Time breakdown.
+    pub timing: StepTiming,
+}
+
+#[derive(Debug, Clone)]
+struct ContactState {
+    frame: FrameId,
+    active: bool,
+    anchor: Option<Isometry3<f64>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Structure {
+    active: [bool; 2],
+    hand_link: usize,
+}
+
+/// The TSID-style QP whole-body controller (SPEC §3.2).
+///
+/// ```no_run
+/// use wbc::{Controller, ControllerParams, HandReference, MinJerk};
+/// let m = dhm::Morphology::new(1.75, 24.0, dhm::Sex::Male).unwrap();
+/// let model = dhm::build_human(&m).unwrap();
+/// let mut data = dhm::Data::new(&model);
+/// let (q, v) = (model.neutral.clone(), nalgebra::DVector::zeros(model.nv()));
+/// let mut ctrl = Controller::new(&model, ControllerParams::default()).unwrap();
+/// dhm::compute_all_terms(&model, &mut data, &q, &v);
+/// let grip = model.frame_id("right_grip").unwrap();
+/// let start = dhm::frame_placement(&model, &data, grip);
+/// let mut end = start;
+/// end.translation.vector += nalgebra::Vector3::new(0.35, 0.0, 0.10);
+/// let traj = MinJerk { start, end, duration: 1.5 };
+/// ctrl.set_hand_reference(Some(traj.sample(0.0)));
+/// ctrl.set_gaze_target(Some(end.translation.vector));
+/// let out = ctrl.step(&model, &data, &q, &v).unwrap(); // Err → early termination
+/// println!("τ = {}, {} iterations", out.tau, out.iterations);
+/// ```
+pub struct Controller<S: QpSolver = ClarabelQp> {
+    params: ControllerParams,
+    hand: HandTask,
+    gaze: GazeTask,
+    com: ComTask,
+    posture: PostureTask,
+    torque: TorqueTask,
+    contacts: [ContactState; 2],
+    sole_half: (f64, f64),
+    terms: Option<Terms>,
+    formulation: Option<Formulation>,
+    structure: Option<Structure>,
+    solver: S,
+    needs_setup: bool,
+    x: Vec<f64>,
+    jac: Matrix6xX<f64>,
+    a_post: Vec<f64>,
+}
+
+impl Controller<ClarabelQp> {
+    /// A controller for `model` with Clarabel as the QP solver. The hand task starts on
+    /// `right_grip` and off (no reference); both feet are in contact, anchored where they
+    /// are at the first step unless [`Controller::set_foot_placement`] says otherwise.
+    pub fn new(model: &Model, params: ControllerParams) -> Result<Self, WbcError> {
+        let solver = ClarabelQp::new(params.solver.clone());
+        Controller::with_solver(model, params, solver)
+    }
+}
+
+impl<S: QpSolver> Controller<S> {
+    /// A controller with a given QP solver.
+    pub fn with_solver(
+        model: &Model,
+        params: ControllerParams,
+        solver: S,
+    ) -> Result<Self, WbcError> {
+        let frame = |name: &str| {
+            model
+                .frame_id(name)
+                .ok_or_else(|| WbcError::UnknownFrame(name.to_string()))
+        };
+        let sole = model
+            .sole
+            .ok_or_else(|| WbcError::Model("no sole geometry".into()))?;
+        let contact = |foot: Foot| -> Result<ContactState, WbcError> {
+            Ok(ContactState {
+                frame: frame(foot.sole_frame())?,
+                active: true,
+                anchor: None,
+            })
+        };
+        let mut c = Controller {
+            hand: HandTask {
+                frame: frame("right_grip")?,
+                gain: 0.0,
+                weight: 0.0,
+                reference: None,
+            },
+            gaze: GazeTask {
+                frame: frame("gaze")?,
+                gain: 0.0,
+                weight: 0.0,
+                target: None,
+            },
+            com: ComTask {
+                gain: 0.0,
+                weight: 0.0,
+            },
+            posture: PostureTask::new(model, 0.0, [0.0; 5]),
+            torque: TorqueTask { weight: 0.0 },
+            contacts: [contact(Foot::Left)?, contact(Foot::Right)?],
+            sole_half: (0.5 * sole.length, 0.5 * sole.width),
+            terms: None,
+            formulation: None,
+            structure: None,
+            solver,
+            needs_setup: true,
+            x: Vec::new(),
+            jac: Matrix6xX::zeros(model.nv()),
+            a_post: vec![0.0; model.n_actuated()],
+            params: params.clone(),
+        };
+        c.set_params(params);
+        Ok(c)
+    }
+
+    /// The current parameters.
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// Replaces the parameters (gains, weights, bounds). Solver settings take effect at
+    /// the next structure change.
+    pub fn set_params(&mut self, p: ControllerParams) {
+        self.hand.gain = p.hand_gain;
+        self.hand.weight = p.hand_weight;
+        self.gaze.gain = p.head_gain;
+        self.gaze.weight = p.head_weight;
+        self.com.gain = p.com_gain;
+        self.com.weight = p.com_weight;
+        self.posture.gain = p.posture_gain;
+        self.posture.weights = [
+            p.torso_posture_weight,
+            p.legs_posture_weight,
+            p.left_arm_posture_weight,
+            p.right_arm_posture_weight,
+            p.neck_posture_weight,
+        ];
+        self.torque.weight = p.torque_weight;
+        self.params = p;
+    }
+
+    /// Sets the hand reference for this step (`None` turns the hand task off).
+    pub fn set_hand_reference(&mut self, r: Option<HandReference>) {
+        self.hand.reference = r;
+    }
+
+    /// Moves the hand task to another frame (e.g. the tool tip added with
+    /// `Model::add_frame` after the grasp). The QP is rebuilt if the frame is on another
+    /// body.
+    pub fn set_hand_frame(&mut self, model: &Model, name: &str) -> Result<(), WbcError> {
+        self.hand.frame = model
+            .frame_id(name)
+            .ok_or_else(|| WbcError::UnknownFrame(name.to_string()))?;
+        Ok(())
+    }
+
+    /// The frame the hand task controls.
+    pub fn hand_frame(&self) -> FrameId {
+        self.hand.frame
+    }
+
+    /// Sets the point the gaze axis should aim at (`None` turns the head task off).
+    pub fn set_gaze_target(&mut self, target: Option<Vector3<f64>>) {
+        self.gaze.target = target;
+    }
+
+    /// Sets the normalised CoM x reference (−1 heel, 0 centre, +1 toe).
+    pub fn set_com_x_ref(&mut self, x: f64) {
+        self.params.com_x_ref = x;
+    }
+
+    /// Sets the posture target (na joint angles; the N-pose by default).
+    pub fn set_posture_target(&mut self, target: DVector<f64>) {
+        self.posture.target = target;
+    }
+
+    /// Sets where a foot's sole is on the ground (its contact anchor and its part of the
+    /// support polygon).
+    pub fn set_foot_placement(&mut self, foot: Foot, placement: Isometry3<f64>) {
+        self.contacts[foot.index()].anchor = Some(placement);
+    }
+
+    /// The anchor of a foot (known once set or after the first step in contact).
+    pub fn foot_placement(&self, foot: Foot) -> Option<Isometry3<f64>> {
+        self.contacts[foot.index()].anchor
+    }
+
+    /// Turns a foot contact on or off (the QP is rebuilt). A contact turned on without a
+    /// placement is anchored where the sole is at the next step.
+    pub fn set_contact(&mut self, foot: Foot, active: bool) {
+        let c = &mut self.contacts[foot.index()];
+        if c.active != active && active {
+            c.anchor = None;
+        }
+        c.active = active;
+    }
+
+    /// Whether a foot is in contact.
+    pub fn contact_active(&self, foot: Foot) -> bool {
+        self.contacts[foot.index()].active
+    }
+
+    /// The QP of the last step (for inspection and benchmarks).
+    pub fn last_qp(&self) -> Option<&QpProblem> {
+        self.formulation.as_ref().map(|f| &f.qp)
+    }
+
+    /// Solves the last assembled QP again (solve-only benchmark); returns the status and
+    /// the iterations.
+    pub fn resolve(&mut self) -> (SolveStatus, u32) {
+        match &self.formulation {
+            Some(f) => self.solver.solve(&f.qp, &mut self.x),
+            None => (SolveStatus::Unsolved, 0),
+        }
+    }
+
+    /// One control step at state (q, ν); `data` must hold `dhm::compute_all_terms(model,
+    /// data, q, v)`. Returns torques within ±τ_max or an error (never panics).
+    pub fn step(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        q: &DVector<f64>,
+        v: &DVector<f64>,
+    ) -> Result<StepOutput, WbcError> {
+        let t0 = Instant::now();
+        check_inputs(model, data, q, v)?;
+        if !self.contacts.iter().any(|c| c.active) {
+            return Err(WbcError::Model("no foot in contact".into()));
+        }
+        self.ensure_structure(model, data);
+        let errors = self.compute_terms(model, data, q, v);
+        let (Some(f), Some(terms)) = (self.formulation.as_mut(), self.terms.as_ref()) else {
+            return Err(WbcError::Setup("no formulation".into()));
+        };
+        f.fill(data, terms);
+        if !f.qp.is_finite() {
+            return Err(WbcError::NonFinite("QP data"));
+        }
+        let t1 = Instant::now();
+        if self.needs_setup {
+            self.solver.setup(&f.qp)?;
+            self.x = vec![0.0; f.qp.n];
+            self.needs_setup = false;
+        }
+        let (status, iterations) = self.solver.solve(&f.qp, &mut self.x);
+        let t2 = Instant::now();
+        if status != SolveStatus::Solved {
+            return Err(WbcError::NotSolved { status, iterations });
+        }
+        let mut out = self.finish(model, data, errors, status, iterations)?;
+        let t3 = Instant::now();
+        out.timing = StepTiming {
+            assembly: (t1 - t0).as_secs_f64(),
+            solve: (t2 - t1).as_secs_f64(),
+            post: (t3 - t2).as_secs_f64(),
+        };
+        Ok(out)
+    }
+
+    fn ensure_structure(&mut self, model: &Model, data: &Data) {
+        let s = Structure {
+            active: [self.contacts[0].active, self.contacts[1].active],
+            hand_link: model.frames[self.hand.frame].link,
+        };
+        if self.structure == Some(s) && self.formulation.is_some() {
+            return;
+        }
+        let nv = model.nv();
+        let terms = Terms::new(
+            nv,
+            model.n_actuated(),
+            [
+                frame_support(model, self.hand.frame),
+                frame_support(model, self.gaze.frame),
+                (0..nv).collect(),
+            ],
+        );
+        self.formulation = Some(Formulation::new(model, s.active, &terms, &data.mass_matrix));
+        self.terms = Some(terms);
+        self.structure = Some(s);
+        self.needs_setup = true;
+    }
+
+    fn compute_terms(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        q: &DVector<f64>,
+        v: &DVector<f64>,
+    ) -> TaskErrors {
+        let p = &self.params;
+        let Some(t) = self.terms.as_mut() else {
+            return TaskErrors::default();
+        };
+        let mut errors = TaskErrors::default();
+        // Contacts.
+        let (hl, hw) = (
+            self.sole_half.0 * p.contact.cop_margin,
+            self.sole_half.1 * p.contact.cop_margin,
+        );
+        let mut anchors = Vec::with_capacity(2);
+        for (k, c) in self.contacts.iter_mut().enumerate() {
+            if !c.active {
+                continue;
+            }
+            let x = frame_placement(model, data, c.frame);
+            let anchor = *c.anchor.get_or_insert(x);
+            anchors.push(anchor);
+            frame_jacobian(model, data, c.frame, &mut t.contact_jac[k]);
+            let e = placement_error(&anchor, &x);
+            let vel = frame_velocity(model, data, c.frame);
+            t.contact_rhs[k] =
+                e * p.contact.kp - vel * p.contact.kd - frame_drift(model, data, c.frame);
+            let rot = x.rotation.to_rotation_matrix();
+            (t.wrench_g[k], t.wrench_rhs[k]) = wrench_constraints(rot.matrix(), hl, hw, &p.contact);
+        }
+        // Row tasks.
+        let [hand, gaze, com] = &mut t.tasks;
+        (errors.hand_position, errors.hand_orientation) =
+            self.hand.compute(model, data, &mut self.jac, hand);
+        errors.gaze_angle = self.gaze.compute(model, data, &mut self.jac, gaze);
+        let target = com_target(p.com_x_ref, support_extent(&anchors, self.sole_half));
+        errors.com_position = self.com.compute(data, &target, com);
+        // Posture, torque, regularisation (diagonal).
+        errors.posture = self.posture.desired(q, v, &mut self.a_post);
+        let reg = p.regularization.acceleration;
+        t.p_dv[..6].fill(reg);
+        t.q_dv[..6].fill(0.0);
+        for j in 0..model.n_actuated() {
+            let w = self.posture.weight(j);
+            t.p_dv[6 + j] = reg + w;
+            t.q_dv[6 + j] = -w * self.a_post[j];
+        }
+        t.p_f = p.regularization.force;
+        // Bounds.
+        let b = &p.bounds;
+        for (j, d) in model.dofs.iter().enumerate() {
+            let jb = JointBounds {
+                vmax: d.velocity_max * b.velocity_limit_scale,
+                amax: b.acceleration_max,
+                brake: b.viability_deceleration,
+                dt: b.dt,
+            };
+            t.p_tau[j] = self.torque.diagonal(d.tau_max);
+            t.tau_max[j] = d.tau_max * b.torque_limit_scale;
+            let (lb, ub) = acceleration_bounds(q[d.idx_q], v[d.idx_v], d.lower, d.upper, &jb);
+            t.acc_lb[j] = lb;
+            t.acc_ub[j] = ub;
+        }
+        errors
+    }
+
+    /// Extracts, polishes and checks the solution.
+    fn finish(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        mut errors: TaskErrors,
+        status: SolveStatus,
+        iterations: u32,
+    ) -> Result<StepOutput, WbcError> {
+        let (Some(f), Some(t)) = (self.formulation.as_ref(), self.terms.as_ref()) else {
+            return Err(WbcError::Setup("no formulation".into()));
+        };
+        let l = &f.layout;
+        let (nv, na) = (l.nv, l.na);
+        if self.x.iter().any(|x| !x.is_finite()) {
+            return Err(WbcError::NonFinite("QP solution"));
+        }
+        let mut dv = DVector::from_column_slice(&self.x[..nv]);
+        let mut wrenches = [None; 2];
+        let mut jt_f = DVector::zeros(nv);
+        let mut viol: f64 = 0.0;
+        for (slot, &foot) in l.feet.iter().enumerate() {
+            let w = Vector6::from_column_slice(&self.x[l.c_f + 6 * slot..l.c_f + 6 * slot + 6]);
+            jt_f += t.contact_jac[foot].transpose() * w;
+            let scale = w.norm().max(1.0);
+            viol = viol.max(wrench_violation(&t.wrench_g[foot], &t.wrench_rhs[foot], &w) / scale);
+            wrenches[foot] = Some(w);
+        }
+        if viol > OUTPUT_TOLERANCE {
+            return Err(WbcError::InvalidOutput(format!(
+                "wrench constraint violated by {viol:e}"
+            )));
+        }
+        // τ from the QP, clamped onto its bounds (it may exceed them by the interior-point
+        // residual only), then ν̇ polished so that M ν̇ + h = S τ + Σ Jᵀ f holds to
+        // rounding: M δ = −r (δ is of the order of the solver tolerance).
+        let mut tau = DVector::from_column_slice(&self.x[l.c_tau..l.c_tau + na]);
+        for (k, tk) in tau.iter_mut().enumerate() {
+            let lim = t.tau_max[k];
+            if tk.abs() > lim * (1.0 + CLAMP_TOLERANCE) + 1e-6 {
+                return Err(WbcError::InvalidOutput(format!(
+                    "torque {} = {tk} beyond ±{lim}",
+                    model.dofs[k].name
+                )));
+            }
+            *tk = tk.clamp(-lim, lim);
+        }
+        let mass = &data.mass_matrix;
+        let r = crate::constraints::dynamics::residual(mass, &data.bias, &dv, &tau, &jt_f);
+        match mass.clone().cholesky() {
+            Some(ch) => dv -= ch.solve(&r),
+            None => return Err(WbcError::Model("mass matrix not positive definite".into())),
+        }
+        let res = crate::constraints::dynamics::residual(mass, &data.bias, &dv, &tau, &jt_f);
+        let dynamics_residual = res.amax();
+        // Acceleration-level task errors of the returned ν̇.
+        let dvs = dv.as_slice();
+        errors.hand_acceleration = t.tasks[0].residual(dvs);
+        errors.gaze_acceleration = t.tasks[1].residual(dvs);
+        errors.com_acceleration = t.tasks[2].residual(dvs);
+        let mut sq = [0.0; 5];
+        let mut n = [0usize; 5];
+        for j in 0..na {
+            if let Some(g) = self.posture.group[j] {
+                sq[g] += (dv[6 + j] - self.a_post[j]).powi(2);
+                n[g] += 1;
+            }
+        }
+        errors.posture_acceleration = std::array::from_fn(|g| {
+            if n[g] > 0 {
+                (sq[g] / n[g] as f64).sqrt()
+            } else {
+                0.0
+            }
+        });
+        let tau_max: Vec<f64> = model.dofs.iter().map(|d| d.tau_max).collect();
+        errors.torque_cost = TorqueTask::cost(tau.as_slice(), &tau_max);
+        Ok(StepOutput {
+            tau,
+            dv,
+            wrenches,
+            status,
+            iterations,
+            errors,
+            dynamics_residual,
+            wrench_violation: viol,
+            timing: StepTiming::default(),
+        })
+    }
+}
+
+/// Rejects non-finite or mis-sized inputs.
+fn check_inputs(
+    model: &Model,
+    data: &Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+) -> Result<(), WbcError> {
+    if q.len() != model.nq() || v.len() != model.nv() {
+        return Err(WbcError::Model(
+            "state size does not match the model".into(),
+        ));
+    }
+    if q.iter().chain(v.iter()).any(|x| !x.is_finite()) {
+        return Err(WbcError::NonFinite("state"));
+    }
+    let finite = |s: &[f64]| s.iter().all(|x| x.is_finite());
+    if !finite(data.mass_matrix.as_slice())
+        || !finite(data.bias.as_slice())
+        || !finite(data.com_jacobian.as_slice())
+        || !data.com.iter().all(|x| x.is_finite())
+    {
+        return Err(WbcError::NonFinite("dhm::Data"));
+    }
+    Ok(())
+}

@@ -1,0 +1,51 @@
+//! 6D hand task on a named frame (the grip, or the tool tip after the grasp): the frame's
+//! pose follows a [`HandReference`] (world axes).
+
+use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
+use nalgebra::{Matrix6xX, Vector6};
+
+use super::{TaskRows, kd_of};
+use crate::reference::HandReference;
+
+/// The hand task: frame, gain Kp (Kd = 2√Kp), weight and reference.
+#[derive(Debug, Clone)]
+pub struct HandTask {
+    /// Controlled frame.
+    pub frame: FrameId,
+    /// Proportional gain [1/s²] (linear and angular).
+    pub gain: f64,
+    /// Weight.
+    pub weight: f64,
+    /// Reference; `None` turns the task off (weight 0).
+    pub reference: Option<HandReference>,
+}
+
+impl HandTask {
+    /// Fills the 6 rows; returns (position error [m], orientation error [rad]).
+    pub fn compute(
+        &self,
+        model: &Model,
+        data: &Data,
+        jac: &mut Matrix6xX<f64>,
+        out: &mut TaskRows,
+    ) -> (f64, f64) {
+        let Some(r) = &self.reference else {
+            out.weight = 0.0;
+            out.jac.fill(0.0);
+            out.target.fill(0.0);
+            return (0.0, 0.0);
+        };
+        let x = frame_placement(model, data, self.frame);
+        let ep = r.pose.translation.vector - x.translation.vector;
+        let er = (r.pose.rotation * x.rotation.inverse()).scaled_axis();
+        let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+        let ed = r.velocity - frame_velocity(model, data, self.frame);
+        let a_star = r.acceleration + e * self.gain + ed * kd_of(self.gain);
+        let drift = frame_drift(model, data, self.frame);
+        frame_jacobian(model, data, self.frame, jac);
+        out.jac.copy_from(jac);
+        out.target.copy_from(&(a_star - drift));
+        out.weight = self.weight;
+        (ep.norm(), er.norm())
+    }
+}
