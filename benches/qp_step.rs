@@ -1,19 +1,22 @@
 //! QP whole-body controller step for the (1.75 m, BMI 24) human mid-reach (0.75 s into a
-//! 1.5 s minimum-jerk reach 35 cm ahead and 10 cm up, gaze on the target):
+//! 1.5 s minimum-jerk reach 35 cm ahead and 10 cm up, gaze on the target), with the
+//! default solver (dense dual active set on the reduced QP) and with Clarabel (the
+//! reference, full sparse QP):
 //! * `qp_full_step`: `Controller::step` from a filled `dhm::Data` (tasks, constraints,
-//!   QP assembly, Clarabel update + solve, polishing and checks);
-//! * `qp_solve_only`: Clarabel update + solve of the same assembled QP.
+//!   QP assembly, solver update + solve, polishing and checks);
+//! * `qp_solve_only`: solver update + solve of the same assembled QP.
 //!
 //! Target ≤ 0.30 ms median for the full step. Besides criterion's estimates, a plain
 //! sampling loop prints the median and p95 (wall clock; check the machine's load), the
-//! breakdown and Clarabel's iteration count.
+//! breakdown and the iteration count (active-set changes / interior-point iterations),
+//! the two solvers interleaved in one run.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dhm::{Data, Morphology, Sex, build_human, compute_all_terms};
 use nalgebra::{DVector, Vector3};
 use std::hint::black_box;
 use std::time::Instant;
-use wbc::{ContactPlant, Controller, ControllerParams, MinJerk};
+use wbc::{ContactPlant, Controller, ControllerParams, MinJerk, QpMethod};
 
 const DT: f64 = 0.002;
 
@@ -25,7 +28,7 @@ struct MidReach {
     ctrl: Controller,
 }
 
-fn mid_reach() -> MidReach {
+fn mid_reach(method: QpMethod) -> MidReach {
     let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
     let mut data = Data::new(&model);
     let mut q = model.neutral.clone();
@@ -33,7 +36,9 @@ fn mid_reach() -> MidReach {
     compute_all_terms(&model, &mut data, &q, &v);
     let mut plant = ContactPlant::new(&model, DT).unwrap();
     plant.fix_feet_here(&model, &data);
-    let mut ctrl = Controller::new(&model, ControllerParams::default()).unwrap();
+    let mut params = ControllerParams::default();
+    params.solver.method = method;
+    let mut ctrl = Controller::new(&model, params).unwrap();
     let grip = model.frame_id("right_grip").unwrap();
     let start = dhm::frame_placement(&model, &data, grip);
     let mut end = start;
@@ -68,34 +73,35 @@ fn percentile(xs: &mut [f64], p: f64) -> f64 {
     xs[((xs.len() - 1) as f64 * p).round() as usize]
 }
 
-/// Plain sampling loop: median / p95 of wall time, breakdown, iterations.
-fn report(s: &mut MidReach) {
+/// Plain sampling loop, the two set-ups interleaved: median / p95 of wall time,
+/// breakdown, iterations.
+fn report(setups: &mut [(&str, &mut MidReach)]) {
     let n = 3000;
-    let (mut wall, mut asm, mut sol, mut post) = (vec![], vec![], vec![], vec![]);
-    let mut iters = 0;
+    let k = setups.len();
+    let mut wall = vec![vec![]; k];
+    let mut asm = vec![vec![]; k];
+    let mut sol = vec![vec![]; k];
+    let mut post = vec![vec![]; k];
+    let mut swall = vec![vec![]; k];
+    let mut iters = vec![0; k];
     for _ in 0..n {
-        let t0 = Instant::now();
-        let out = s.ctrl.step(&s.model, &s.data, &s.q, &s.v).expect("step");
-        wall.push(t0.elapsed().as_secs_f64() * 1e3);
-        asm.push(out.timing.assembly * 1e3);
-        sol.push(out.timing.solve * 1e3);
-        post.push(out.timing.post * 1e3);
-        iters = out.iterations;
+        for (i, (_, s)) in setups.iter_mut().enumerate() {
+            let t0 = Instant::now();
+            let out = s.ctrl.step(&s.model, &s.data, &s.q, &s.v).expect("step");
+            wall[i].push(t0.elapsed().as_secs_f64() * 1e3);
+            asm[i].push(out.timing.assembly * 1e3);
+            sol[i].push(out.timing.solve * 1e3);
+            post[i].push(out.timing.post * 1e3);
+            iters[i] = out.iterations;
+        }
     }
-    let mut swall = vec![];
     for _ in 0..n {
-        let t0 = Instant::now();
-        black_box(s.ctrl.resolve());
-        swall.push(t0.elapsed().as_secs_f64() * 1e3);
+        for (i, (_, s)) in setups.iter_mut().enumerate() {
+            let t0 = Instant::now();
+            black_box(s.ctrl.resolve());
+            swall[i].push(t0.elapsed().as_secs_f64() * 1e3);
+        }
     }
-    let qp = s.ctrl.last_qp().unwrap();
-    println!(
-        "qp_step: QP n = {}, equalities {}, inequalities {}, nnz(A) = {}; Clarabel iterations {iters}",
-        qp.n,
-        qp.n_eq,
-        qp.n_ineq,
-        qp.a_pattern.nnz()
-    );
     let line = |name: &str, xs: &mut Vec<f64>| {
         if !xs.is_empty() {
             let med = percentile(xs, 0.5);
@@ -103,21 +109,46 @@ fn report(s: &mut MidReach) {
             println!("qp_step: {name:28} median {med:.3} ms  p95 {p95:.3} ms");
         }
     };
-    line("full step (wall)", &mut wall);
-    line("  assembly (wall)", &mut asm);
-    line("  update+solve (wall)", &mut sol);
-    line("  polish+checks (wall)", &mut post);
-    line("solve only (wall)", &mut swall);
+    for (i, (name, s)) in setups.iter().enumerate() {
+        let qp = s.ctrl.last_qp().unwrap();
+        println!(
+            "qp_step: [{name}] full QP n = {}, equalities {}, inequalities {}, nnz(A) = {}; \
+             iterations {}",
+            qp.n,
+            qp.n_eq,
+            qp.n_ineq,
+            qp.a_pattern.nnz(),
+            iters[i]
+        );
+        if let Some(r) = &qp.reduced {
+            println!(
+                "qp_step: [{name}] reduced QP n = {}, equalities {}, inequalities {} + {} bounds",
+                r.ny,
+                r.n_eq(),
+                r.n_in(),
+                r.bounds.len()
+            );
+        }
+        line("full step (wall)", &mut wall[i]);
+        line("  assembly (wall)", &mut asm[i]);
+        line("  update+solve (wall)", &mut sol[i]);
+        line("  polish+checks (wall)", &mut post[i]);
+        line("solve only (wall)", &mut swall[i]);
+    }
 }
 
 fn qp_step(c: &mut Criterion) {
-    let mut s = mid_reach();
-    report(&mut s);
+    let mut s = mid_reach(QpMethod::DualActiveSet);
+    let mut r = mid_reach(QpMethod::Clarabel);
+    report(&mut [("dual active set", &mut s), ("clarabel", &mut r)]);
     c.bench_function("qp_full_step_1.75m_bmi24_mid_reach", |b| {
         b.iter(|| black_box(s.ctrl.step(&s.model, &s.data, &s.q, &s.v).is_ok()))
     });
     c.bench_function("qp_solve_only_1.75m_bmi24_mid_reach", |b| {
         b.iter(|| black_box(s.ctrl.resolve()))
+    });
+    c.bench_function("qp_full_step_1.75m_bmi24_mid_reach_clarabel", |b| {
+        b.iter(|| black_box(r.ctrl.step(&r.model, &r.data, &r.q, &r.v).is_ok()))
     });
 }
 

@@ -13,7 +13,7 @@ use crate::error::WbcError;
 use crate::formulation::{Formulation, Terms};
 use crate::params::ControllerParams;
 use crate::reference::{Foot, HandReference};
-use crate::solver::{ClarabelQp, QpProblem, QpSolver, SolveStatus};
+use crate::solver::{AnyQp, QpProblem, QpSolver, SolveStatus};
 use crate::tasks::com::{ComTask, com_target, support_extent};
 use crate::tasks::gaze::GazeTask;
 use crate::tasks::hand::HandTask;
@@ -49,7 +49,8 @@ pub struct StepOutput {
     pub wrenches: [Option<Vector6<f64>>; 2],
     /// Solver status (always `Solved` in an `Ok`).
     pub status: SolveStatus,
-    /// Interior-point iterations.
+    /// Solver iterations: interior-point iterations (Clarabel) or active-set changes,
+    /// equalities included (dual active set).
     pub iterations: u32,
     /// Task errors.
     pub errors: TaskErrors,
@@ -94,7 +95,7 @@ struct Structure {
 /// let out = ctrl.step(&model, &data, &q, &v).unwrap(); // Err → early termination
 /// println!("τ = {}, {} iterations", out.tau, out.iterations);
 /// ```
-pub struct Controller<S: QpSolver = ClarabelQp> {
+pub struct Controller<S: QpSolver = AnyQp> {
     params: ControllerParams,
     hand: HandTask,
     gaze: GazeTask,
@@ -113,12 +114,12 @@ pub struct Controller<S: QpSolver = ClarabelQp> {
     a_post: Vec<f64>,
 }
 
-impl Controller<ClarabelQp> {
-    /// A controller for `model` with Clarabel as the QP solver. The hand task starts on
+impl Controller<AnyQp> {
+    /// A controller for `model` with the QP solver of `params.solver.method`. The hand task starts on
     /// `right_grip` and off (no reference); both feet are in contact, anchored where they
     /// are at the first step unless [`Controller::set_foot_placement`] says otherwise.
     pub fn new(model: &Model, params: ControllerParams) -> Result<Self, WbcError> {
-        let solver = ClarabelQp::new(params.solver.clone());
+        let solver = AnyQp::new(&params.solver);
         Controller::with_solver(model, params, solver)
     }
 }
@@ -186,7 +187,7 @@ impl<S: QpSolver> Controller<S> {
     }
 
     /// Replaces the parameters (gains, weights, bounds). Solver settings take effect at
-    /// the next structure change.
+    /// the next structure change (the solver method is fixed at construction).
     pub fn set_params(&mut self, p: ControllerParams) {
         self.hand.gain = p.hand_gain;
         self.hand.weight = p.hand_weight;
@@ -343,7 +344,13 @@ impl<S: QpSolver> Controller<S> {
                 (0..nv).collect(),
             ],
         );
-        self.formulation = Some(Formulation::new(model, s.active, &terms, &data.mass_matrix));
+        self.formulation = Some(Formulation::new(
+            model,
+            s.active,
+            &terms,
+            &data.mass_matrix,
+            self.solver.wants_reduced(),
+        ));
         self.terms = Some(terms);
         self.structure = Some(s);
         self.needs_setup = true;

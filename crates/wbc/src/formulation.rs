@@ -18,10 +18,11 @@
 //! values are re-emitted every step in the same order ([`crate::sparse`]).
 
 use dhm::{Data, Model};
-use nalgebra::{DMatrix, Matrix6xX, SMatrix, SVector, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6xX, SMatrix, SVector, Vector6};
 
 use crate::constraints::contact::WRENCH_ROWS;
 use crate::constraints::dynamics::mass_matrix_support;
+use crate::reduced::ReducedQp;
 use crate::solver::QpProblem;
 use crate::sparse::{CscPattern, PatternRecorder, Sink, ValueWriter};
 use crate::tasks::TaskRows;
@@ -161,11 +162,25 @@ pub struct Formulation {
     pub foot_support: [Vec<usize>; 2],
     /// The problem handed to the solver.
     pub qp: QpProblem,
+    /// Columns (in y = (ν̇, f)) of each row of B = [M_a | −J_c,aᵀ] that can be nonzero
+    /// (only for the reduced form).
+    b_support: Vec<Vec<usize>>,
+    /// B, row-major (na × ny) (only for the reduced form).
+    b: Vec<f64>,
+    /// Whether the sparse data have been written once.
+    filled: bool,
 }
 
 impl Formulation {
-    /// Builds the pattern for the active feet and the task supports in `terms`.
-    pub fn new(model: &Model, active: [bool; 2], terms: &Terms, mass: &DMatrix<f64>) -> Self {
+    /// Builds the pattern for the active feet and the task supports in `terms`; with
+    /// `reduced`, also the dense reduced form ([`crate::reduced`]) every step.
+    pub fn new(
+        model: &Model,
+        active: [bool; 2],
+        terms: &Terms,
+        mass: &DMatrix<f64>,
+        reduced: bool,
+    ) -> Self {
         let layout = Layout::new(model.nv(), model.n_actuated(), active);
         let foot_support = [
             crate::tasks::frame_support(model, model.frame_id("left_sole").unwrap_or(0)),
@@ -182,16 +197,206 @@ impl Formulation {
                 a_pattern: CscPattern::default(),
                 a_values: Vec::new(),
                 b: vec![0.0; layout.m],
+                reduced: None,
             },
             layout,
             m_support,
             foot_support,
+            b_support: Vec::new(),
+            b: Vec::new(),
+            filled: false,
         };
         let mut rec = PatternRecorder::default();
         f.emit_a(mass, terms, &mut rec);
         f.qp.a_pattern = CscPattern::from_recorder(f.layout.m, f.layout.n, &rec);
         f.qp.a_values = vec![0.0; f.qp.a_pattern.nnz()];
+        if reduced {
+            f.init_reduced();
+        }
         f
+    }
+
+    /// Number of reduced variables y = (ν̇, f).
+    fn ny(&self) -> usize {
+        self.layout.nv + 6 * self.layout.feet.len()
+    }
+
+    /// Supports of B and the constant parts of the reduced problem.
+    fn init_reduced(&mut self) {
+        let l = &self.layout;
+        let (nv, na, nc) = (l.nv, l.na, l.feet.len());
+        let ny = nv + 6 * nc;
+        let mut supp: Vec<Vec<usize>> = vec![Vec::new(); na];
+        for (j, rows) in self.m_support.iter().enumerate() {
+            for &i in rows {
+                if i >= 6 {
+                    supp[i - 6].push(j);
+                }
+            }
+        }
+        for (slot, &foot) in l.feet.iter().enumerate() {
+            for &i in &self.foot_support[foot] {
+                if i >= 6 {
+                    supp[i - 6].extend((0..6).map(|r| nv + 6 * slot + r));
+                }
+            }
+        }
+        let mut rec_mat = DMatrix::zeros(l.n, ny);
+        for j in 0..nv {
+            rec_mat[(j, j)] = 1.0;
+        }
+        for k in 0..6 * nc {
+            rec_mat[(l.c_f + k, nv + k)] = 1.0;
+        }
+        let n_eq = 6 + 6 * nc;
+        let n_in = WRENCH_ROWS * nc + 2 * na;
+        self.qp.reduced = Some(ReducedQp {
+            ny,
+            h: DMatrix::zeros(ny, ny),
+            g: DVector::zeros(ny),
+            ce: vec![0.0; n_eq * ny],
+            de: vec![0.0; n_eq],
+            ci: vec![0.0; n_in * ny],
+            di: vec![0.0; n_in],
+            bounds: (0..na).map(|k| (6 + k, 0.0, 0.0)).collect(),
+            rec_mat,
+            rec_off: DVector::zeros(l.n),
+        });
+        self.b_support = supp;
+        self.b = vec![0.0; na * ny];
+    }
+
+    /// Writes the current values of the reduced problem (see [`crate::reduced`]).
+    fn fill_reduced(&mut self, data: &Data, t: &Terms) {
+        let ny = self.ny();
+        let Some(r) = self.qp.reduced.as_mut() else {
+            return;
+        };
+        let l = &self.layout;
+        let (nv, na) = (l.nv, l.na);
+        let mass = &data.mass_matrix;
+        let b = &mut self.b;
+        // B = [M_a | −J_c,aᵀ] on its support.
+        for k in 0..na {
+            let row = &mut b[k * ny..(k + 1) * ny];
+            for &c in &self.b_support[k] {
+                row[c] = if c < nv {
+                    mass[(6 + k, c)]
+                } else {
+                    let slot = (c - nv) / 6;
+                    -t.contact_jac[l.feet[slot]][((c - nv) % 6, 6 + k)]
+                };
+            }
+        }
+        // Cost.
+        let h = &mut r.h;
+        h.fill(0.0);
+        r.g.fill(0.0);
+        for j in 0..nv {
+            h[(j, j)] = t.p_dv[j];
+            r.g[j] = t.q_dv[j];
+        }
+        for j in nv..ny {
+            h[(j, j)] = t.p_f;
+        }
+        for k in 0..na {
+            let w = t.p_tau[k];
+            let row = &b[k * ny..(k + 1) * ny];
+            let sup = &self.b_support[k];
+            let ha = data.bias[6 + k];
+            // Lower triangle only (the Cholesky factorisation reads no more).
+            for (p, &c) in sup.iter().enumerate() {
+                let wc = w * row[c];
+                r.g[c] += wc * ha;
+                let col = &mut h.as_mut_slice()[c * ny..(c + 1) * ny];
+                for &a in &sup[p..] {
+                    col[a] += wc * row[a];
+                }
+            }
+        }
+        for task in &t.tasks {
+            let w = task.weight;
+            if w == 0.0 {
+                continue;
+            }
+            for i in 0..task.rows() {
+                for (p, &c) in task.cols.iter().enumerate() {
+                    let wc = w * task.jac[(i, c)];
+                    r.g[c] -= wc * task.target[i];
+                    let col = &mut h.as_mut_slice()[c * ny..(c + 1) * ny];
+                    for &a in &task.cols[p..] {
+                        col[a] += wc * task.jac[(i, a)];
+                    }
+                }
+            }
+        }
+        // Equalities: floating-base dynamics rows, then contacts.
+        r.ce.fill(0.0);
+        for i in 0..6 {
+            let row = &mut r.ce[i * ny..(i + 1) * ny];
+            for (j, v) in row[..nv].iter_mut().enumerate() {
+                *v = mass[(i, j)];
+            }
+            for (slot, &foot) in l.feet.iter().enumerate() {
+                for k in 0..6 {
+                    row[nv + 6 * slot + k] = -t.contact_jac[foot][(k, i)];
+                }
+            }
+            r.de[i] = -data.bias[i];
+        }
+        for (slot, &foot) in l.feet.iter().enumerate() {
+            for k in 0..6 {
+                let e = 6 + 6 * slot + k;
+                let row = &mut r.ce[e * ny..(e + 1) * ny];
+                for &c in &self.foot_support[foot] {
+                    row[c] = t.contact_jac[foot][(k, c)];
+                }
+                r.de[e] = t.contact_rhs[foot][k];
+            }
+        }
+        // Inequalities: wrenches, then ±τ.
+        let nc = l.feet.len();
+        for (slot, &foot) in l.feet.iter().enumerate() {
+            for k in 0..WRENCH_ROWS {
+                let e = WRENCH_ROWS * slot + k;
+                let row = &mut r.ci[e * ny..(e + 1) * ny];
+                for c in 0..6 {
+                    row[nv + 6 * slot + c] = t.wrench_g[foot][(k, c)];
+                }
+                r.di[e] = t.wrench_rhs[foot][k];
+            }
+        }
+        let r0 = WRENCH_ROWS * nc;
+        for k in 0..na {
+            let src = &b[k * ny..(k + 1) * ny];
+            let ha = data.bias[6 + k];
+            let (e1, e2) = (r0 + 2 * k, r0 + 2 * k + 1);
+            r.ci[e1 * ny..(e1 + 1) * ny].copy_from_slice(src);
+            for (o, v) in r.ci[e2 * ny..(e2 + 1) * ny].iter_mut().zip(src) {
+                *o = -v;
+            }
+            r.di[e1] = t.tau_max[k] - ha;
+            r.di[e2] = t.tau_max[k] + ha;
+            r.bounds[k] = (6 + k, t.acc_lb[k], t.acc_ub[k]);
+        }
+        // Recovery: τ = B y + h_a, slacks s = J ν̇ − target.
+        for k in 0..na {
+            let src = &b[k * ny..(k + 1) * ny];
+            for &c in &self.b_support[k] {
+                r.rec_mat[(l.c_tau + k, c)] = src[c];
+            }
+            r.rec_off[l.c_tau + k] = data.bias[6 + k];
+        }
+        let mut row = 0;
+        for task in &t.tasks {
+            for i in 0..task.rows() {
+                for &c in &task.cols {
+                    r.rec_mat[(l.c_s + row + i, c)] = task.jac[(i, c)];
+                }
+                r.rec_off[l.c_s + row + i] = -task.target[i];
+            }
+            row += task.rows();
+        }
     }
 
     /// Emits every entry of A (structure-dependent order only).
@@ -259,8 +464,15 @@ impl Formulation {
         }
     }
 
-    /// Writes the current values of A, b, P and q.
+    /// Writes the current values of A, b, P and q, or, when the formulation was built
+    /// with the reduced form, only those of the reduced problem (the sparse data then
+    /// keep the values of the first step).
     pub fn fill(&mut self, data: &Data, t: &Terms) {
+        if self.qp.reduced.is_some() && self.filled {
+            self.fill_reduced(data, t);
+            return;
+        }
+        self.filled = true;
         let mut nz = std::mem::take(&mut self.qp.a_values);
         {
             let mut w = ValueWriter::new(&self.qp.a_pattern, &mut nz);
@@ -301,5 +513,6 @@ impl Formulation {
         qp.q[..l.nv].copy_from_slice(&t.q_dv);
         qp.p_diag[l.c_tau..l.c_f].copy_from_slice(&t.p_tau);
         qp.p_diag[l.c_f..l.c_s].fill(t.p_f);
+        self.fill_reduced(data, t);
     }
 }

@@ -11,8 +11,13 @@
 //! * [`tasks`]: hand (6D), gaze, CoM (horizontal), postural groups, torque minimisation;
 //! * [`constraints`]: dynamics, rigid foot contacts with friction/CoP/unilateral
 //!   constraints, torque bounds, joint limits as acceleration bounds;
-//! * [`formulation`]: one QP with diagonal P and a fixed sparse pattern of A;
-//! * [`solver`]: the [`QpSolver`] trait and Clarabel ([`ClarabelQp`]);
+//! * [`formulation`]: one QP with diagonal P and a fixed sparse pattern of A, and on
+//!   request its exactly reduced dense form ([`reduced`]: τ substituted, task rows in H);
+//! * [`solver`]: the [`QpSolver`] trait, Clarabel ([`ClarabelQp`], the reference solver,
+//!   on the sparse QP) and the choice between solvers ([`AnyQp`], [`QpMethod`]);
+//! * [`dual_active_set`]: a dense Goldfarb–Idnani dual active-set solver on the reduced
+//!   QP ([`DualActiveSetQp`], the default: ~4× faster per step, cross-checked against
+//!   Clarabel in `tests/solvers.rs`);
 //! * [`controller`]: [`Controller`], references in, [`StepOutput`] (τ, ν̇, wrenches,
 //!   status, iterations, task errors) or a [`WbcError`] out;
 //! * [`plant`]: a rigid-contact forward-dynamics plant for tests;
@@ -21,22 +26,25 @@
 
 pub mod constraints;
 pub mod controller;
+pub mod dual_active_set;
 pub mod error;
 pub mod formulation;
 pub mod params;
 pub mod plant;
+pub mod reduced;
 pub mod reference;
 pub mod solver;
 pub mod sparse;
 pub mod tasks;
 
 pub use controller::{Controller, StepOutput, StepTiming};
+pub use dual_active_set::DualActiveSetQp;
 pub use error::WbcError;
 pub use params::{
-    BoundSettings, ContactSettings, ControllerParams, OPTIMISED_BOUNDS, OPTIMISED_NAMES,
+    BoundSettings, ContactSettings, ControllerParams, OPTIMISED_BOUNDS, OPTIMISED_NAMES, QpMethod,
     RegularizationSettings, SolverSettings,
 };
 pub use plant::{ContactPlant, PlantState};
 pub use reference::{Foot, HandReference, MinJerk};
-pub use solver::{ClarabelQp, QpProblem, QpSolver, SolveStatus};
+pub use solver::{AnyQp, ClarabelQp, QpProblem, QpSolver, SolveStatus};
 pub use tasks::TaskErrors;

@@ -259,12 +259,27 @@ impl Default for RegularizationSettings {
     }
 }
 
-/// Interior-point solver settings (Clarabel). Only the settings that matter here; the
-/// rest keep Clarabel's defaults.
+/// Which QP solver [`crate::Controller::new`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QpMethod {
+    /// Clarabel (interior point, sparse) on the full sparse QP: the reference solver.
+    Clarabel,
+    /// Dense Goldfarb–Idnani dual active set on the exactly reduced QP
+    /// ([`crate::dual_active_set`]), cross-checked against Clarabel in the tests.
+    #[default]
+    DualActiveSet,
+}
+
+/// QP solver settings: the method, and for Clarabel the settings that matter here (the
+/// rest keep Clarabel's defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SolverSettings {
-    /// Iteration limit. Default 50 (a normal step takes 8–14).
+    /// The solver. Default [`QpMethod::DualActiveSet`].
+    pub method: QpMethod,
+    /// Clarabel's iteration limit. Default 50 (a normal step takes 8–14). The dual
+    /// active set allows 1000 active-set changes.
     pub max_iter: u32,
     /// Wall-clock limit per solve [s]. Default `None` (no limit): a time limit would make
     /// results depend on machine load; set it for interactive use.
@@ -282,6 +297,7 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         SolverSettings {
+            method: QpMethod::default(),
             max_iter: 50,
             time_limit: None,
             tol_feas: 1e-7,

@@ -16,8 +16,10 @@ use clarabel::solver::{
 };
 use serde::{Deserialize, Serialize};
 
+use crate::dual_active_set::DualActiveSetQp;
 use crate::error::WbcError;
-use crate::params::SolverSettings;
+use crate::params::{QpMethod, SolverSettings};
+use crate::reduced::ReducedQp;
 use crate::sparse::CscPattern;
 
 /// Outcome of a QP solve (a solver-independent copy of Clarabel's status).
@@ -79,6 +81,9 @@ pub struct QpProblem {
     pub a_values: Vec<f64>,
     /// Right-hand side b (n_eq + n_ineq).
     pub b: Vec<f64>,
+    /// The same problem in exactly reduced dense form, filled only for solvers that ask
+    /// for it ([`QpSolver::wants_reduced`]).
+    pub reduced: Option<ReducedQp>,
 }
 
 impl QpProblem {
@@ -87,6 +92,7 @@ impl QpProblem {
         [&self.p_diag, &self.q, &self.a_values, &self.b]
             .iter()
             .all(|v| v.iter().all(|x| x.is_finite()))
+            && self.reduced.as_ref().is_none_or(|r| r.is_finite())
     }
 }
 
@@ -97,11 +103,16 @@ pub trait QpSolver {
     /// Solves `qp` (same pattern as at the last setup); writes the primal solution into
     /// `x` (n) and returns the status and the iteration count.
     fn solve(&mut self, qp: &QpProblem, x: &mut [f64]) -> (SolveStatus, u32);
+    /// Whether the solver reads [`QpProblem::reduced`] (then the formulation fills it).
+    fn wants_reduced(&self) -> bool {
+        false
+    }
 }
 
 /// Clarabel (interior point, sparse LDL) as a [`QpSolver`].
 pub struct ClarabelQp {
     settings: SolverSettings,
+    raw: Option<DefaultSettings<f64>>,
     solver: Option<DefaultSolver<f64>>,
     fresh: bool,
 }
@@ -111,12 +122,31 @@ impl ClarabelQp {
     pub fn new(settings: SolverSettings) -> Self {
         ClarabelQp {
             settings,
+            raw: None,
+            solver: None,
+            fresh: false,
+        }
+    }
+
+    /// A solver with Clarabel's own settings, for experiments (`presolve_enable` and
+    /// `input_sparse_dropzeros` are forced off so that data updates stay allowed).
+    pub fn with_clarabel_settings(raw: DefaultSettings<f64>) -> Self {
+        ClarabelQp {
+            settings: SolverSettings::default(),
+            raw: Some(raw),
             solver: None,
             fresh: false,
         }
     }
 
     fn clarabel_settings(&self) -> DefaultSettings<f64> {
+        if let Some(raw) = &self.raw {
+            return DefaultSettings {
+                presolve_enable: false,
+                input_sparse_dropzeros: false,
+                ..raw.clone()
+            };
+        }
         let s = &self.settings;
         DefaultSettings {
             verbose: false,
@@ -175,5 +205,46 @@ impl QpSolver for ClarabelQp {
         let sol = &solver.solution;
         x.copy_from_slice(&sol.x);
         (sol.status.into(), sol.iterations)
+    }
+}
+
+/// The solver chosen by [`SolverSettings::method`]: Clarabel or the dual active set.
+pub enum AnyQp {
+    /// [`ClarabelQp`] on the full sparse QP (boxed: Clarabel's solver state is large).
+    Clarabel(Box<ClarabelQp>),
+    /// [`DualActiveSetQp`] on the reduced dense QP (boxed like Clarabel's).
+    DualActiveSet(Box<DualActiveSetQp>),
+}
+
+impl AnyQp {
+    /// The solver of `settings.method`.
+    pub fn new(settings: &SolverSettings) -> Self {
+        match settings.method {
+            QpMethod::Clarabel => AnyQp::Clarabel(Box::new(ClarabelQp::new(settings.clone()))),
+            QpMethod::DualActiveSet => AnyQp::DualActiveSet(Box::default()),
+        }
+    }
+}
+
+impl QpSolver for AnyQp {
+    fn setup(&mut self, qp: &QpProblem) -> Result<(), WbcError> {
+        match self {
+            AnyQp::Clarabel(s) => s.setup(qp),
+            AnyQp::DualActiveSet(s) => s.setup(qp),
+        }
+    }
+
+    fn solve(&mut self, qp: &QpProblem, x: &mut [f64]) -> (SolveStatus, u32) {
+        match self {
+            AnyQp::Clarabel(s) => s.solve(qp, x),
+            AnyQp::DualActiveSet(s) => s.solve(qp, x),
+        }
+    }
+
+    fn wants_reduced(&self) -> bool {
+        match self {
+            AnyQp::Clarabel(s) => s.wants_reduced(),
+            AnyQp::DualActiveSet(s) => s.wants_reduced(),
+        }
     }
 }
