@@ -13,4 +13,11 @@ pub use dhm;
 pub use mtme;
 pub use wbc;
 
+pub mod activity;
+pub mod cli;
 pub mod human_summary;
+pub mod outputs;
+pub mod physics;
+pub mod recording;
+pub mod results;
+pub mod scenario;

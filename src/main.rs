@@ -30,10 +30,46 @@ enum Command {
         #[arg(long)]
         urdf: Option<PathBuf>,
     },
+    /// Simulate one behaviour of one morphology on a scenario and print its costs.
+    Simulate {
+        /// Scenario TOML (a bare name is looked up in assets/).
+        scenario: PathBuf,
+        /// Stature [m].
+        #[arg(long)]
+        height: f64,
+        /// Body-mass index [kg/m²].
+        #[arg(long)]
+        bmi: f64,
+        /// Controller parameters in physical units, `name=value,…` (Table I names, e.g.
+        /// `posture_gain=800,feet_x_root=0.1`); unset ones are the centre of their range.
+        #[arg(long, default_value = "")]
+        params: String,
+        /// Write an MCAP recording (Foxglove) of the behaviour.
+        #[arg(long)]
+        record: Option<PathBuf>,
+        /// Draw the time series as PNG into this directory.
+        #[arg(long)]
+        plots: Option<PathBuf>,
+    },
 }
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
+        Command::Simulate {
+            scenario,
+            height,
+            bmi,
+            params,
+            record,
+            plots,
+        } => wsm::cli::simulate(
+            &scenario,
+            height,
+            bmi,
+            &params,
+            record.as_deref(),
+            plots.as_deref(),
+        ),
         Command::Human {
             height,
             bmi,
@@ -75,6 +111,11 @@ fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_env("WSM_LOG"))
+        .with_writer(std::io::stderr)
+        .with_ansi(false)
+        .init();
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# The test command of wsm (README, CI): every Rust test of the workspace, then the Python
+# package built as an abi3 wheel exactly as a user installs it (`pip install .`), then the
+# Python tests (API, argument checking, dynamics cross-checked against Pinocchio).
+#
+# Needs: a Rust toolchain, python3 (>= 3.9) with venv + pip, network access to crates.io
+# and PyPI. Creates (or reuses) the virtual environment .venv at the repository root and
+# builds into cargo's default target directory (target/, or $CARGO_TARGET_DIR if set).
+#
+# Environment: PYTHON (interpreter for the venv, default python3), WSM_VENV (default .venv).
+# Exits non-zero if any step fails; both test suites run even if the first one fails.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ROOT=$PWD
+PYTHON=${PYTHON:-python3}
+VENV=${WSM_VENV:-$ROOT/.venv}
+T0=$(date +%s)
+
+step() { printf '\n==> [%4ds] %s\n' "$(($(date +%s) - T0))" "$*"; }
+die() { printf 'scripts/test.sh: %s\n' "$*" >&2; exit 2; }
+
+command -v cargo >/dev/null || die "cargo not found (install a Rust toolchain)"
+command -v "$PYTHON" >/dev/null || die "$PYTHON not found (set PYTHON=...)"
+"$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 9))' ||
+    die "$PYTHON is older than Python 3.9"
+
+LOG_DIR=$(mktemp -d "${TMPDIR:-/tmp}/wsm-test.XXXXXX")
+trap 'rm -rf "$LOG_DIR"' EXIT
+export PIP_DISABLE_PIP_VERSION_CHECK=1
+export CARGO_TERM_COLOR=${CARGO_TERM_COLOR:-never}
+
+step "toolchain: $(cargo --version), $(rustc --version), $("$PYTHON" --version 2>&1)"
+
+# --- Python environment -----------------------------------------------------------------
+if [ -x "$VENV/bin/python" ]; then
+    step "reusing virtual environment $VENV"
+else
+    step "creating virtual environment $VENV"
+    "$PYTHON" -m venv "$VENV"
+fi
+PY=$VENV/bin/python
+step "installing the test requirements (tests/python/requirements.txt)"
+"$PY" -m pip install --quiet -r tests/python/requirements.txt
+
+# --- Rust -------------------------------------------------------------------------------
+# --workspace covers every member; wsm-py has no Rust test target (see its Cargo.toml):
+# it is built by maturin below and tested from Python.
+rust_rc=0
+step "cargo test --workspace --release --locked"
+cargo test --workspace --release --locked 2>&1 | tee "$LOG_DIR/cargo.log" || rust_rc=$?
+
+# --- Python -----------------------------------------------------------------------------
+py_rc=0
+# Only build time depends on this (see crates/wsm-py/Cargo.toml), so it is a warning.
+if ! bash scripts/feature-drift.sh >"$LOG_DIR/drift.log" 2>&1; then
+    echo "warning: the wheel build will recompile shared dependencies whose features differ:"
+    sed 's/^/  /' "$LOG_DIR/drift.log"
+fi
+step "building and installing the wheel (pip install .)"
+# --locked: the wheel is built from the committed Cargo.lock, like the Rust tests.
+if MATURIN_PEP517_ARGS="--locked" "$PY" -m pip install --quiet --force-reinstall --no-deps . \
+    2>&1 | tee "$LOG_DIR/wheel.log"; then
+    step "python -m pytest tests/python -q"
+    "$PY" -m pytest tests/python -q 2>&1 | tee "$LOG_DIR/pytest.log" || py_rc=$?
+else
+    py_rc=1
+    echo "wheel build failed: Python tests not run" | tee "$LOG_DIR/pytest.log"
+fi
+
+# --- Summary ----------------------------------------------------------------------------
+step "summary"
+echo "Rust (cargo test), one line per test binary:"
+grep -E '^test result:|^error(\[|:)' "$LOG_DIR/cargo.log" | sed 's/^/  /' || true
+n_pass=$(grep -oE '[0-9]+ passed' "$LOG_DIR/cargo.log" | awk '{s += $1} END {print s + 0}')
+n_fail=$(grep -oE '[0-9]+ failed' "$LOG_DIR/cargo.log" | awk '{s += $1} END {print s + 0}')
+echo "  total: $n_pass passed, $n_fail failed (exit status $rust_rc)"
+echo "Python (pytest):"
+tail -n 1 "$LOG_DIR/pytest.log" | sed 's/^/  /'
+echo "  (exit status $py_rc)"
+echo "elapsed: $(($(date +%s) - T0)) s"
+if [ "$rust_rc" -ne 0 ] || [ "$py_rc" -ne 0 ]; then
+    echo "FAILED"
+    exit 1
+fi
+echo "OK"

@@ -1,0 +1,446 @@
+//! One evaluation end to end: the scaled human steps into place, grasps the screwdriver,
+//! brings its tip to the holes and holds it there, under the QP controller in Rapier.
+//! Ends early, with a reason, at the step something goes wrong; never panics.
+
+use std::time::Instant;
+
+use dhm::{Data, Model, Morphology, build_human, compute_all_terms, frame_placement};
+use nalgebra::{DVector, Isometry3, Vector3, Vector6};
+use serde::{Deserialize, Serialize};
+use wbc::{Controller, ControllerParams, Foot, HandReference};
+
+use super::analysis::{back_flexion_deg, com_margin, joint_effort, lumbar_dofs};
+use super::costs::{CostAccumulator, Costs, Termination};
+use super::series::TimeSeries;
+use super::stance::{feet_placements, standing_configuration};
+use super::timeline::{ControlledFrame, Phase, Timeline};
+use super::world::{add_workstation, tool_inertia};
+use crate::physics::{PhysicsHuman, WorldBuilder};
+use crate::scenario::Scenario;
+
+/// Name of the tool-tip frame added to the model at the grasp.
+pub const TOOL_TIP_FRAME: &str = "tool_tip";
+
+/// Where the wall time of an evaluation went [s].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// QP controller (`dhm::compute_all_terms` + assembly + solve).
+    pub controller: f64,
+    /// Rapier steps.
+    pub physics: f64,
+    /// Everything else (set-up, stance, costs, recording).
+    pub other: f64,
+}
+
+/// An early termination.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Ended {
+    /// Reason.
+    pub reason: Termination,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Human-readable detail.
+    pub detail: String,
+}
+
+/// The result of one evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    /// Costs (f_suit = p1 when `ended` is set).
+    pub costs: Costs,
+    /// Early termination, if any.
+    pub ended: Option<Ended>,
+    /// Simulated duration [s].
+    pub simulated: f64,
+    /// Control/physics steps done.
+    pub steps: usize,
+    /// Wall time breakdown.
+    pub timing: Timing,
+    /// Time series, when asked for.
+    pub series: Option<TimeSeries>,
+}
+
+/// What to keep of an evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct EvalOptions {
+    /// Keep the time series (every `simulation.record_every` steps).
+    pub series: bool,
+}
+
+/// Controller parameters of a normalised genome: the scenario's fixed values with the ten
+/// optimised ones mapped from [0, 1]^10 onto the scenario's search ranges.
+pub fn params_from_genome(scenario: &Scenario, genome: &[f64]) -> ControllerParams {
+    let v = scenario.search.to_physical(genome);
+    let mut p = scenario.controller.clone();
+    p.posture_gain = v[0];
+    p.legs_posture_weight = v[1];
+    p.torso_posture_weight = v[2];
+    p.hand_gain = v[3];
+    p.com_x_ref = v[4];
+    p.torque_weight = v[5];
+    p.feet_dx = v[6];
+    p.feet_dy = v[7];
+    p.feet_x_root = v[8];
+    p.feet_y_root = v[9];
+    p
+}
+
+struct Run<'a> {
+    scenario: &'a Scenario,
+    acc: CostAccumulator,
+    timing: Timing,
+    series: Option<TimeSeries>,
+    effort: Vec<f64>,
+    steps: usize,
+}
+
+/// Evaluates one behaviour (controller parameters `params`, physical units) for one
+/// morphology on a scenario. Bad morphologies are reported as `Err`; everything that goes
+/// wrong during the activity is an `Outcome` with `ended` set and f_suit = p1.
+pub fn evaluate(
+    scenario: &Scenario,
+    morphology: &Morphology,
+    params: &ControllerParams,
+    opts: EvalOptions,
+) -> Result<Outcome, String> {
+    let t_start = Instant::now();
+    let model = build_human(morphology).map_err(|e| e.to_string())?;
+    let mut run = Run {
+        scenario,
+        acc: CostAccumulator::default(),
+        timing: Timing::default(),
+        series: opts.series.then(|| TimeSeries {
+            dof_names: model.dofs.iter().map(|d| d.name.clone()).collect(),
+            joint_names: model.joints.iter().map(|j| j.name.clone()).collect(),
+            body_names: model.bodies.iter().map(|b| b.name.clone()).collect(),
+            ..TimeSeries::default()
+        }),
+        effort: Vec::new(),
+        steps: 0,
+    };
+    let result = run.simulate(model, params);
+    let (simulated, ended) = match result {
+        Ok(t) => (t, None),
+        Err(e) => (e.time, Some(e)),
+    };
+    let costs = run.acc.finish(&scenario.thresholds, ended.is_some());
+    let total = t_start.elapsed().as_secs_f64();
+    run.timing.other = (total - run.timing.controller - run.timing.physics).max(0.0);
+    Ok(Outcome {
+        costs,
+        ended,
+        simulated,
+        steps: run.steps,
+        timing: run.timing,
+        series: run.series,
+    })
+}
+
+fn end(reason: Termination, time: f64, detail: impl Into<String>) -> Ended {
+    Ended {
+        reason,
+        time,
+        detail: detail.into(),
+    }
+}
+
+impl Run<'_> {
+    /// Runs the activity; Ok(simulated time) when it completes.
+    fn simulate(&mut self, model: Model, params: &ControllerParams) -> Result<f64, Ended> {
+        let s = self.scenario;
+        let (left, right) = feet_placements(
+            s,
+            params.feet_dx,
+            params.feet_dy,
+            params.feet_x_root,
+            params.feet_y_root,
+        );
+        let q0 = standing_configuration(&model, &left, &right).ok_or_else(|| {
+            end(
+                Termination::Fall,
+                0.0,
+                "the feet placement cannot be reached with both soles flat",
+            )
+        })?;
+        let v0 = DVector::zeros(model.nv());
+        let mut physics = add_workstation(
+            WorldBuilder::new(&model, s.simulation.physics.clone()).state(&q0, &v0),
+            s,
+        )
+        .build()
+        .map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
+        let conveyor = physics
+            .object_id("conveyor")
+            .expect("the workstation has a conveyor");
+        // The controller's model; after the grasp it carries the tool and its tip frame.
+        let mut ctrl_model = model.clone();
+        let mut data = Data::new(&ctrl_model);
+        let mut ctrl = Controller::new(&ctrl_model, params.clone())
+            .map_err(|e| end(Termination::ControllerFailure, 0.0, e.to_string()))?;
+        ctrl.set_foot_placement(Foot::Left, left);
+        ctrl.set_foot_placement(Foot::Right, right);
+        // Postural target: the N-pose as reached by stepping into place (legs as placed).
+        let posture: DVector<f64> = q0.rows(7, model.n_actuated()).into_owned();
+        ctrl.set_posture_target(posture);
+        compute_all_terms(&model, &mut data, &q0, &v0);
+        // The CoM moves from where it stands to its reference during settle + reach.
+        let sole = model.sole.expect("the human has soles");
+        let extent =
+            wbc::tasks::com::support_extent(&[left, right], (0.5 * sole.length, 0.5 * sole.width));
+        let com_x0 = wbc::tasks::com::normalized_x(data.com.x, extent);
+        let com_shift = s.timeline.settle + s.timeline.reach;
+        let grip = model.frame_id("right_grip").expect("right_grip");
+        let start = frame_placement(&model, &data, grip);
+        let timeline = Timeline::new(s, (start.translation.vector, start.rotation));
+        let pelvis_z0 = q0[2];
+        let dt = s.simulation.physics.dt;
+        let n_steps = (timeline.duration / dt).round() as usize;
+        let lumbar = lumbar_dofs(&model);
+        let hand_body = model.body_id("right_hand").expect("right_hand");
+        let mut grasped = false;
+        for k in 0..n_steps {
+            let t = k as f64 * dt;
+            let (q, v) = physics.state();
+            if !grasped && t >= timeline.grasp_time {
+                self.grasp(&mut physics, &mut ctrl_model, &mut ctrl, hand_body, grip, t)?;
+                data = Data::new(&ctrl_model);
+                grasped = true;
+            }
+            let tc = Instant::now();
+            compute_all_terms(&ctrl_model, &mut data, &q, &v);
+            let (frame, r) = timeline.reference(t);
+            let reference = HandReference {
+                pose: Isometry3::from_parts(r.position.into(), r.orientation),
+                velocity: Vector6::new(
+                    r.velocity.x,
+                    r.velocity.y,
+                    r.velocity.z,
+                    r.angular_velocity.x,
+                    r.angular_velocity.y,
+                    r.angular_velocity.z,
+                ),
+                acceleration: Vector6::new(
+                    r.acceleration.x,
+                    r.acceleration.y,
+                    r.acceleration.z,
+                    r.angular_acceleration.x,
+                    r.angular_acceleration.y,
+                    r.angular_acceleration.z,
+                ),
+            };
+            debug_assert!(grasped || frame == ControlledFrame::Grip);
+            ctrl.set_hand_reference(Some(reference));
+            let (sc, _, _) = super::min_jerk::profile(t, com_shift);
+            ctrl.set_com_x_ref(com_x0 + (params.com_x_ref - com_x0) * sc);
+            ctrl.set_gaze_target(Some(r.position));
+            let out = ctrl.step(&ctrl_model, &data, &q, &v);
+            self.timing.controller += tc.elapsed().as_secs_f64();
+            let fc = physics.foot_contacts();
+            tracing::debug!(
+                t,
+                pelvis_z = q[2],
+                v_max = v.amax(),
+                f_left = fc.left.normal_force,
+                f_right = fc.right.normal_force,
+                ok = out.is_ok(),
+                "step"
+            );
+            let out = out.map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))?;
+            tracing::trace!(
+                tau_ratio = out
+                    .tau
+                    .iter()
+                    .zip(model.dofs.iter())
+                    .map(|(t, d)| t.abs() / d.tau_max)
+                    .fold(0.0, f64::max),
+                iters = out.iterations,
+                "qp"
+            );
+            // Costs and series on the state the torques were computed for.
+            joint_effort(&model, &out.tau, &mut self.effort);
+            self.acc.add_effort(&self.effort);
+            let hand_frame = ctrl.hand_frame();
+            let pose = frame_placement(&ctrl_model, &data, hand_frame);
+            let tracking = (pose.translation.vector - r.position).norm();
+            if let (Phase::Hold(_), Some((_, target, rot))) =
+                (timeline.phase(t), timeline.hold_target(t))
+            {
+                let axis = Vector3::from(s.tool.tip_offset).normalize();
+                let angle = (pose.rotation * axis).angle(&(rot * axis)).to_degrees();
+                self.acc
+                    .add_hold((pose.translation.vector - target).norm(), angle);
+            }
+            if let Some(series) = self.series.as_mut()
+                && k % s.simulation.record_every == 0
+            {
+                record(
+                    series,
+                    &model,
+                    &data,
+                    &physics,
+                    &q,
+                    &out.tau,
+                    &self.effort,
+                    &lumbar,
+                    t,
+                    tracking,
+                );
+            }
+            let tp = Instant::now();
+            let stepped = physics.apply_torques(&out.tau).and_then(|_| physics.step());
+            self.timing.physics += tp.elapsed().as_secs_f64();
+            self.steps += 1;
+            stepped.map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
+            self.check_safety(&physics, conveyor, pelvis_z0, t + dt)?;
+        }
+        Ok(n_steps as f64 * dt)
+    }
+
+    fn grasp(
+        &mut self,
+        physics: &mut PhysicsHuman,
+        model: &mut Model,
+        ctrl: &mut Controller,
+        hand_body: usize,
+        grip: usize,
+        t: f64,
+    ) -> Result<(), Ended> {
+        let s = self.scenario;
+        let hand = physics
+            .body_pose(hand_body)
+            .ok_or_else(|| end(Termination::Numerical, t, "no hand pose"))?;
+        let grip_world = hand * model.frames[grip].placement;
+        let handle = Vector3::from(s.tool.holder_position);
+        let miss = (grip_world.translation.vector - handle).norm();
+        if miss > s.thresholds.grasp_tolerance {
+            return Err(end(
+                Termination::ToolNotReached,
+                t,
+                format!("grip {miss:.3} m from the handle at the grasp"),
+            ));
+        }
+        // The tool is welded where it is relative to the hand: no jump.
+        let tool_world = physics
+            .tool_pose()
+            .ok_or_else(|| end(Termination::Numerical, t, "no tool"))?;
+        let hand_to_tool = hand.inverse() * tool_world;
+        physics
+            .attach_tool(hand_body, &hand_to_tool)
+            .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
+        let inertia = tool_inertia(s);
+        let payload = dhm::Inertia {
+            mass: inertia.mass,
+            com: hand_to_tool * nalgebra::Point3::from(inertia.com).coords,
+            inertia: hand_to_tool.rotation.to_rotation_matrix().matrix()
+                * inertia.inertia
+                * hand_to_tool
+                    .rotation
+                    .to_rotation_matrix()
+                    .matrix()
+                    .transpose(),
+        };
+        model.add_payload(hand_body, &payload);
+        let tip = hand_to_tool
+            * Isometry3::translation(
+                s.tool.tip_offset[0],
+                s.tool.tip_offset[1],
+                s.tool.tip_offset[2],
+            );
+        model.add_frame(TOOL_TIP_FRAME, hand_body, tip);
+        ctrl.set_hand_frame(model, TOOL_TIP_FRAME)
+            .map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))
+    }
+
+    fn check_safety(
+        &self,
+        physics: &PhysicsHuman,
+        conveyor: usize,
+        pelvis_z0: f64,
+        t: f64,
+    ) -> Result<(), Ended> {
+        let touching = physics
+            .bodies_touching(conveyor)
+            .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
+        if let Some(b) = touching.first() {
+            return Err(end(
+                Termination::ConveyorCollision,
+                t,
+                format!(
+                    "{} touches the conveyor",
+                    physics.body_name(*b).unwrap_or("?")
+                ),
+            ));
+        }
+        let fallen = physics.non_foot_ground_contacts();
+        if let Some(b) = fallen.first() {
+            return Err(end(
+                Termination::Fall,
+                t,
+                format!(
+                    "{} touches the ground",
+                    physics.body_name(*b).unwrap_or("?")
+                ),
+            ));
+        }
+        let (q, _) = physics.state();
+        if pelvis_z0 - q[2] > self.scenario.thresholds.fall_pelvis_drop {
+            return Err(end(
+                Termination::Fall,
+                t,
+                format!("pelvis dropped {:.2} m", pelvis_z0 - q[2]),
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn record(
+    series: &mut TimeSeries,
+    model: &Model,
+    data: &Data,
+    physics: &PhysicsHuman,
+    q: &DVector<f64>,
+    tau: &DVector<f64>,
+    effort: &[f64],
+    lumbar: &[usize],
+    t: f64,
+    tracking: f64,
+) {
+    series.t.push(t);
+    series.q.push(q.iter().cloned().collect());
+    series.tau.push(tau.iter().cloned().collect());
+    series.tau_normalised.push(
+        model
+            .dofs
+            .iter()
+            .enumerate()
+            .map(|(i, d)| tau[i] / d.tau_max)
+            .collect(),
+    );
+    series.joint_effort.push(effort.to_vec());
+    let l = |k: usize| {
+        lumbar
+            .get(k)
+            .map_or(0.0, |&d| tau[d] / model.dofs[d].tau_max)
+    };
+    series.lumbar.push([l(0), l(1), l(2)]);
+    series.com.push([data.com.x, data.com.y, data.com.z]);
+    series.back_flexion.push(back_flexion_deg(model, data));
+    series.com_margin.push(com_margin(model, data, &data.com));
+    series.tracking_error.push(tracking);
+    series.body_poses.push(
+        (0..model.bodies.len())
+            .map(|b| {
+                frame_placement(
+                    model,
+                    data,
+                    model.frame_id(&model.bodies[b].name).expect("body frame"),
+                )
+            })
+            .collect(),
+    );
+    series
+        .tool_pose
+        .push(physics.tool_pose().unwrap_or_else(Isometry3::identity));
+}

@@ -1,0 +1,220 @@
+//! The archive as CSV and JSON, and the evaluation log as CSV.
+//!
+//! JSON holds the whole [`CampaignResults`] (curve included). JSON has no NaN or
+//! infinity: serde_json writes them as `null`, and [`read_archive_json`] reads a `null`
+//! number back as NaN (so an infinite value comes back as NaN).
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::atomic::write_atomic;
+use super::error::OutputError;
+use crate::results::{CampaignResults, CurvePoint, MorphologyResult, Status};
+
+/// Writes one CSV row per morphology: `height_m, bmi, status, f_suit, f_perf, f_ergo,
+/// eps_p, eps_r, termination` (empty when none), one column per parameter named by
+/// `parameter_names` (physical units), `found_at`. Floats are written in Rust's shortest
+/// round-trip form, so they parse back to the same values.
+pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), OutputError> {
+    let n_par = results.parameter_names.len();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<&str> = vec![
+        "height_m",
+        "bmi",
+        "status",
+        "f_suit",
+        "f_perf",
+        "f_ergo",
+        "eps_p",
+        "eps_r",
+        "termination",
+    ];
+    header.extend(results.parameter_names.iter().map(String::as_str));
+    header.push("found_at");
+    w.write_record(&header)?;
+    for (i, m) in results.morphologies.iter().enumerate() {
+        if m.parameters.len() != n_par {
+            return Err(OutputError::Invalid(format!(
+                "morphology {i} has {} parameters, {n_par} names",
+                m.parameters.len()
+            )));
+        }
+        let mut row: Vec<String> = [m.height_m, m.bmi].iter().map(f64::to_string).collect();
+        row.push(m.status.as_str().to_string());
+        row.extend(
+            [m.f_suit, m.f_perf, m.f_ergo, m.eps_p, m.eps_r]
+                .iter()
+                .map(f64::to_string),
+        );
+        row.push(m.termination.clone().unwrap_or_default());
+        row.extend(m.parameters.iter().map(f64::to_string));
+        row.push(m.found_at.to_string());
+        w.write_record(&row)?;
+    }
+    write_atomic(path, &finish(w)?)
+}
+
+/// Writes the whole `results` as pretty JSON (what [`read_archive_json`] reads).
+pub fn write_archive_json(results: &CampaignResults, path: &Path) -> Result<(), OutputError> {
+    let mut bytes = serde_json::to_vec_pretty(results)?;
+    bytes.push(b'\n');
+    write_atomic(path, &bytes)
+}
+
+/// Reads an `archive.json` written by [`write_archive_json`]; `null` numbers become NaN.
+pub fn read_archive_json(path: &Path) -> Result<CampaignResults, OutputError> {
+    let bytes = std::fs::read(path).map_err(|e| OutputError::io(path, e))?;
+    let raw: RawResults = serde_json::from_slice(&bytes)?;
+    Ok(raw.into())
+}
+
+/// Writes the evaluation log, one row per batch and one column per field, the archive
+/// statistics flattened: `batch, evaluations, batch_evaluations, improvements, errors,
+/// t_size, filled, fill_ratio, fail_rate, mean_cost, median_cost, p5_cost, p95_cost`
+/// (`None` as an empty cell).
+pub fn write_log_csv(rows: &[mtme::LogRow], path: &Path) -> Result<(), OutputError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "batch",
+        "evaluations",
+        "batch_evaluations",
+        "improvements",
+        "errors",
+        "t_size",
+        "filled",
+        "fill_ratio",
+        "fail_rate",
+        "mean_cost",
+        "median_cost",
+        "p5_cost",
+        "p95_cost",
+    ])?;
+    for row in rows {
+        // Exhaustive destructuring: a new field fails to compile here instead of being lost.
+        let mtme::LogRow {
+            batch,
+            evaluations,
+            batch_evaluations,
+            improvements,
+            errors,
+            t_size,
+            stats,
+        } = row;
+        let mtme::ArchiveStats {
+            filled,
+            fill_ratio,
+            fail_rate,
+            mean_cost,
+            median_cost,
+            p5_cost,
+            p95_cost,
+        } = stats;
+        let opt = |v: &Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        w.write_record([
+            batch.to_string(),
+            evaluations.to_string(),
+            batch_evaluations.to_string(),
+            improvements.to_string(),
+            errors.to_string(),
+            t_size.map(|t| t.to_string()).unwrap_or_default(),
+            filled.to_string(),
+            fill_ratio.to_string(),
+            fail_rate.to_string(),
+            opt(mean_cost),
+            opt(median_cost),
+            opt(p5_cost),
+            opt(p95_cost),
+        ])?;
+    }
+    write_atomic(path, &finish(w)?)
+}
+
+fn finish(w: csv::Writer<Vec<u8>>) -> Result<Vec<u8>, OutputError> {
+    w.into_inner()
+        .map_err(|e| OutputError::Csv(csv::Error::from(e.into_error())))
+}
+
+/// A number that may be `null` (NaN or infinity written by serde_json).
+fn num(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
+}
+
+/// Mirror of [`CampaignResults`] accepting `null` numbers.
+#[derive(Deserialize)]
+struct RawResults {
+    scenario: String,
+    algorithm: String,
+    heights: Vec<Option<f64>>,
+    bmis: Vec<Option<f64>>,
+    morphologies: Vec<RawMorphology>,
+    parameter_names: Vec<String>,
+    parameter_ranges: Vec<[Option<f64>; 2]>,
+    curve: Vec<RawCurvePoint>,
+}
+
+#[derive(Deserialize)]
+struct RawMorphology {
+    height_m: Option<f64>,
+    bmi: Option<f64>,
+    status: Status,
+    f_suit: Option<f64>,
+    f_perf: Option<f64>,
+    f_ergo: Option<f64>,
+    eps_p: Option<f64>,
+    eps_r: Option<f64>,
+    termination: Option<String>,
+    parameters: Vec<Option<f64>>,
+    found_at: u64,
+}
+
+#[derive(Deserialize)]
+struct RawCurvePoint {
+    evaluations: u64,
+    fail_rate: Option<f64>,
+    mean_f_suit: Option<f64>,
+}
+
+impl From<RawResults> for CampaignResults {
+    fn from(r: RawResults) -> Self {
+        let nums = |v: Vec<Option<f64>>| v.into_iter().map(num).collect::<Vec<_>>();
+        CampaignResults {
+            scenario: r.scenario,
+            algorithm: r.algorithm,
+            heights: nums(r.heights),
+            bmis: nums(r.bmis),
+            morphologies: r
+                .morphologies
+                .into_iter()
+                .map(|m| MorphologyResult {
+                    height_m: num(m.height_m),
+                    bmi: num(m.bmi),
+                    status: m.status,
+                    f_suit: num(m.f_suit),
+                    f_perf: num(m.f_perf),
+                    f_ergo: num(m.f_ergo),
+                    eps_p: num(m.eps_p),
+                    eps_r: num(m.eps_r),
+                    termination: m.termination,
+                    parameters: nums(m.parameters),
+                    found_at: m.found_at,
+                })
+                .collect(),
+            parameter_names: r.parameter_names,
+            parameter_ranges: r
+                .parameter_ranges
+                .into_iter()
+                .map(|[a, b]| [num(a), num(b)])
+                .collect(),
+            curve: r
+                .curve
+                .into_iter()
+                .map(|c| CurvePoint {
+                    evaluations: c.evaluations,
+                    fail_rate: num(c.fail_rate),
+                    mean_f_suit: num(c.mean_f_suit),
+                })
+                .collect(),
+        }
+    }
+}

@@ -1,0 +1,40 @@
+//! Campaign outputs (SPEC §6): machine-readable archives and logs, the suitability map,
+//! progress curves, parameter maps, time-series plots and the comparison of two runs.
+//!
+//! * Every file is written atomically ([`write_atomic`]): a temporary file in the same
+//!   directory, `fsync`, then `rename`, so a reader never sees a half-written output.
+//! * All text is drawn with the DejaVu Sans font embedded by the `dejavu` crate and
+//!   registered once with plotters ([`ensure_fonts`]); nothing depends on system fonts
+//!   or fontconfig.
+//! * Plots are drawn with plotters (bitmap and SVG backends). Contour lines are computed
+//!   by this module's own marching squares ([`marching_squares`]), as plotters has none.
+
+mod archive;
+mod atomic;
+mod color;
+mod compare;
+mod contour;
+mod curves;
+mod draw;
+mod error;
+mod font;
+mod layout;
+mod map;
+mod params;
+mod series_plots;
+mod stats;
+
+pub use archive::{read_archive_json, write_archive_csv, write_archive_json, write_log_csv};
+pub use atomic::write_atomic;
+pub use color::{green_scale, red_scale, viridis};
+pub use compare::{compare, compare_summary};
+pub use contour::{Segment, marching_squares, percentile};
+pub use curves::fail_rate_plot;
+pub use draw::RgbImage;
+pub use error::OutputError;
+pub use font::{FONT_FAMILY, ensure_fonts};
+pub use layout::{MapLayout, Margins};
+pub use map::{MAP_SIZE, map_layout, render_suitability_map, suitability_map};
+pub use params::{parameter_distributions, parameter_maps};
+pub use series_plots::time_series_plots;
+pub use stats::{StatusCounts, status_counts};

@@ -1,0 +1,462 @@
+//! [`WorldBuilder`]: the human from a `dhm::Model` as a free-floating Rapier multibody, the
+//! ground plane and the workstation objects.
+
+use dhm::{CollisionShape, Data, Inertia, Model, Shape, forward_kinematics};
+use nalgebra::{
+    DVector, Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
+};
+use rapier3d_f64::dynamics::{
+    GenericJointBuilder, IntegrationParameters, JointAxesMask, MassProperties, RigidBodyBuilder,
+    SpringCoefficients,
+};
+use rapier3d_f64::geometry::{ColliderBuilder, Group, InteractionGroups, InteractionTestMode};
+use rapier3d_f64::prelude::PhysicsWorld;
+
+use crate::physics::error::PhysicsError;
+use crate::physics::human::{LinkKind, PhysicsHuman, RapierLink, ToolBody, WorldObject};
+use crate::physics::mapping::{convert, orthogonal_axes};
+use crate::physics::settings::{JointModel, PhysicsSettings};
+
+/// Collision group of the human's segments.
+pub const HUMAN_GROUP: Group = Group::GROUP_1;
+/// Collision group of the ground.
+pub const GROUND_GROUP: Group = Group::GROUP_2;
+/// Collision group of the workstation objects.
+pub const STATIC_GROUP: Group = Group::GROUP_3;
+/// Collision group of the tool.
+pub const TOOL_GROUP: Group = Group::GROUP_4;
+
+pub(crate) fn groups(member: Group, filter: Group) -> InteractionGroups {
+    InteractionGroups::new(member, filter, InteractionTestMode::And)
+}
+
+/// A rigid tool lying in the world until the grasp (then see [`PhysicsHuman::attach_tool`]).
+#[derive(Debug, Clone)]
+pub struct ToolSpec {
+    /// Name.
+    pub name: String,
+    /// World pose of the tool frame at the start.
+    pub pose: Isometry3<f64>,
+    /// Mass properties in the tool frame.
+    pub inertia: Inertia,
+    /// Collision shapes in the tool frame.
+    pub shapes: Vec<CollisionShape>,
+}
+
+struct StaticBox {
+    name: String,
+    pose: Isometry3<f64>,
+    half_extents: Vector3<f64>,
+    sensor: bool,
+}
+
+/// Builds a [`PhysicsHuman`]: the human of a dhm model, the ground plane z = 0 and the
+/// workstation (static boxes, sensors, one tool).
+///
+/// ```no_run
+/// # use wsm::physics::{WorldBuilder, PhysicsSettings};
+/// # let model = dhm::build_human(&dhm::Morphology::new(1.75, 24.0, dhm::Sex::Male).unwrap()).unwrap();
+/// let mut world = WorldBuilder::new(&model, PhysicsSettings::default())
+///     .static_box("conveyor", nalgebra::Isometry3::translation(0.7, 0.0, 0.375),
+///                 nalgebra::Vector3::new(0.5, 1.0, 0.375))
+///     .build()
+///     .unwrap();
+/// world.step().unwrap();
+/// ```
+pub struct WorldBuilder<'a> {
+    model: &'a Model,
+    settings: PhysicsSettings,
+    q0: DVector<f64>,
+    v0: DVector<f64>,
+    statics: Vec<StaticBox>,
+    tool: Option<ToolSpec>,
+}
+
+impl<'a> WorldBuilder<'a> {
+    /// Starts a world for `model` in its N-pose (`model.neutral`) at rest.
+    pub fn new(model: &'a Model, settings: PhysicsSettings) -> Self {
+        WorldBuilder {
+            model,
+            settings,
+            q0: model.neutral.clone(),
+            v0: DVector::zeros(model.nv()),
+            statics: Vec::new(),
+            tool: None,
+        }
+    }
+
+    /// Initial state (q, ν) in dhm conventions.
+    pub fn state(mut self, q: &DVector<f64>, v: &DVector<f64>) -> Self {
+        self.q0 = q.clone();
+        self.v0 = v.clone();
+        self
+    }
+
+    /// A fixed, solid box (conveyor belt, panel, tool holder): contacts with the human and
+    /// the tool. `pose` is the box centre and orientation; `half_extents` along its axes.
+    pub fn static_box(
+        mut self,
+        name: &str,
+        pose: Isometry3<f64>,
+        half_extents: Vector3<f64>,
+    ) -> Self {
+        self.statics.push(StaticBox {
+            name: name.into(),
+            pose,
+            half_extents,
+            sensor: false,
+        });
+        self
+    }
+
+    /// A fixed sensor box: detects the bodies inside it, exerts no force.
+    pub fn sensor_box(
+        mut self,
+        name: &str,
+        pose: Isometry3<f64>,
+        half_extents: Vector3<f64>,
+    ) -> Self {
+        self.statics.push(StaticBox {
+            name: name.into(),
+            pose,
+            half_extents,
+            sensor: true,
+        });
+        self
+    }
+
+    /// The dynamic tool (one per world). It collides with the ground and the workstation,
+    /// not with the human.
+    pub fn tool(mut self, tool: ToolSpec) -> Self {
+        self.tool = Some(tool);
+        self
+    }
+
+    /// Builds the world, sets the initial state and runs one zero-dt step (Rapier applies
+    /// additional mass properties at the first pipeline step).
+    pub fn build(self) -> Result<PhysicsHuman, PhysicsError> {
+        self.settings
+            .validate()
+            .map_err(PhysicsError::InvalidSettings)?;
+        let model = self.model;
+        model.check().map_err(PhysicsError::InvalidModel)?;
+        if model.links[0].inertia.com.norm() > 1e-12 {
+            return Err(PhysicsError::InvalidModel(
+                "the root (pelvis) frame must sit at its centre of mass".into(),
+            ));
+        }
+        if self.q0.len() != model.nq() || self.v0.len() != model.nv() {
+            return Err(PhysicsError::InvalidInput(
+                "initial state has the wrong size".into(),
+            ));
+        }
+        let s = &self.settings;
+        let mut world = PhysicsWorld::new();
+        world.gravity = convert::vec(&model.gravity);
+        world.integration_parameters = integration_parameters(s);
+
+        let ground = world.colliders.insert(
+            ColliderBuilder::halfspace(Unit::new_unchecked(rapier3d_f64::math::Vector::Z))
+                .friction(s.friction)
+                .collision_groups(groups(GROUND_GROUP, HUMAN_GROUP | TOOL_GROUP)),
+        );
+        let mut objects = Vec::new();
+        for b in &self.statics {
+            let e = b.half_extents;
+            let collider = world.colliders.insert(
+                ColliderBuilder::cuboid(e.x, e.y, e.z)
+                    .position(convert::pose(&b.pose))
+                    .sensor(b.sensor)
+                    .friction(s.friction)
+                    .collision_groups(groups(STATIC_GROUP, HUMAN_GROUP | TOOL_GROUP)),
+            );
+            objects.push(WorldObject {
+                name: b.name.clone(),
+                collider,
+                sensor: b.sensor,
+            });
+        }
+
+        // Link poses of the initial configuration (bodies are created there).
+        let mut data = Data::new(model);
+        forward_kinematics(model, &mut data, &self.q0);
+        let link_pose = |l: usize| {
+            Isometry3::from_parts(
+                Translation3::from(data.pos[l]),
+                UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+                    data.rot[l],
+                )),
+            )
+        };
+
+        let spherical = spherical_joints(model, s);
+        let mut links: Vec<RapierLink> = Vec::new();
+        let mut link_of_dhm: Vec<Option<usize>> = vec![None; model.links.len()];
+        for (l, mlink) in model.links.iter().enumerate() {
+            let kind = if l == 0 {
+                LinkKind::Root
+            } else {
+                let dof = mlink.dof.expect("non-root links have a DoF");
+                let joint = model.dofs[dof].joint;
+                match spherical.get(joint).copied().flatten() {
+                    Some(dofs) if dofs[2] == dof => LinkKind::Spherical {
+                        dofs,
+                        axes: dofs.map(|d| model.links[model.dofs[d].link].axis),
+                    },
+                    Some(_) => continue, // intermediate link of a spherical joint
+                    None => LinkKind::Revolute {
+                        dof,
+                        axis: mlink.axis,
+                    },
+                }
+            };
+            // The joint's first dhm link (placement, parent) and the body's own link.
+            let first = match kind {
+                LinkKind::Spherical { dofs, .. } => model.dofs[dofs[0]].link,
+                _ => l,
+            };
+            let placement = model.links[first].placement;
+            let parent = model.links[first]
+                .parent
+                .map(|p| link_of_dhm[p].expect("parents come first"));
+            let body = world.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .pose(convert::pose(&link_pose(l)))
+                    .additional_mass_properties(mass_properties(&mlink.inertia))
+                    .can_sleep(false),
+            );
+            if let Some(p) = parent {
+                let joint = match kind {
+                    LinkKind::Revolute { axis, .. } => {
+                        let ra = rotation_from_x(&axis);
+                        GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                            .local_frame1(convert::pose(&(placement * ra)))
+                            .local_frame2(convert::pose(&Isometry3::from_parts(
+                                Translation3::identity(),
+                                ra,
+                            )))
+                    }
+                    _ => GenericJointBuilder::new(JointAxesMask::LOCKED_SPHERICAL_AXES)
+                        .local_frame1(convert::pose(&placement)),
+                }
+                .contacts_enabled(false)
+                .build();
+                world
+                    .multibody_joints
+                    .insert(links[p].body, body, joint, true)
+                    .ok_or_else(|| PhysicsError::InvalidModel(format!("cannot joint link {l}")))?;
+            }
+            link_of_dhm[l] = Some(links.len());
+            links.push(RapierLink {
+                body,
+                dhm_link: l,
+                parent,
+                kind,
+                joint_rotation: placement.rotation,
+                mb_link: 0,
+                assembly: 0,
+            });
+        }
+
+        // Colliders of the bodies.
+        let mut human_colliders = Vec::new();
+        let mut body_link = Vec::new();
+        for (bi, b) in model.bodies.iter().enumerate() {
+            let r = link_of_dhm[b.link].ok_or_else(|| {
+                PhysicsError::InvalidModel(format!("body {} has no link", b.name))
+            })?;
+            body_link.push(r);
+            for cs in &b.collision {
+                let builder = collider_builder(cs)
+                    .density(0.0)
+                    .friction(s.friction)
+                    .collision_groups(groups(HUMAN_GROUP, GROUND_GROUP | STATIC_GROUP));
+                let h =
+                    world
+                        .colliders
+                        .insert_with_parent(builder, links[r].body, &mut world.bodies);
+                human_colliders.push((h, bi));
+            }
+        }
+        let feet = ["left_", "right_"].map(|side| {
+            model
+                .bodies
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| {
+                    b.name.starts_with(side)
+                        && (b.name.ends_with("foot") || b.name.ends_with("toes"))
+                })
+                .map(|(i, _)| i)
+                .collect::<Vec<_>>()
+        });
+
+        let tool = match &self.tool {
+            None => None,
+            Some(t) => {
+                let body = world.bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .pose(convert::pose(&t.pose))
+                        .additional_mass_properties(mass_properties(&t.inertia))
+                        .can_sleep(false),
+                );
+                let colliders = t
+                    .shapes
+                    .iter()
+                    .map(|cs| {
+                        let b = collider_builder(cs)
+                            .density(0.0)
+                            .friction(s.friction)
+                            .collision_groups(groups(TOOL_GROUP, GROUND_GROUP | STATIC_GROUP));
+                        world
+                            .colliders
+                            .insert_with_parent(b, body, &mut world.bodies)
+                    })
+                    .collect();
+                Some(ToolBody {
+                    name: t.name.clone(),
+                    body,
+                    colliders,
+                    attached_to: None,
+                })
+            }
+        };
+
+        let mb = world
+            .multibody_joints
+            .rigid_body_link(links[0].body)
+            .ok_or_else(|| PhysicsError::InvalidModel("the model has no joint".into()))?
+            .multibody;
+        {
+            let m = world
+                .multibody_joints
+                .get_multibody_mut(mb)
+                .expect("the human multibody exists");
+            m.set_self_contacts_enabled(false);
+            for link in links.iter_mut() {
+                let id = world
+                    .multibody_joints
+                    .rigid_body_link(link.body)
+                    .expect("every link is in the multibody")
+                    .id;
+                link.mb_link = id;
+            }
+        }
+        let m = world
+            .multibody_joints
+            .get_multibody(mb)
+            .expect("the human multibody exists");
+        for link in links.iter_mut() {
+            link.assembly = m.link(link.mb_link).expect("link exists").assembly_id();
+        }
+
+        let mut human = PhysicsHuman {
+            world,
+            settings: self.settings.clone(),
+            mb,
+            links,
+            link_of_dhm,
+            body_link,
+            human_colliders,
+            feet,
+            body_names: model.bodies.iter().map(|b| b.name.clone()).collect(),
+            ground,
+            objects,
+            tool,
+            n_dofs: model.n_actuated(),
+            tau: DVector::zeros(model.n_actuated()),
+            time: 0.0,
+            poisoned: false,
+        };
+        human.zero_damping();
+        human.set_state(&self.q0, &self.v0)?;
+        // Additional mass properties take effect at the first pipeline step: a zero-dt step.
+        human.world.integration_parameters.dt = 0.0;
+        human.world.step();
+        human.world.integration_parameters.dt = human.settings.dt;
+        human.zero_damping();
+        Ok(human)
+    }
+}
+
+/// Rapier integration parameters from the settings.
+pub(crate) fn integration_parameters(s: &PhysicsSettings) -> IntegrationParameters {
+    let soft = SpringCoefficients::new(s.contact_frequency, s.contact_damping_ratio);
+    IntegrationParameters {
+        dt: s.dt,
+        num_solver_iterations: s.solver_iterations,
+        num_internal_pgs_iterations: s.pgs_iterations,
+        num_internal_stabilization_iterations: s.stabilization_iterations,
+        contact_softness: soft,
+        static_contact_softness: soft,
+        ..IntegrationParameters::default()
+    }
+}
+
+/// For each anatomical joint, its three DoFs when it becomes a spherical joint.
+fn spherical_joints(model: &Model, s: &PhysicsSettings) -> Vec<Option<[usize; 3]>> {
+    model
+        .joints
+        .iter()
+        .map(|j| {
+            if s.joint_model != JointModel::Hybrid || j.dofs.len() != 3 {
+                return None;
+            }
+            let dofs = [j.dofs[0], j.dofs[1], j.dofs[2]];
+            let links = dofs.map(|d| model.dofs[d].link);
+            let chained = model.links[links[1]].parent == Some(links[0])
+                && model.links[links[2]].parent == Some(links[1])
+                && [links[1], links[2]].iter().all(|&l| {
+                    let p = &model.links[l].placement;
+                    p.translation.vector.norm() == 0.0 && p.rotation.angle() == 0.0
+                });
+            let axes = links.map(|l| model.links[l].axis);
+            let middle = &model.dofs[dofs[1]];
+            let limit = s.spherical_max_middle_deg.to_radians();
+            let regular = middle.lower.abs() <= limit && middle.upper.abs() <= limit;
+            // No other link may hang on the intermediate links.
+            let private = model.links.iter().enumerate().all(|(i, l)| {
+                (l.parent != Some(links[0]) || i == links[1])
+                    && (l.parent != Some(links[1]) || i == links[2])
+            });
+            (chained && orthogonal_axes(&axes) && regular && private).then_some(dofs)
+        })
+        .collect()
+}
+
+/// Rotation taking the x axis to `axis` (Rapier revolutes turn about the joint frame's x).
+fn rotation_from_x(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+    })
+}
+
+/// Rapier mass properties of a dhm inertia (zero mass stays zero: dhm's massless links).
+pub(crate) fn mass_properties(i: &Inertia) -> MassProperties {
+    let m: Matrix3<f64> = i.inertia;
+    let mat = rapier3d_f64::math::Matrix::from_cols_array(&[
+        m[(0, 0)],
+        m[(1, 0)],
+        m[(2, 0)],
+        m[(0, 1)],
+        m[(1, 1)],
+        m[(2, 1)],
+        m[(0, 2)],
+        m[(1, 2)],
+        m[(2, 2)],
+    ]);
+    MassProperties::with_inertia_matrix(convert::vec(&i.com), i.mass, mat)
+}
+
+/// A collider builder for a dhm collision shape, placed in its body frame.
+pub(crate) fn collider_builder(cs: &CollisionShape) -> ColliderBuilder {
+    let b = match cs.shape {
+        Shape::Capsule {
+            radius,
+            half_length,
+        } => ColliderBuilder::capsule_z(half_length, radius),
+        Shape::Box { half_extents: e } => ColliderBuilder::cuboid(e.x, e.y, e.z),
+        Shape::Sphere { radius } => ColliderBuilder::ball(radius),
+    };
+    b.position(convert::pose(&cs.placement))
+}

@@ -1,0 +1,371 @@
+//! Scenario files: the workstation, the activity, the population, the controller and the
+//! search space, all in one TOML file (`assets/scenario_a.toml`, `assets/scenario_b.toml`).
+//!
+//! World frame: x forward (towards the belt), y left, z up; the belt's front edge is the
+//! plane x = `conveyor.front_x`. Every struct rejects unknown keys; semantic errors
+//! (a negative width, holes out of reach, an empty grid) name the key and its line.
+
+mod load;
+mod validate;
+
+use serde::{Deserialize, Serialize};
+
+pub use load::{ScenarioError, find_scenario_file};
+
+/// A complete scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name and description.
+    pub scenario: Meta,
+    /// Conveyor belt (a box the worker may not touch).
+    pub conveyor: Conveyor,
+    /// Vertical panel at the belt's far edge, holding the screw holes.
+    pub panel: Panel,
+    /// Screw holes, in the order they are driven.
+    pub holes: Vec<Hole>,
+    /// The electric screwdriver and its holder.
+    pub tool: Tool,
+    /// Frame in which the feet midpoint (x_root, y_root) is expressed.
+    pub stance: Stance,
+    /// Phase durations of the activity.
+    pub timeline: Timeline,
+    /// Success thresholds and penalties.
+    pub thresholds: Thresholds,
+    /// The morphologies to evaluate.
+    pub population: Population,
+    /// Controller parameters (Table I fixed values and technical settings); the optimised
+    /// ones are overwritten by each genome.
+    #[serde(default)]
+    pub controller: wbc::ControllerParams,
+    /// Search space: physical range of each optimised parameter.
+    #[serde(default)]
+    pub search: Search,
+    /// Simulation settings.
+    #[serde(default)]
+    pub simulation: Simulation,
+    /// Campaign defaults (overridable on the command line).
+    #[serde(default)]
+    pub campaign: CampaignDefaults,
+}
+
+/// Scenario name and description.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Meta {
+    /// Short name.
+    pub name: String,
+    /// One-paragraph description.
+    #[serde(default)]
+    pub description: String,
+}
+
+/// Conveyor belt: an axis-aligned box from x = front_x to front_x + depth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Conveyor {
+    /// Front edge (worker side) x [m].
+    pub front_x: f64,
+    /// Belt depth W along x [m] (scenario A: 1.00, B: 0.80).
+    pub depth: f64,
+    /// Height of the belt's top surface [m].
+    pub height: f64,
+    /// Belt length along y [m].
+    pub length: f64,
+    /// Belt centre y [m].
+    #[serde(default)]
+    pub center_y: f64,
+}
+
+/// Vertical panel in the plane x = conveyor.front_x + conveyor.depth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Panel {
+    /// Thickness along x, behind the plane [m].
+    pub thickness: f64,
+    /// Width along y [m].
+    pub width: f64,
+    /// Top edge height [m] (the bottom rests on the belt).
+    pub top: f64,
+}
+
+/// A screw hole.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hole {
+    /// Name.
+    pub name: String,
+    /// Hole centre on the panel surface [m].
+    pub position: [f64; 3],
+    /// Outward normal of the panel at the hole (unit; the tool axis must point along −normal).
+    pub normal: [f64; 3],
+}
+
+/// The screwdriver: a rigid body held at its handle; its tip frame is the hand task's
+/// frame after the grasp.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tool {
+    /// Mass [kg].
+    pub mass: f64,
+    /// Tip position in the handle (grip) frame [m]; the tool axis is the direction of this
+    /// vector.
+    pub tip_offset: [f64; 3],
+    /// Centre of mass in the handle frame [m].
+    pub com_offset: [f64; 3],
+    /// Collision/visual radius of the tool body [m].
+    pub radius: f64,
+    /// Handle position when the tool rests on its holder (world) [m]; the handle frame is
+    /// then aligned with the world axes.
+    pub holder_position: [f64; 3],
+}
+
+/// Stance frame: the feet midpoint is origin + (x_root, y_root).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stance {
+    /// Origin of the stance frame in the world (z ignored) [m].
+    pub origin: [f64; 3],
+}
+
+/// Durations of the phases [s], in order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Timeline {
+    /// Standing still at the chosen stance before moving.
+    pub settle: f64,
+    /// Hand from its N-pose position to the tool handle (minimum jerk).
+    pub reach: f64,
+    /// Dwell at the handle; the grasp happens at the end of it.
+    pub grasp: f64,
+    /// Tool tip to the approach point in front of hole 1.
+    pub approach: f64,
+    /// Approach distance in front of the first hole, along its normal [m].
+    pub approach_distance: f64,
+    /// Tool tip from the approach point into hole 1.
+    pub insert: f64,
+    /// Holding the tip on each hole (2 s in the paper's setup).
+    pub hold: f64,
+    /// Tool tip from one hole to the next.
+    pub transfer: f64,
+}
+
+/// Thresholds and penalties of SPEC §4.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Thresholds {
+    /// ε_p* [m].
+    pub eps_p: f64,
+    /// ε_r* [deg].
+    pub eps_r_deg: f64,
+    /// f_suit of an early termination.
+    pub p1: f64,
+    /// Penalty added to f_perf when C_perf fails.
+    pub p2: f64,
+    /// The grasp succeeds when the grip is within this distance of the handle [m].
+    pub grasp_tolerance: f64,
+    /// A fall: the pelvis lower than its start by this much [m].
+    pub fall_pelvis_drop: f64,
+}
+
+/// A set of values: an equally spaced range or an explicit list.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Axis {
+    /// `count` values from `min` to `max` inclusive.
+    Range {
+        /// First value.
+        min: f64,
+        /// Last value.
+        max: f64,
+        /// Number of values.
+        count: usize,
+    },
+    /// Explicit values.
+    List(Vec<f64>),
+}
+
+impl Axis {
+    /// The values.
+    pub fn values(&self) -> Vec<f64> {
+        match self {
+            Axis::Range { min, max, count } => match count {
+                0 => vec![],
+                1 => vec![*min],
+                n => (0..*n)
+                    .map(|i| min + (max - min) * i as f64 / (*n - 1) as f64)
+                    .collect(),
+            },
+            Axis::List(v) => v.clone(),
+        }
+    }
+}
+
+/// The morphology grid: heights × BMIs (× one sex).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Population {
+    /// Statures [m].
+    pub heights: Axis,
+    /// BMIs [kg/m²].
+    pub bmis: Axis,
+    /// Sex of the population's tables.
+    #[serde(default)]
+    pub sex: dhm::Sex,
+}
+
+/// Physical range of one optimised parameter.
+pub type Range = [f64; 2];
+
+/// Search space of the 10 optimised parameters of Table I (physical units); genomes in
+/// [0, 1]^10 map linearly onto these ranges. Defaults: SPEC Table I.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Search {
+    /// Postural gain Kp. Default [250, 2500].
+    pub posture_gain: Range,
+    /// Legs postural weight. Default [1, 100].
+    pub legs_posture_weight: Range,
+    /// Torso postural weight. Default [1, 100].
+    pub torso_posture_weight: Range,
+    /// Hand gain K_c. Default [1e3, 1e4].
+    pub hand_gain: Range,
+    /// CoM x reference (normalised). Default [−0.5, 0.8].
+    pub com_x_ref: Range,
+    /// Torque-minimisation weight. Default [0.1, 10].
+    pub torque_weight: Range,
+    /// Feet X spacing δx_ft [m]. Default [−0.4, 0.4].
+    pub feet_dx: Range,
+    /// Feet Y spacing δy_ft [m]. Default [0.1, 0.6].
+    pub feet_dy: Range,
+    /// Feet midpoint X in the stance frame [m]. Default [−0.4, 0.4].
+    pub feet_x_root: Range,
+    /// Feet midpoint Y in the stance frame [m]. Default [0.1, 0.6].
+    pub feet_y_root: Range,
+}
+
+impl Default for Search {
+    fn default() -> Self {
+        let b = wbc::params::OPTIMISED_BOUNDS;
+        Search {
+            posture_gain: b[0],
+            legs_posture_weight: b[1],
+            torso_posture_weight: b[2],
+            hand_gain: b[3],
+            com_x_ref: b[4],
+            torque_weight: b[5],
+            feet_dx: b[6],
+            feet_dy: b[7],
+            feet_x_root: b[8],
+            feet_y_root: b[9],
+        }
+    }
+}
+
+impl Search {
+    /// Ranges in [`wbc::params::OPTIMISED_NAMES`] order.
+    pub fn ranges(&self) -> [Range; 10] {
+        [
+            self.posture_gain,
+            self.legs_posture_weight,
+            self.torso_posture_weight,
+            self.hand_gain,
+            self.com_x_ref,
+            self.torque_weight,
+            self.feet_dx,
+            self.feet_dy,
+            self.feet_x_root,
+            self.feet_y_root,
+        ]
+    }
+
+    /// Physical parameter values of a normalised genome (clipped to [0, 1]).
+    pub fn to_physical(&self, genome: &[f64]) -> [f64; 10] {
+        let r = self.ranges();
+        std::array::from_fn(|i| r[i][0] + genome[i].clamp(0.0, 1.0) * (r[i][1] - r[i][0]))
+    }
+
+    /// Normalised genome of physical values (not clipped).
+    pub fn to_genome(&self, physical: &[f64; 10]) -> [f64; 10] {
+        let r = self.ranges();
+        std::array::from_fn(|i| (physical[i] - r[i][0]) / (r[i][1] - r[i][0]))
+    }
+}
+
+/// Simulation settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Simulation {
+    /// Keep every n-th step in the recorded time series. Default 5 (100 Hz at 2 ms).
+    pub record_every: usize,
+    /// Physics settings; `physics.dt` is also the control period (see docs/physics.md).
+    pub physics: crate::physics::PhysicsSettings,
+}
+
+impl Default for Simulation {
+    fn default() -> Self {
+        Simulation {
+            record_every: 5,
+            physics: crate::physics::PhysicsSettings::default(),
+        }
+    }
+}
+
+/// Campaign defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CampaignDefaults {
+    /// `mtme`, `random`, `cma-single` or `cma-all`. Default `mtme`.
+    pub algorithm: String,
+    /// Evaluation budget. Default 1000.
+    pub evaluations: usize,
+    /// RNG seed. Default 1.
+    pub seed: u64,
+    /// Checkpoint every this many evaluations. Default 500.
+    pub checkpoint_every: usize,
+    /// Morphologies whose best behaviour is recorded as MCAP at the end: `smallest`,
+    /// `largest`, `middle`. Default all three.
+    pub record: Vec<String>,
+}
+
+impl Default for CampaignDefaults {
+    fn default() -> Self {
+        CampaignDefaults {
+            algorithm: "mtme".into(),
+            evaluations: 1000,
+            seed: 1,
+            checkpoint_every: 500,
+            record: vec!["smallest".into(), "largest".into(), "middle".into()],
+        }
+    }
+}
+
+impl Scenario {
+    /// The morphologies of the population grid, heights outer, BMIs inner.
+    pub fn morphologies(&self) -> Vec<dhm::Morphology> {
+        let mut out = Vec::new();
+        for h in self.population.heights.values() {
+            for b in self.population.bmis.values() {
+                out.push(dhm::Morphology {
+                    height_m: h,
+                    bmi: b,
+                    sex: self.population.sex,
+                });
+            }
+        }
+        out
+    }
+
+    /// Total duration of the activity [s].
+    pub fn duration(&self) -> f64 {
+        let t = &self.timeline;
+        let n = self.holes.len() as f64;
+        t.settle
+            + t.reach
+            + t.grasp
+            + t.approach
+            + t.insert
+            + n * t.hold
+            + (n - 1.0).max(0.0) * t.transfer
+    }
+}
