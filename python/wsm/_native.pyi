@@ -9,7 +9,6 @@ from typing import List, Tuple, final
 
 import numpy as np
 import numpy.typing as npt
-from typing_extensions import disjoint_base
 
 __all__ = ["HumanModel", "QUATERNION_NORM_TOLERANCE", "__version__"]
 
@@ -19,7 +18,6 @@ QUATERNION_NORM_TOLERANCE: float
 _FloatArray = npt.NDArray[np.float64]
 
 @final
-@disjoint_base
 class HumanModel:
     """A scaled human model (height [m], BMI [kg/m²], sex) and its algorithm workspace."""
 

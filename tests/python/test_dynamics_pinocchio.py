@@ -20,7 +20,7 @@ import pytest
 
 import wsm
 
-pin = pytest.importorskip("pinocchio")
+import pinocchio as pin  # noqa: E402  (PyPI `pin`; a missing reference must fail, not skip)
 
 RTOL = 1e-8
 N_CONFIGS = 20
@@ -156,15 +156,7 @@ def test_urdf_parses_with_46_revolute_joints_and_a_free_flyer(pair: Pair) -> Non
         assert m.existFrame(f), f
 
 
-def test_total_mass_is_bmi_times_height_squared(pair: Pair, request) -> None:
-    if pair.ours.sex == "female":
-        # de Leva's female mass fractions sum to 0.9999 and dhm::build_human does not
-        # renormalise them (reported to the lead; remove this marker once fixed).
-        request.applymarker(
-            pytest.mark.xfail(
-                strict=True, reason="dhm: female segment mass fractions sum to 0.9999"
-            )
-        )
+def test_total_mass_is_bmi_times_height_squared(pair: Pair) -> None:
     h, bmi = pair.ours.height, pair.ours.bmi
     expected = bmi * h * h
     assert pair.ours.mass == pytest.approx(expected, rel=1e-12)

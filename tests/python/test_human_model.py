@@ -312,3 +312,49 @@ def test_facade_rejects_garbage(model) -> None:
         model.gravity({"q": 1})
     with pytest.raises(ValueError):
         model.gravity(None)
+
+
+def test_fuzzed_arguments_raise_exceptions_not_crashes(model, state) -> None:
+    """Garbage of every kind into every native method: only ValueError / TypeError."""
+    q, v, a = state
+    n = model._m
+    ro = q.copy()
+    ro.flags.writeable = False
+    garbage = [
+        None, 0, 1.5, "q", b"q", [], {}, object(), np.float64(0.0),
+        np.zeros(0), np.zeros(10**6), np.zeros((53, 1)), np.zeros((1, 53)), np.zeros((0, 53)),
+        np.zeros(53, dtype=np.int64), np.zeros(53, dtype=np.complex128),
+        np.zeros(53, dtype=object), np.zeros(53, dtype=bool), q[::-1], q.astype(np.float32),
+        np.full(53, 1e308), np.full(53, -1e308),
+    ]
+    good_q_like = [ro, np.full(53, 1e300) / 1e300]
+    for g in garbage + good_q_like:
+        for f in (n.mass_matrix, n.gravity, n.com, n.com_jacobian):
+            try:
+                f(g)
+            except (ValueError, TypeError):
+                pass
+        for f in (n.bias,):
+            for args in ((g, v), (q, g)):
+                try:
+                    f(*args)
+                except (ValueError, TypeError):
+                    pass
+        for args in ((g, v, a), (q, g, a), (q, v, g)):
+            try:
+                n.rnea(*args)
+            except (ValueError, TypeError):
+                pass
+        for name in ("gaze", g):
+            for f in (n.frame_jacobian, n.frame_placement):
+                try:
+                    f(name, g)
+                except (ValueError, TypeError):
+                    pass
+    # Huge but finite values: finite or inf/nan results, never a crash.
+    qh = q.copy()
+    qh[:3] = 1e300
+    qh[7:] = 1e12
+    n.rnea(qh, np.full(52, 1e200), np.full(52, 1e200))
+    # A read-only input is fine.
+    np.testing.assert_array_equal(n.gravity(ro), n.gravity(q))

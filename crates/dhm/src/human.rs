@@ -268,7 +268,8 @@ impl Builder {
 pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
     morph.validate()?;
     let h = morph.height_m;
-    let mass = morph.mass_kg();
+    // de Leva's female fractions sum to 0.9999: renormalise so the segments add up to BMI·H².
+    let mass = morph.mass_kg() / de_leva(morph.sex).total_mass_fraction();
     let rho = body_density(morph.bmi, morph.sex);
     let tab = de_leva(morph.sex);
     let vertical = tab.head_neck.length

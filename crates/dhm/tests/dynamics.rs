@@ -11,7 +11,9 @@ use nalgebra::{DMatrix, DVector, Matrix6xX, Rotation3, Vector3};
 
 #[test]
 fn total_mass_is_bmi_times_height_squared() {
-    for m in reference_humans() {
+    let female =
+        dhm::build_human(&dhm::Morphology::new(1.62, 28.0, dhm::Sex::Female).unwrap()).unwrap();
+    for m in reference_humans().into_iter().chain([female]) {
         let morph = m.morphology.unwrap();
         let expected = morph.bmi * morph.height_m * morph.height_m;
         assert!(
