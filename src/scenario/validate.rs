@@ -50,7 +50,7 @@ impl Scenario {
         positive("conveyor.length", c.length)?;
         positive("panel.thickness", self.panel.thickness)?;
         positive("panel.width", self.panel.width)?;
-        if !(self.panel.top > c.height) {
+        if self.panel.top.is_nan() || self.panel.top <= c.height {
             return fail(
                 "panel.top",
                 format!("must be above the belt top ({} m)", c.height),
@@ -204,15 +204,13 @@ pub fn line_of_key(text: &str, key: &str) -> usize {
         ),
         None => (table.clone(), None),
     };
-    let mut current = String::new();
     let mut seen = 0usize;
     let mut in_target = table.is_empty();
     let mut table_line = 0;
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if let Some(h) = line.strip_prefix("[[").and_then(|l| l.split(']').next()) {
-            current = h.trim().to_string();
-            if current == table_name {
+            if h.trim() == table_name {
                 in_target = index.is_none_or(|k| k == seen);
                 seen += 1;
                 if in_target {
@@ -224,20 +222,17 @@ pub fn line_of_key(text: &str, key: &str) -> usize {
             continue;
         }
         if let Some(h) = line.strip_prefix('[').and_then(|l| l.split(']').next()) {
-            current = h.trim().to_string();
-            in_target = current == table_name && index.is_none();
+            in_target = h.trim() == table_name && index.is_none();
             if in_target {
                 table_line = i + 1;
             }
             continue;
         }
-        let _ = &current;
-        if in_target {
-            if let Some((k, _)) = line.split_once('=') {
-                if k.trim() == leaf {
-                    return i + 1;
-                }
-            }
+        if in_target
+            && let Some((k, _)) = line.split_once('=')
+            && k.trim() == leaf
+        {
+            return i + 1;
         }
         if table.is_empty() && line.starts_with(&format!("[{leaf}")) {
             return i + 1;
