@@ -70,18 +70,8 @@ pub struct EvalOptions {
 /// Controller parameters of a normalised genome: the scenario's fixed values with the ten
 /// optimised ones mapped from [0, 1]^10 onto the scenario's search ranges.
 pub fn params_from_genome(scenario: &Scenario, genome: &[f64]) -> ControllerParams {
-    let v = scenario.search.to_physical(genome);
     let mut p = scenario.controller.clone();
-    p.posture_gain = v[0];
-    p.legs_posture_weight = v[1];
-    p.torso_posture_weight = v[2];
-    p.hand_gain = v[3];
-    p.com_x_ref = v[4];
-    p.torque_weight = v[5];
-    p.feet_dx = v[6];
-    p.feet_dy = v[7];
-    p.feet_x_root = v[8];
-    p.feet_y_root = v[9];
+    p.set_optimised_physical(&scenario.search.to_physical(genome));
     p
 }
 
@@ -235,16 +225,18 @@ impl Run<'_> {
             ctrl.set_gaze_target(Some(r.position));
             let out = ctrl.step(&ctrl_model, &data, &q, &v);
             self.timing.controller += tc.elapsed().as_secs_f64();
-            let fc = physics.foot_contacts();
-            tracing::debug!(
-                t,
-                pelvis_z = q[2],
-                v_max = v.amax(),
-                f_left = fc.left.normal_force,
-                f_right = fc.right.normal_force,
-                ok = out.is_ok(),
-                "step"
-            );
+            if tracing::enabled!(tracing::Level::DEBUG) {
+                let fc = physics.foot_contacts();
+                tracing::debug!(
+                    t,
+                    pelvis_z = q[2],
+                    v_max = v.amax(),
+                    f_left = fc.left.normal_force,
+                    f_right = fc.right.normal_force,
+                    ok = out.is_ok(),
+                    "step"
+                );
+            }
             let out = out.map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))?;
             tracing::trace!(
                 tau_ratio = out

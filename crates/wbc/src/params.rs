@@ -152,11 +152,16 @@ impl ControllerParams {
     /// Sets the ten optimised parameters from a normalised genome in [0, 1]^10
     /// (values are clipped to [0, 1] and mapped linearly onto [`OPTIMISED_BOUNDS`]).
     pub fn set_optimised(&mut self, genome: &[f64; N_OPTIMISED]) {
-        let v: Vec<f64> = genome
-            .iter()
-            .zip(OPTIMISED_BOUNDS.iter())
-            .map(|(u, [lo, hi])| lo + u.clamp(0.0, 1.0) * (hi - lo))
-            .collect();
+        let v: [f64; N_OPTIMISED] = std::array::from_fn(|i| {
+            let [lo, hi] = OPTIMISED_BOUNDS[i];
+            lo + genome[i].clamp(0.0, 1.0) * (hi - lo)
+        });
+        self.set_optimised_physical(&v);
+    }
+
+    /// Sets the ten optimised parameters from physical values, in [`OPTIMISED_NAMES`]
+    /// order (no clipping: the caller owns the ranges, e.g. a scenario's search space).
+    pub fn set_optimised_physical(&mut self, v: &[f64; N_OPTIMISED]) {
         self.posture_gain = v[0];
         self.legs_posture_weight = v[1];
         self.torso_posture_weight = v[2];
