@@ -91,6 +91,29 @@ pub fn simulate(
         t.other,
         outcome.steps
     );
-    let _ = (record, plots);
+    println!(
+        "feet slide {:.1} mm, max |tau|/tau_max {:.3}",
+        outcome.foot_slide * 1e3,
+        outcome.max_torque_ratio
+    );
+    if let Some(series) = &outcome.series {
+        if let Some(path) = record {
+            let model = dhm::build_human(&morph).map_err(|e| e.to_string())?;
+            crate::recording::write_mcap(
+                path,
+                &model,
+                &crate::activity::world::recording_world(&scenario),
+                Some(&crate::activity::world::tool_geometry(&scenario)),
+                series,
+            )
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+            println!("recording: {} ({} samples)", path.display(), series.t.len());
+        }
+        if let Some(dir) = plots {
+            let files =
+                crate::outputs::time_series_plots(series, dir).map_err(|e| e.to_string())?;
+            println!("plots: {} files in {}", files.len(), dir.display());
+        }
+    }
     Ok(())
 }

@@ -38,6 +38,23 @@ fn check(joint_model: JointModel, v_scale: f64, dt: f64, tol: f64) {
             let mut tau = DVector::zeros(model.nv());
             tau.rows_mut(6, 46).copy_from(&tau_a);
             let a_dhm = forward_dynamics(&model, &mut data, &q, &v, &tau).unwrap();
+            if std::env::var("LOCKTOES").is_ok() {
+                let d = &a_rapier - &a_dhm;
+                let mut idx: Vec<usize> = (0..d.len()).collect();
+                idx.sort_by(|a, b| d[*b].abs().partial_cmp(&d[*a].abs()).unwrap());
+                for &j in &idx[..5] {
+                    eprintln!(
+                        "{} rapier {:.3} dhm {:.3}",
+                        if j < 6 {
+                            format!("root{j}")
+                        } else {
+                            model.dofs[j - 6].name.clone()
+                        },
+                        a_rapier[j],
+                        a_dhm[j]
+                    );
+                }
+            }
             let e = rel_error(&a_rapier, &a_dhm);
             worst = worst.max(e);
             assert!(
@@ -67,4 +84,82 @@ fn revolute_torques_give_dhm_accelerations_moving() {
 #[test]
 fn hybrid_torques_give_dhm_accelerations_moving() {
     check(JointModel::Hybrid, 1.0, 1e-7, 1e-5);
+}
+
+/// With the tool welded to the right hand (the grasp), Rapier's accelerations equal dhm's
+/// on the model carrying the tool as a payload of the hand body, and dhm's forward
+/// kinematics of the state still gives Rapier's link poses (the weld adds a link to the
+/// multibody, no DoF).
+#[test]
+fn tool_in_hand_gives_dhm_accelerations_with_payload() {
+    use nalgebra::{Isometry3, Point3, Vector3};
+    let dt = 1e-6;
+    let settings = PhysicsSettings {
+        dt,
+        ..PhysicsSettings::default()
+    };
+    let mut rng = Rng(5);
+    let model = human(1.75, 24.0);
+    let q = random_q(&model, &mut rng);
+    let v = DVector::zeros(model.nv());
+    let mut data = Data::new(&model);
+    dhm::forward_kinematics(&model, &mut data, &q);
+    let hand = model.body_id("right_hand").unwrap();
+    let hand_pose = dhm::frame_placement(&model, &data, model.frame_id("right_hand").unwrap());
+    let scenario =
+        wsm::scenario::Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).unwrap();
+    let mut tool = wsm::activity::world::tool_spec(&scenario);
+    tool.pose = hand_pose
+        * Isometry3::new(
+            Vector3::new(0.02, -0.01, -0.05),
+            Vector3::new(0.3, -0.2, 0.1),
+        );
+    let inertia = tool.inertia;
+    let mut world = WorldBuilder::new(&model, settings)
+        .state(&q, &v)
+        .tool(tool)
+        .build()
+        .unwrap();
+    let hand_to_tool = world.body_pose(hand).unwrap().inverse() * world.tool_pose().unwrap();
+    world.attach_tool(hand, &hand_to_tool).unwrap();
+    let (qa, _) = world.state();
+    let mut d = Data::new(&model);
+    dhm::forward_kinematics(&model, &mut d, &qa);
+    for (b, body) in model.bodies.iter().enumerate() {
+        let f = dhm::frame_placement(&model, &d, model.frame_id(&body.name).unwrap());
+        let p = world.body_pose(b).unwrap();
+        let e = (f.translation.vector - p.translation.vector).norm()
+            + (f.rotation.inverse() * p.rotation).angle();
+        assert!(e < 1e-9, "{}: {e:e}", body.name);
+    }
+    let mut with_tool = model.clone();
+    let r = hand_to_tool.rotation.to_rotation_matrix();
+    with_tool.add_payload(
+        hand,
+        &dhm::Inertia {
+            mass: inertia.mass,
+            com: (hand_to_tool * Point3::from(inertia.com)).coords,
+            inertia: r.matrix() * inertia.inertia * r.matrix().transpose(),
+        },
+    );
+    let mut data_t = Data::new(&with_tool);
+    let (mut worst, mut effect): (f64, f64) = (0.0, 0.0);
+    for _ in 0..4 {
+        let tau_a = DVector::from_fn(46, |i, _| rng.range(-0.3, 0.3) * model.dofs[i].tau_max);
+        let (q0, v0) = world.state();
+        world.apply_torques(&tau_a).unwrap();
+        world.step().unwrap();
+        let (_, v1) = world.state();
+        let a_rapier = (&v1 - &v0) / dt;
+        let mut tau = DVector::zeros(model.nv());
+        tau.rows_mut(6, 46).copy_from(&tau_a);
+        let a_dhm = forward_dynamics(&with_tool, &mut data_t, &q0, &v0, &tau).unwrap();
+        let a_bare = forward_dynamics(&model, &mut data, &q0, &v0, &tau).unwrap();
+        worst = worst.max(rel_error(&a_rapier, &a_dhm));
+        effect = effect.max(rel_error(&a_bare, &a_dhm));
+        world.set_state(&q0, &v0).unwrap();
+    }
+    eprintln!("tool in hand: worst relative error {worst:e}, payload effect {effect:e}");
+    assert!(effect > 1e-2, "the test must be sensitive to the payload");
+    assert!(worst < 1e-6, "relative acceleration error {worst:e}");
 }

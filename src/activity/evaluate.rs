@@ -54,6 +54,11 @@ pub struct Outcome {
     pub simulated: f64,
     /// Control/physics steps done.
     pub steps: usize,
+    /// Largest horizontal displacement of either foot from where it was placed [m]
+    /// (physics; the controller assumes 0).
+    pub foot_slide: f64,
+    /// Largest |τ_i| / τ_max,i applied over the run.
+    pub max_torque_ratio: f64,
     /// Wall time breakdown.
     pub timing: Timing,
     /// Time series, when asked for.
@@ -82,6 +87,8 @@ struct Run<'a> {
     series: Option<TimeSeries>,
     effort: Vec<f64>,
     steps: usize,
+    foot_slide: f64,
+    max_torque_ratio: f64,
 }
 
 /// Evaluates one behaviour (controller parameters `params`, physical units) for one
@@ -107,6 +114,8 @@ pub fn evaluate(
         }),
         effort: Vec::new(),
         steps: 0,
+        foot_slide: 0.0,
+        max_torque_ratio: 0.0,
     };
     let result = run.simulate(model, params);
     let (simulated, ended) = match result {
@@ -121,9 +130,34 @@ pub fn evaluate(
         ended,
         simulated,
         steps: run.steps,
+        foot_slide: run.foot_slide,
+        max_torque_ratio: run.max_torque_ratio,
         timing: run.timing,
         series: run.series,
     })
+}
+
+/// How far the pelvis can shift over fixed feet when reaching [m] (a generous bound).
+const PELVIS_SHIFT: f64 = 0.2;
+
+/// Whether `point` is beyond any reach from the standing posture in `data`: farther from
+/// the hips' midpoint than the trunk (hips → sternoclavicular joint) plus the straight
+/// right arm (sternoclavicular joint → grip) plus [`PELVIS_SHIFT`]. A conservative test
+/// (it never rejects a reachable point); without it an unreachable tool drags the worker
+/// to its joint limits until the simulation diverges.
+fn out_of_reach(model: &Model, data: &Data, point: &Vector3<f64>) -> Option<String> {
+    let origin = |joint: &str| -> Option<Vector3<f64>> {
+        let j = model.joints.iter().find(|j| j.name == joint)?;
+        Some(data.pos[model.dofs[*j.dofs.first()?].link])
+    };
+    let hips = (origin("left_hip")? + origin("right_hip")?) * 0.5;
+    let clavicle = origin("right_sternoclavicular")?;
+    let grip = frame_placement(model, data, model.frame_id("right_grip")?)
+        .translation
+        .vector;
+    let reach = (clavicle - hips).norm() + (grip - clavicle).norm() + PELVIS_SHIFT;
+    let d = (point - hips).norm();
+    (d > reach).then(|| format!("the handle is {d:.2} m from the hips, the reach is {reach:.2} m"))
 }
 
 fn end(reason: Termination, time: f64, detail: impl Into<String>) -> Ended {
@@ -159,6 +193,19 @@ impl Run<'_> {
         )
         .build()
         .map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
+        let locked =
+            s.simulation
+                .locked_dofs
+                .iter()
+                .map(|n| {
+                    model.dofs.iter().position(|d| &d.name == n).ok_or_else(|| {
+                        end(Termination::Numerical, 0.0, format!("no DoF named {n}"))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+        physics
+            .lock_dofs(&locked)
+            .map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
         let conveyor = physics
             .object_id("conveyor")
             .expect("the workstation has a conveyor");
@@ -167,6 +214,7 @@ impl Run<'_> {
         let mut data = Data::new(&ctrl_model);
         let mut ctrl = Controller::new(&ctrl_model, params.clone())
             .map_err(|e| end(Termination::ControllerFailure, 0.0, e.to_string()))?;
+        ctrl.set_locked_dofs(&locked);
         ctrl.set_foot_placement(Foot::Left, left);
         ctrl.set_foot_placement(Foot::Right, right);
         // Postural target: the N-pose as reached by stepping into place (legs as placed).
@@ -181,22 +229,54 @@ impl Run<'_> {
         let com_shift = s.timeline.settle + s.timeline.reach;
         let grip = model.frame_id("right_grip").expect("right_grip");
         let start = frame_placement(&model, &data, grip);
+        if let Some(detail) = out_of_reach(&model, &data, &Vector3::from(s.tool.holder_position)) {
+            return Err(end(Termination::ToolNotReached, 0.0, detail));
+        }
         let timeline = Timeline::new(s, (start.translation.vector, start.rotation));
+        // The worker first looks 1 m straight ahead along its line of sight.
+        let gaze_frame = frame_placement(&model, &data, model.frame_id("gaze").expect("gaze"));
+        let gaze_start = gaze_frame * nalgebra::Point3::new(1.0, 0.0, 0.0);
+        let gaze_start = gaze_start.coords;
         let pelvis_z0 = q0[2];
         let dt = s.simulation.physics.dt;
         let n_steps = (timeline.duration / dt).round() as usize;
         let lumbar = lumbar_dofs(&model);
         let hand_body = model.body_id("right_hand").expect("right_hand");
+        let feet_bodies = [
+            model.body_id("left_foot").expect("left_foot"),
+            model.body_id("right_foot").expect("right_foot"),
+        ];
+        // Sole centres (the contact frames), measured in the physics.
+        let soles = ["left_sole", "right_sole"]
+            .map(|f| model.frames[model.frame_id(f).expect("sole frame")].placement);
+        let sole_position = |physics: &PhysicsHuman, k: usize| {
+            physics
+                .body_pose(feet_bodies[k])
+                .map_or(Vector3::zeros(), |p| (p * soles[k]).translation.vector)
+        };
+        let feet_start = [sole_position(&physics, 0), sole_position(&physics, 1)];
         let mut grasped = false;
+        let mut predicted: Option<DVector<f64>> = None;
+        // The CoM jump when the tool is picked up, faded out over the approach.
+        let mut com_jump = nalgebra::Vector2::zeros();
         for k in 0..n_steps {
             let t = k as f64 * dt;
-            let (q, v) = physics.state();
+            let (q, v_measured) = physics.state();
             if !grasped && t >= timeline.grasp_time {
+                let com_before = data.com;
                 self.grasp(&mut physics, &mut ctrl_model, &mut ctrl, hand_body, grip, t)?;
                 data = Data::new(&ctrl_model);
+                compute_all_terms(&ctrl_model, &mut data, &q, &v_measured);
+                com_jump = (data.com - com_before).xy();
                 grasped = true;
             }
             let tc = Instant::now();
+            // The rigid-contact controller sees the velocity after a plastic impact on its
+            // contacts (wbc::estimation: Rapier's soft contacts let the feet rock).
+            compute_all_terms(&ctrl_model, &mut data, &q, &v_measured);
+            let v = ctrl
+                .contact_consistent_velocity(&ctrl_model, &data, &v_measured)
+                .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
             compute_all_terms(&ctrl_model, &mut data, &q, &v);
             let (frame, r) = timeline.reference(t);
             let reference = HandReference {
@@ -222,34 +302,35 @@ impl Run<'_> {
             ctrl.set_hand_reference(Some(reference));
             let (sc, _, _) = super::min_jerk::profile(t, com_shift);
             ctrl.set_com_x_ref(com_x0 + (params.com_x_ref - com_x0) * sc);
-            ctrl.set_gaze_target(Some(r.position));
+            if grasped {
+                let (sg, _, _) =
+                    super::min_jerk::profile(t - timeline.grasp_time, s.timeline.approach);
+                ctrl.set_com_offset(com_jump * (1.0 - sg));
+            }
+            ctrl.set_gaze_target(Some(timeline.gaze_target(t, &gaze_start)));
             let out = ctrl.step(&ctrl_model, &data, &q, &v);
             self.timing.controller += tc.elapsed().as_secs_f64();
-            if tracing::enabled!(tracing::Level::DEBUG) {
-                let fc = physics.foot_contacts();
-                tracing::debug!(
-                    t,
-                    pelvis_z = q[2],
-                    v_max = v.amax(),
-                    f_left = fc.left.normal_force,
-                    f_right = fc.right.normal_force,
-                    ok = out.is_ok(),
-                    "step"
-                );
-            }
-            let out = out.map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))?;
-            tracing::trace!(
-                tau_ratio = out
-                    .tau
-                    .iter()
-                    .zip(model.dofs.iter())
-                    .map(|(t, d)| t.abs() / d.tau_max)
-                    .fold(0.0, f64::max),
-                iters = out.iterations,
-                "qp"
+            super::diagnostics::log_state(
+                &model,
+                &physics,
+                t,
+                &q,
+                &v_measured,
+                &v,
+                predicted.as_ref(),
+                dt,
+                out.is_ok(),
             );
+            let out = out.map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))?;
+            super::diagnostics::log_qp(&model, &out);
+            if tracing::enabled!(tracing::Level::TRACE) {
+                predicted = Some(&v + &out.dv * dt);
+            }
             // Costs and series on the state the torques were computed for.
             joint_effort(&model, &out.tau, &mut self.effort);
+            for (t, d) in out.tau.iter().zip(&model.dofs) {
+                self.max_torque_ratio = self.max_torque_ratio.max(t.abs() / d.tau_max);
+            }
             self.acc.add_effort(&self.effort);
             let hand_frame = ctrl.hand_frame();
             let pose = frame_placement(&ctrl_model, &data, hand_frame);
@@ -283,6 +364,13 @@ impl Run<'_> {
             self.timing.physics += tp.elapsed().as_secs_f64();
             self.steps += 1;
             stepped.map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
+            for (k, p0) in feet_start.iter().enumerate() {
+                let slide = (sole_position(&physics, k) - p0).xy().norm();
+                if slide > self.foot_slide {
+                    tracing::trace!(t, foot = k, slide, "foot slide");
+                    self.foot_slide = slide;
+                }
+            }
             self.check_safety(&physics, conveyor, pelvis_z0, t + dt)?;
         }
         Ok(n_steps as f64 * dt)

@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod costs;
+pub mod diagnostics;
 pub mod evaluate;
 pub mod min_jerk;
 pub mod series;

@@ -50,6 +50,9 @@ struct Segment {
 #[derive(Debug, Clone)]
 pub struct Timeline {
     segments: Vec<Segment>,
+    /// Gaze destinations: (time the gaze starts moving to it, point).
+    gaze: Vec<(f64, Vector3<f64>)>,
+    gaze_shift: f64,
     /// Time at which the grasp is checked and the tool attached [s].
     pub grasp_time: f64,
     /// Total duration [s].
@@ -77,7 +80,7 @@ impl Timeline {
         let tip = Vector3::from(tool.tip_offset);
         let axis = tip.normalize();
         let handle = Vector3::from(tool.holder_position);
-        let handle_rot = UnitQuaternion::identity();
+        let handle_rot = super::world::holder_orientation(scenario);
         let tip_at_holder = handle + handle_rot * tip;
         let holes: Vec<(Vector3<f64>, UnitQuaternion<f64>, Vector3<f64>)> = scenario
             .holes
@@ -168,7 +171,16 @@ impl Timeline {
                 &mut t,
             );
         }
+        let mut gaze: Vec<(f64, Vector3<f64>)> = Vec::new();
+        for seg in &segs {
+            if (seg.to.0 - seg.from.0).norm() > 1e-9 {
+                let start = if gaze.is_empty() { 0.0 } else { seg.start };
+                gaze.push((start, seg.to.0));
+            }
+        }
         Timeline {
+            gaze,
+            gaze_shift: tl.gaze_shift,
             segments: segs,
             grasp_time,
             duration: t,
@@ -206,6 +218,21 @@ impl Timeline {
                 s.duration,
             ),
         )
+    }
+
+    /// Where the worker looks at time t: the destination of the current hand motion (the
+    /// handle from the start, then the approach point, the holes), reached from the
+    /// previous one by a minimum-jerk shift of `timeline.gaze_shift` seconds (a jump of
+    /// the target would ask the neck for hundreds of rad/s²). `start` is the point looked
+    /// at in the initial posture.
+    pub fn gaze_target(&self, t: f64, start: &Vector3<f64>) -> Vector3<f64> {
+        let Some(k) = self.gaze.iter().rposition(|(t0, _)| *t0 <= t) else {
+            return *start;
+        };
+        let from = if k == 0 { *start } else { self.gaze[k - 1].1 };
+        let (t0, to) = self.gaze[k];
+        let (s, _, _) = super::min_jerk::profile(t - t0, self.gaze_shift);
+        from + (to - from) * s
     }
 
     /// The hole targeted during a hold at time t (index, position, orientation).

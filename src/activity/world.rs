@@ -29,7 +29,7 @@ pub fn workstation_boxes(s: &Scenario) -> Vec<WorkstationBox> {
         Vector3::new(0.5 * p.thickness, 0.5 * p.width, 0.5 * (p.top - c.height)),
     );
     let t = &s.tool;
-    let tip = Vector3::from(t.tip_offset);
+    let tip = holder_orientation(s) * Vector3::from(t.tip_offset);
     let h = Vector3::from(t.holder_position);
     let mid = h + tip * 0.5;
     let shelf_half = Vector3::new(0.5 * tip.norm().max(0.1) + 0.02, 0.06, 0.01);
@@ -57,8 +57,21 @@ pub fn tool_inertia(s: &Scenario) -> Inertia {
     }
 }
 
-/// The tool's physics description, resting on its holder with the handle frame aligned
-/// with the world.
+/// Orientation of the tool's handle frame on its holder: the tool lies horizontally,
+/// its axis (`tool.tip_offset`) pointing forward (+x), by the smallest rotation.
+pub fn holder_orientation(s: &Scenario) -> UnitQuaternion<f64> {
+    let tip = Vector3::from(s.tool.tip_offset);
+    let flat = Vector3::new(tip.x, tip.y, 0.0);
+    let flat = if flat.norm() > 1e-9 {
+        flat
+    } else {
+        Vector3::x()
+    };
+    UnitQuaternion::rotation_between(&tip, &Vector3::new(flat.norm(), 0.0, 0.0))
+        .unwrap_or_else(UnitQuaternion::identity)
+}
+
+/// The tool's physics description, resting on its holder ([`holder_orientation`]).
 pub fn tool_spec(s: &Scenario) -> ToolSpec {
     let t = &s.tool;
     let tip = Vector3::from(t.tip_offset);
@@ -68,7 +81,7 @@ pub fn tool_spec(s: &Scenario) -> ToolSpec {
         name: "tool".into(),
         pose: Isometry3::from_parts(
             Translation3::from(Vector3::from(t.holder_position)),
-            UnitQuaternion::identity(),
+            holder_orientation(s),
         ),
         inertia: tool_inertia(s),
         shapes: vec![CollisionShape {
@@ -84,7 +97,37 @@ pub fn tool_spec(s: &Scenario) -> ToolSpec {
 /// Adds the workstation to a physics world builder.
 pub fn add_workstation<'a>(mut b: WorldBuilder<'a>, s: &Scenario) -> WorldBuilder<'a> {
     for (name, c, h) in workstation_boxes(s) {
-        b = b.static_box(name, Isometry3::translation(c.x, c.y, c.z), h);
+        let pose = Isometry3::translation(c.x, c.y, c.z);
+        b = if name == "tool_holder" {
+            b.tool_support_box(name, pose, h)
+        } else {
+            b.static_box(name, pose, h)
+        };
     }
     b.tool(tool_spec(s))
+}
+
+/// The workstation as drawable boxes for recordings (belt grey, panel blue, holder brown).
+pub fn recording_world(s: &Scenario) -> Vec<crate::recording::StaticBox> {
+    workstation_boxes(s)
+        .into_iter()
+        .map(|(name, c, h)| crate::recording::StaticBox {
+            name: name.to_string(),
+            center: [c.x, c.y, c.z],
+            half_extents: [h.x, h.y, h.z],
+            rgba: match name {
+                "conveyor" => [0.45, 0.45, 0.5, 1.0],
+                "panel" => [0.3, 0.45, 0.75, 0.8],
+                _ => [0.55, 0.4, 0.25, 1.0],
+            },
+        })
+        .collect()
+}
+
+/// The tool as drawn in recordings.
+pub fn tool_geometry(s: &Scenario) -> crate::recording::ToolGeometry {
+    crate::recording::ToolGeometry {
+        radius: s.tool.radius,
+        tip_offset: s.tool.tip_offset,
+    }
 }

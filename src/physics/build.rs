@@ -69,6 +69,7 @@ pub struct WorldBuilder<'a> {
     q0: DVector<f64>,
     v0: DVector<f64>,
     statics: Vec<StaticBox>,
+    tool_only: Vec<usize>,
     tool: Option<ToolSpec>,
 }
 
@@ -81,6 +82,7 @@ impl<'a> WorldBuilder<'a> {
             q0: model.neutral.clone(),
             v0: DVector::zeros(model.nv()),
             statics: Vec::new(),
+            tool_only: Vec::new(),
             tool: None,
         }
     }
@@ -106,6 +108,24 @@ impl<'a> WorldBuilder<'a> {
             half_extents,
             sensor: false,
         });
+        self
+    }
+
+    /// A fixed box that supports the tool only: the human passes through it (a tool
+    /// holder is a hook or a cradle the hand closes around, not a shelf the hand rests on).
+    pub fn tool_support_box(
+        mut self,
+        name: &str,
+        pose: Isometry3<f64>,
+        half_extents: Vector3<f64>,
+    ) -> Self {
+        self.statics.push(StaticBox {
+            name: name.into(),
+            pose,
+            half_extents,
+            sensor: false,
+        });
+        self.tool_only.push(self.statics.len() - 1);
         self
     }
 
@@ -161,14 +181,19 @@ impl<'a> WorldBuilder<'a> {
                 .collision_groups(groups(GROUND_GROUP, HUMAN_GROUP | TOOL_GROUP)),
         );
         let mut objects = Vec::new();
-        for b in &self.statics {
+        for (i, b) in self.statics.iter().enumerate() {
             let e = b.half_extents;
+            let filter = if self.tool_only.contains(&i) {
+                TOOL_GROUP
+            } else {
+                HUMAN_GROUP | TOOL_GROUP
+            };
             let collider = world.colliders.insert(
                 ColliderBuilder::cuboid(e.x, e.y, e.z)
                     .position(convert::pose(&b.pose))
                     .sensor(b.sensor)
                     .friction(s.friction)
-                    .collision_groups(groups(STATIC_GROUP, HUMAN_GROUP | TOOL_GROUP)),
+                    .collision_groups(groups(STATIC_GROUP, filter)),
             );
             objects.push(WorldObject {
                 name: b.name.clone(),
@@ -360,6 +385,8 @@ impl<'a> WorldBuilder<'a> {
             human_colliders,
             feet,
             body_names: model.bodies.iter().map(|b| b.name.clone()).collect(),
+            dof_names: model.dofs.iter().map(|d| d.name.clone()).collect(),
+            locked: Vec::new(),
             ground,
             objects,
             tool,

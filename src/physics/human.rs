@@ -88,6 +88,10 @@ pub struct PhysicsHuman {
     pub(crate) feet: [Vec<usize>; 2],
     /// Body names (dhm order).
     pub(crate) body_names: Vec<String>,
+    /// Actuated DoF names (dhm order), for messages.
+    pub(crate) dof_names: Vec<String>,
+    /// Multibody links locked by [`PhysicsHuman::lock_dofs`].
+    pub(crate) locked: Vec<usize>,
     pub(crate) ground: ColliderHandle,
     pub(crate) objects: Vec<WorldObject>,
     pub(crate) tool: Option<ToolBody>,
@@ -418,18 +422,24 @@ impl PhysicsHuman {
                 }
                 LinkKind::Revolute { dof, .. } => {
                     if gv[a].abs() > s.max_angular_rate {
-                        return Err(format!("DoF {dof} rate {:.1} rad/s", gv[a]));
+                        return Err(format!("{} rate {:.1} rad/s", self.dof_names[dof], gv[a]));
                     }
                 }
                 LinkKind::Spherical { dofs, axes } => {
                     let w = Vector3::new(gv[a], gv[a + 1], gv[a + 2]).norm();
                     if w > s.max_angular_rate {
-                        return Err(format!("joint of DoF {} rate {w:.1} rad/s", dofs[0]));
+                        return Err(format!(
+                            "joint of {} rate {w:.1} rad/s",
+                            self.dof_names[dofs[0]]
+                        ));
                     }
                     let rot = convert::na_rot(l.joint().joint_rot()).to_rotation_matrix();
                     let th = euler_angles(&axes, &rot);
                     if th[1].abs() > 85f64.to_radians() {
-                        return Err(format!("DoF {} at its Euler singularity", dofs[1]));
+                        return Err(format!(
+                            "{} at its Euler singularity",
+                            self.dof_names[dofs[1]]
+                        ));
                     }
                 }
             }
@@ -445,7 +455,7 @@ impl PhysicsHuman {
         let links: Vec<(usize, usize, usize)> = self
             .links
             .iter()
-            .filter(|l| l.kind != LinkKind::Root)
+            .filter(|l| l.kind != LinkKind::Root && !self.locked.contains(&l.mb_link))
             .map(|l| {
                 let n = if matches!(l.kind, LinkKind::Spherical { .. }) {
                     3
@@ -464,6 +474,35 @@ impl PhysicsHuman {
                 mb.generalized_velocity_mut().rows_mut(a, n).fill(0.0);
             }
         }
+    }
+
+    /// Locks actuated DoFs (dhm indices) for good: their joints become kinematic at their
+    /// current angle with zero rate, so they transmit every load rigidly and ignore their
+    /// torques; [`PhysicsHuman::hold_joints`]`(false)` does not release them. Only DoFs
+    /// simulated as their own revolute joint can be locked (the toes, elbows, knees…).
+    pub fn lock_dofs(&mut self, dofs: &[usize]) -> Result<(), PhysicsError> {
+        let mut ids = Vec::new();
+        for &d in dofs {
+            let l = self
+                .links
+                .iter()
+                .find(|l| matches!(l.kind, LinkKind::Revolute { dof, .. } if dof == d))
+                .ok_or_else(|| {
+                    PhysicsError::InvalidModel(format!(
+                        "DoF {d} is not a revolute joint of its own and cannot be locked"
+                    ))
+                })?;
+            ids.push((l.mb_link, l.assembly));
+        }
+        let mb = self.multibody_mut();
+        for &(id, a) in &ids {
+            if let Some(link) = mb.link_mut(id) {
+                link.joint.kinematic = true;
+            }
+            mb.generalized_velocity_mut()[a] = 0.0;
+        }
+        self.locked.extend(ids.iter().map(|(id, _)| *id));
+        Ok(())
     }
 
     /// Makes sure the multibody has no joint damping (Rapier's default is 0.1 per angular

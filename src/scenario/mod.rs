@@ -148,6 +148,13 @@ pub struct Timeline {
     pub hold: f64,
     /// Tool tip from one hole to the next.
     pub transfer: f64,
+    /// Duration of a gaze shift to the next destination (minimum jerk) [s]. Default 0.8.
+    #[serde(default = "default_gaze_shift")]
+    pub gaze_shift: f64,
+}
+
+fn default_gaze_shift() -> f64 {
+    0.8
 }
 
 /// Thresholds and penalties of SPEC §4.
@@ -300,6 +307,11 @@ pub struct Simulation {
     pub record_every: usize,
     /// Physics settings; `physics.dt` is also the control period (see docs/physics.md).
     pub physics: crate::physics::PhysicsSettings,
+    /// DoFs held still during the activity, in the physics (kinematic joints) and in the
+    /// controller (ν̇ = 0). Default the two toe joints: standing in place, the toes do
+    /// not move, and a free 0.1 kg toe link is the first thing to go unstable on soft
+    /// contacts (docs/physics.md).
+    pub locked_dofs: Vec<String>,
 }
 
 impl Default for Simulation {
@@ -307,6 +319,7 @@ impl Default for Simulation {
         Simulation {
             record_every: 5,
             physics: crate::physics::PhysicsSettings::default(),
+            locked_dofs: vec!["left_toe_extension".into(), "right_toe_extension".into()],
         }
     }
 }

@@ -48,6 +48,12 @@ pub const CLAVICLE_MASS: f64 = 0.005;
 pub const TOES_LENGTH_SHARE: f64 = 0.22;
 /// Toes share of the foot mass.
 pub const TOES_MASS_SHARE: f64 = 0.10;
+/// Gap between the toes' collision box and the ground when the sole is flat [m]. The
+/// controller's contact model is the foot sole alone (SPEC §3.2: CoP inside each sole);
+/// toes resting on the ground would carry load the QP does not know about (measured in
+/// Rapier: 30–40 rad/s² of toe acceleration the QP cannot explain), so they touch it
+/// only when the foot rolls forward by more than ≈ 1°.
+pub const TOES_GROUND_CLEARANCE: f64 = 0.003;
 /// Heel behind the ankle joint, share of foot length.
 pub const HEEL_SHARE: f64 = 0.20;
 /// Half the distance between the hip joint centres, fraction of stature.
@@ -568,7 +574,11 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
             morph,
         );
         let toes_half = Vector3::new(0.5 * l_toes, 0.5 * foot_w, 0.15 * h_a);
-        let toes_center_in_toes = Vector3::new(0.5 * l_toes, 0.0, -h_a + toes_half.z - mtp.z);
+        let toes_center_in_toes = Vector3::new(
+            0.5 * l_toes,
+            0.0,
+            -h_a + toes_half.z + TOES_GROUND_CLEARANCE - mtp.z,
+        );
         b.add_joint(
             &LEG_JOINTS[3],
             side,

@@ -58,6 +58,10 @@ pub struct StepOutput {
     pub dynamics_residual: f64,
     /// Largest violation of the wrench inequalities [N, N·m].
     pub wrench_violation: f64,
+    /// The QP was infeasible with the joint position/velocity-limit bounds and was solved
+    /// again without them (torque, contact, friction and CoP constraints kept): a joint
+    /// pushed against its limits faster than its torques can stop it.
+    pub limits_relaxed: bool,
     /// Time breakdown.
     pub timing: StepTiming,
 }
@@ -112,6 +116,8 @@ pub struct Controller<S: QpSolver = AnyQp> {
     x: Vec<f64>,
     jac: Matrix6xX<f64>,
     a_post: Vec<f64>,
+    locked: Vec<bool>,
+    com_offset: nalgebra::Vector2<f64>,
 }
 
 impl Controller<AnyQp> {
@@ -152,6 +158,7 @@ impl<S: QpSolver> Controller<S> {
                 gain: 0.0,
                 weight: 0.0,
                 reference: None,
+                max_feedback: (f64::INFINITY, f64::INFINITY),
             },
             gaze: GazeTask {
                 frame: frame("gaze")?,
@@ -175,6 +182,8 @@ impl<S: QpSolver> Controller<S> {
             x: Vec::new(),
             jac: Matrix6xX::zeros(model.nv()),
             a_post: vec![0.0; model.n_actuated()],
+            locked: vec![false; model.n_actuated()],
+            com_offset: nalgebra::Vector2::zeros(),
             params: params.clone(),
         };
         c.set_params(params);
@@ -191,6 +200,7 @@ impl<S: QpSolver> Controller<S> {
     pub fn set_params(&mut self, p: ControllerParams) {
         self.hand.gain = p.hand_gain;
         self.hand.weight = p.hand_weight;
+        self.hand.max_feedback = (p.hand_max_linear_feedback, p.hand_max_angular_feedback);
         self.gaze.gain = p.head_gain;
         self.gaze.weight = p.head_weight;
         self.com.gain = p.com_gain;
@@ -263,9 +273,48 @@ impl<S: QpSolver> Controller<S> {
         c.active = active;
     }
 
+    /// A world (x, y) offset [m] added to the CoM target (default 0). Used to keep the
+    /// target continuous when the model changes under the controller (a payload picked
+    /// up moves the CoM at once): set it to the jump, then bring it back to 0 smoothly.
+    pub fn set_com_offset(&mut self, offset: nalgebra::Vector2<f64>) {
+        self.com_offset = offset;
+    }
+
+    /// Locks actuated DoFs (indices into `model.dofs`): their acceleration is bounded to
+    /// exactly −ν_j / dt (their velocity is brought to zero, then they stay still), their
+    /// torque becomes whatever holds them. For joints the plant also locks (the toes in
+    /// the activity: Rapier holds them kinematically). Replaces any previous set.
+    pub fn set_locked_dofs(&mut self, dofs: &[usize]) {
+        self.locked.fill(false);
+        for &j in dofs {
+            if let Some(l) = self.locked.get_mut(j) {
+                *l = true;
+            }
+        }
+    }
+
     /// Whether a foot is in contact.
     pub fn contact_active(&self, foot: Foot) -> bool {
         self.contacts[foot.index()].active
+    }
+
+    /// The measured velocity as this controller's rigid-contact model sees it: `v` with
+    /// the velocity of the active contact frames removed by a plastic impact
+    /// ([`crate::estimation::contact_consistent_velocity`]). Use it, with the terms of
+    /// `data` recomputed, when the plant's contacts are compliant.
+    pub fn contact_consistent_velocity(
+        &self,
+        model: &Model,
+        data: &Data,
+        v: &DVector<f64>,
+    ) -> Result<DVector<f64>, WbcError> {
+        let frames: Vec<FrameId> = self
+            .contacts
+            .iter()
+            .filter(|c| c.active)
+            .map(|c| c.frame)
+            .collect();
+        crate::estimation::contact_consistent_velocity(model, data, &frames, v)
     }
 
     /// The QP of the last step (for inspection and benchmarks).
@@ -311,12 +360,32 @@ impl<S: QpSolver> Controller<S> {
             self.x = vec![0.0; f.qp.n];
             self.needs_setup = false;
         }
-        let (status, iterations) = self.solver.solve(&f.qp, &mut self.x);
+        let (mut status, mut iterations) = self.solver.solve(&f.qp, &mut self.x);
+        let mut limits_relaxed = false;
+        if status != SolveStatus::Solved {
+            // The position/velocity-limit bounds can conflict with the torque limits (a
+            // joint moving toward its limit faster than τ_max can brake it): solve once
+            // more with only the acceleration cap on the unlocked joints.
+            if let Some(terms) = self.terms.as_mut() {
+                let amax = self.params.bounds.acceleration_max;
+                for j in 0..terms.acc_lb.len() {
+                    if !self.locked.get(j).copied().unwrap_or(false) {
+                        terms.acc_lb[j] = -amax;
+                        terms.acc_ub[j] = amax;
+                    }
+                }
+                f.fill(data, terms);
+                self.x.fill(0.0);
+                (status, iterations) = self.solver.solve(&f.qp, &mut self.x);
+                limits_relaxed = true;
+            }
+        }
         let t2 = Instant::now();
         if status != SolveStatus::Solved {
             return Err(WbcError::NotSolved { status, iterations });
         }
         let mut out = self.finish(model, data, errors, status, iterations)?;
+        out.limits_relaxed = limits_relaxed;
         let t3 = Instant::now();
         out.timing = StepTiming {
             assembly: (t1 - t0).as_secs_f64(),
@@ -394,7 +463,8 @@ impl<S: QpSolver> Controller<S> {
         (errors.hand_position, errors.hand_orientation) =
             self.hand.compute(model, data, &mut self.jac, hand);
         errors.gaze_angle = self.gaze.compute(model, data, &mut self.jac, gaze);
-        let target = com_target(p.com_x_ref, support_extent(&anchors, self.sole_half));
+        let target =
+            com_target(p.com_x_ref, support_extent(&anchors, self.sole_half)) + self.com_offset;
         errors.com_position = self.com.compute(data, &target, com);
         // Posture, torque, regularisation (diagonal).
         errors.posture = self.posture.desired(q, v, &mut self.a_post);
@@ -418,7 +488,12 @@ impl<S: QpSolver> Controller<S> {
             };
             t.p_tau[j] = self.torque.diagonal(d.tau_max);
             t.tau_max[j] = d.tau_max * b.torque_limit_scale;
-            let (lb, ub) = acceleration_bounds(q[d.idx_q], v[d.idx_v], d.lower, d.upper, &jb);
+            let (lb, ub) = if self.locked.get(j).copied().unwrap_or(false) {
+                let a = -v[d.idx_v] / b.dt;
+                (a, a)
+            } else {
+                acceleration_bounds(q[d.idx_q], v[d.idx_v], d.lower, d.upper, &jb)
+            };
             t.acc_lb[j] = lb;
             t.acc_ub[j] = ub;
         }
@@ -511,6 +586,7 @@ impl<S: QpSolver> Controller<S> {
             errors,
             dynamics_residual,
             wrench_violation: viol,
+            limits_relaxed: false,
             timing: StepTiming::default(),
         })
     }

@@ -20,6 +20,7 @@
 //!   Clarabel in `tests/solvers.rs`);
 //! * [`controller`]: [`Controller`], references in, [`StepOutput`] (τ, ν̇, wrenches,
 //!   status, iterations, task errors) or a [`WbcError`] out;
+//! * [`estimation`]: contact-consistent velocity estimate for compliant simulators;
 //! * [`plant`]: a rigid-contact forward-dynamics plant for tests;
 //! * [`params`]: [`ControllerParams`], every entry of Table I;
 //! * [`reference`]: hand references and [`MinJerk`] trajectories.
@@ -28,6 +29,7 @@ pub mod constraints;
 pub mod controller;
 pub mod dual_active_set;
 pub mod error;
+pub mod estimation;
 pub mod formulation;
 pub mod params;
 pub mod plant;

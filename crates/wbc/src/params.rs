@@ -85,6 +85,14 @@ pub struct ControllerParams {
     pub right_arm_posture_weight: f64,
     /// Hand task weight. Default 100.
     pub hand_weight: f64,
+    /// Largest linear acceleration [m/s²] the hand task's feedback (Kp·e + Kd·ė) may ask
+    /// for; the feedforward of the reference is not limited. Default 20 (a reaching human
+    /// hand peaks at about 10–20 m/s²). Without it an unreachable target (a tool holder
+    /// 2 m away) asks for Kp · 1.5 m ≈ 10⁴ m/s² and shakes the whole body.
+    pub hand_max_linear_feedback: f64,
+    /// Largest angular acceleration [rad/s²] of the hand task's feedback. Default 500
+    /// (100 was measured to destabilise the re-orientation after the grasp).
+    pub hand_max_angular_feedback: f64,
     /// Head (gaze) orientation gain [1/s²]. Default 500.
     pub head_gain: f64,
     /// Head (gaze) orientation weight. Default 100.
@@ -120,6 +128,8 @@ impl Default for ControllerParams {
             left_arm_posture_weight: 1.0,
             right_arm_posture_weight: 0.001,
             hand_weight: 100.0,
+            hand_max_linear_feedback: 20.0,
+            hand_max_angular_feedback: 500.0,
             head_gain: 500.0,
             head_weight: 100.0,
             contact: ContactSettings::default(),
@@ -217,8 +227,12 @@ impl Default for ContactSettings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BoundSettings {
-    /// Control period used to turn position/velocity limits into acceleration bounds [s].
-    /// Default 0.002.
+    /// Horizon over which position/velocity limits are turned into acceleration bounds [s]
+    /// (TSID uses the control period). Default 0.01: with a one-period horizon (0.002 s)
+    /// the bounds are a deadbeat velocity controller (gain 1/dt) that turns any mismatch
+    /// between the QP's rigid-contact model and a compliant plant into 100–1000 rad/s²
+    /// of chatter at a joint pressed against its limit (measured in Rapier, docs/physics.md);
+    /// with five periods a joint approaches its limit exponentially and never crosses it.
     pub dt: f64,
     /// Maximal joint acceleration [rad/s²], the cap of the acceleration bounds. Default 1000.
     pub acceleration_max: f64,
@@ -236,7 +250,7 @@ pub struct BoundSettings {
 impl Default for BoundSettings {
     fn default() -> Self {
         BoundSettings {
-            dt: 0.002,
+            dt: 0.01,
             acceleration_max: 1000.0,
             viability_deceleration: 50.0,
             torque_limit_scale: 1.0,

@@ -18,6 +18,14 @@ pub struct HandTask {
     pub weight: f64,
     /// Reference; `None` turns the task off (weight 0).
     pub reference: Option<HandReference>,
+    /// Norm limits of the feedback acceleration (linear [m/s²], angular [rad/s²]).
+    pub max_feedback: (f64, f64),
+}
+
+/// `v` scaled down to norm `max` when longer.
+fn clamp_norm(v: nalgebra::Vector3<f64>, max: f64) -> nalgebra::Vector3<f64> {
+    let n = v.norm();
+    if n > max && n > 0.0 { v * (max / n) } else { v }
 }
 
 impl HandTask {
@@ -40,7 +48,10 @@ impl HandTask {
         let er = (r.pose.rotation * x.rotation.inverse()).scaled_axis();
         let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
         let ed = r.velocity - frame_velocity(model, data, self.frame);
-        let a_star = r.acceleration + e * self.gain + ed * kd_of(self.gain);
+        let fb = e * self.gain + ed * kd_of(self.gain);
+        let lin = clamp_norm(fb.fixed_rows::<3>(0).into_owned(), self.max_feedback.0);
+        let ang = clamp_norm(fb.fixed_rows::<3>(3).into_owned(), self.max_feedback.1);
+        let a_star = r.acceleration + Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
         let drift = frame_drift(model, data, self.frame);
         frame_jacobian(model, data, self.frame, jac);
         out.jac.copy_from(jac);

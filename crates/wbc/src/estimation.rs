@@ -1,0 +1,99 @@
+//! State estimation for a rigid-contact controller running on a compliant simulator.
+//!
+//! The QP (SPEC §3.2) models the feet as rigid 6D contacts: J_c ν̇ + J̇_c ν = 0. A physics
+//! engine with soft contacts (Rapier's contacts are spring–damper-like constraints solved
+//! by a few Gauss–Seidel sweeps) lets a loaded foot rock by fractions of a millimetre; the
+//! light foot then shows angular rates of ~0.5 rad/s that the rigid model cannot explain.
+//! Fed back raw, these rates make the QP keep the foot rotating (zero contact
+//! *acceleration*), the next physics step stops it, and the loop diverges within a few
+//! steps (measured on the 1.75 m / BMI 24 human: torques saturate at step 2, the QP is
+//! infeasible at step 3–10).
+//!
+//! The fix is the one a rigid-contact model implies: the measured velocity is replaced by
+//! its image after a perfectly plastic impact on the active contacts, the dynamically
+//! consistent projection
+//!
+//! ```text
+//! ν⁺ = ν − M⁻¹ J_cᵀ (J_c M⁻¹ J_cᵀ)⁻¹ J_c ν       (so that J_c ν⁺ = 0)
+//! ```
+//!
+//! which removes exactly the contact-point velocity, with the least kinetic-energy change,
+//! and leaves the rest of the motion alone. With it the same controller holds the N-pose
+//! in Rapier indefinitely (`tests/physics_control.rs`). Real sliding or lifting of a foot
+//! is still seen by the physics-side checks (foot slide, fall), never by this estimate.
+
+use dhm::{Data, FrameId, Model, frame_jacobian};
+use nalgebra::{DMatrix, DVector, Matrix6xX};
+
+use crate::WbcError;
+
+/// Projects `v` (nv) onto the velocities that keep every frame in `contacts` still
+/// (6D), dynamically consistently. `data` must hold the mass matrix and the kinematics of
+/// the current q (`dhm::compute_all_terms`). Returns `v` unchanged when `contacts` is
+/// empty.
+///
+/// Errors: the mass matrix or the contact-space inertia J_c M⁻¹ J_cᵀ (12×12 for two feet)
+/// is not positive definite (a singular contact configuration or a corrupted state).
+pub fn contact_consistent_velocity(
+    model: &Model,
+    data: &Data,
+    contacts: &[FrameId],
+    v: &DVector<f64>,
+) -> Result<DVector<f64>, WbcError> {
+    if contacts.is_empty() {
+        return Ok(v.clone());
+    }
+    let nv = model.nv();
+    let mut jc = DMatrix::zeros(6 * contacts.len(), nv);
+    let mut j6 = Matrix6xX::zeros(nv);
+    for (k, &f) in contacts.iter().enumerate() {
+        frame_jacobian(model, data, f, &mut j6);
+        jc.rows_mut(6 * k, 6).copy_from(&j6);
+    }
+    let m = data
+        .mass_matrix
+        .clone()
+        .cholesky()
+        .ok_or_else(|| WbcError::Model("mass matrix not positive definite".into()))?;
+    let minv_jt = m.solve(&jc.transpose());
+    let lambda = (&jc * &minv_jt).cholesky().ok_or_else(|| {
+        WbcError::Model("contact-space inertia not positive definite (singular contacts)".into())
+    })?;
+    let impulse = lambda.solve(&(&jc * v));
+    Ok(v - minv_jt * impulse)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dhm::{Morphology, Sex, build_human, compute_all_terms};
+
+    #[test]
+    fn projection_zeroes_contact_velocity_and_is_idempotent() {
+        let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
+        let mut data = Data::new(&model);
+        let q = model.neutral.clone();
+        let v = DVector::from_fn(model.nv(), |i, _| ((i * 7919 % 13) as f64 - 6.0) * 0.05);
+        compute_all_terms(&model, &mut data, &q, &v);
+        let feet = [
+            model.frame_id("left_sole").unwrap(),
+            model.frame_id("right_sole").unwrap(),
+        ];
+        let p = contact_consistent_velocity(&model, &data, &feet, &v).unwrap();
+        let mut j6 = Matrix6xX::zeros(model.nv());
+        for &f in &feet {
+            frame_jacobian(&model, &data, f, &mut j6);
+            assert!((&j6 * &v).norm() > 1e-2, "the test velocity moves the feet");
+            assert!((&j6 * &p).norm() < 1e-10, "{}", (&j6 * &p).norm());
+        }
+        let pp = contact_consistent_velocity(&model, &data, &feet, &p).unwrap();
+        assert!((&pp - &p).amax() < 1e-10);
+        // A plastic impact never adds kinetic energy.
+        let e = |x: &DVector<f64>| (x.transpose() * &data.mass_matrix * x)[(0, 0)];
+        assert!(e(&p) <= e(&v));
+        // The velocity change is M-orthogonal to every contact-consistent motion:
+        // (v − p)ᵀ M p = 0 (the projection is the M-orthogonal one).
+        let cross = ((&v - &p).transpose() * &data.mass_matrix * &p)[(0, 0)];
+        assert!(cross.abs() < 1e-9 * e(&v), "{cross}");
+    }
+}

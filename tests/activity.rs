@@ -1,0 +1,212 @@
+//! The screw-driving activity end to end in Rapier under the QP controller (issue #4):
+//! a hand-tuned behaviour completes scenario B, standing still keeps the CoM in place,
+//! bad set-ups end early with the right reason, random genomes never panic.
+//! Run with `cargo test --release` (debug builds are ~30× slower).
+
+use nalgebra::DVector;
+use rayon::prelude::*;
+use wsm::activity::costs::Termination;
+use wsm::activity::evaluate::{EvalOptions, Outcome, evaluate, params_from_genome};
+use wsm::activity::stance::{feet_placements, standing_configuration};
+use wsm::activity::world::add_workstation;
+use wsm::physics::WorldBuilder;
+use wsm::scenario::Scenario;
+
+fn scenario_b() -> Scenario {
+    Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).expect("scenario B")
+}
+
+fn male(h: f64, bmi: f64) -> dhm::Morphology {
+    dhm::Morphology::new(h, bmi, dhm::Sex::Male).unwrap()
+}
+
+/// A hand-tuned behaviour for the 1.75 m / BMI 24 worker on scenario B, the best of a
+/// 96-point grid (`cargo run --release --example grid -- assets/scenario_b.toml 1.75 24`):
+/// physical units, Table I names.
+const HAND_TUNED: &str = "posture_gain=250,hand_gain=6000,torque_weight=1,\
+     feet_x_root=0.25,feet_y_root=0.35,com_x_ref=0.2,torso_posture_weight=1,\
+     legs_posture_weight=10";
+
+fn run(s: &Scenario, h: f64, bmi: f64, params: &str) -> Outcome {
+    let phys = wsm::cli::parse_params(s, params).unwrap();
+    let mut p = s.controller.clone();
+    p.set_optimised_physical(&phys);
+    evaluate(s, &male(h, bmi), &p, EvalOptions::default()).unwrap()
+}
+
+#[test]
+fn hand_tuned_worker_completes_scenario_b() {
+    let s = scenario_b();
+    let o = run(&s, 1.75, 24.0, HAND_TUNED);
+    let c = &o.costs;
+    eprintln!(
+        "ended {:?}; eps_p {:.4} m, eps_r {:.2} deg, f_ergo {:.4}, slide {:.2} mm, max tau ratio {:.3}",
+        o.ended,
+        c.eps_p,
+        c.eps_r,
+        c.f_ergo,
+        o.foot_slide * 1e3,
+        o.max_torque_ratio
+    );
+    assert!(o.ended.is_none(), "{:?}", o.ended);
+    assert!(c.c_perf && c.eps_p <= 0.05 && c.eps_r <= 10.0, "{c:?}");
+    assert!((c.f_suit - c.f_ergo).abs() < 1e-12 && c.f_ergo > 0.0 && c.f_ergo < 1.0);
+    assert!(o.max_torque_ratio <= 1.0 + 1e-9, "{}", o.max_torque_ratio);
+    assert!(
+        o.foot_slide < 0.005,
+        "feet slid {:.1} mm",
+        o.foot_slide * 1e3
+    );
+}
+
+#[test]
+fn standing_still_in_n_pose_keeps_the_com_within_1_cm_for_3_s() {
+    let s = scenario_b();
+    let model = dhm::build_human(&male(1.75, 24.0)).unwrap();
+    let (left, right) = feet_placements(&s, 0.0, 0.17, 0.0, 0.35);
+    let q0 = standing_configuration(&model, &left, &right).unwrap();
+    let v0 = DVector::zeros(model.nv());
+    let mut physics = add_workstation(
+        WorldBuilder::new(&model, s.simulation.physics.clone()).state(&q0, &v0),
+        &s,
+    )
+    .build()
+    .unwrap();
+    let toes: Vec<usize> = ["left_toe_extension", "right_toe_extension"]
+        .iter()
+        .map(|n| model.dofs.iter().position(|d| &d.name == n).unwrap())
+        .collect();
+    physics.lock_dofs(&toes).unwrap();
+    let mut data = dhm::Data::new(&model);
+    dhm::compute_all_terms(&model, &mut data, &q0, &v0);
+    let com0 = data.com;
+    let sole = model.sole.unwrap();
+    let extent =
+        wbc::tasks::com::support_extent(&[left, right], (0.5 * sole.length, 0.5 * sole.width));
+    let mut ctrl = wbc::Controller::new(&model, s.controller.clone()).unwrap();
+    ctrl.set_locked_dofs(&toes);
+    ctrl.set_foot_placement(wbc::Foot::Left, left);
+    ctrl.set_foot_placement(wbc::Foot::Right, right);
+    ctrl.set_posture_target(q0.rows(7, model.n_actuated()).into_owned());
+    ctrl.set_com_x_ref(wbc::tasks::com::normalized_x(com0.x, extent));
+    let mut drift: f64 = 0.0;
+    for _ in 0..1500 {
+        let (q, v) = physics.state();
+        dhm::compute_all_terms(&model, &mut data, &q, &v);
+        let v = ctrl.contact_consistent_velocity(&model, &data, &v).unwrap();
+        dhm::compute_all_terms(&model, &mut data, &q, &v);
+        drift = drift.max((data.com - com0).xy().norm());
+        let out = ctrl.step(&model, &data, &q, &v).unwrap();
+        for (t, d) in out.tau.iter().zip(&model.dofs) {
+            assert!(t.abs() <= d.tau_max + 1e-9);
+        }
+        physics.apply_torques(&out.tau).unwrap();
+        physics.step().unwrap();
+    }
+    eprintln!("N-pose 3 s: CoM horizontal drift {:.3} mm", drift * 1e3);
+    assert!(drift < 0.01, "CoM drifted {:.1} mm", drift * 1e3);
+}
+
+fn assert_early(o: &Outcome, s: &Scenario, reasons: &[Termination]) {
+    let e = o.ended.as_ref().expect("an early termination");
+    assert!(reasons.contains(&e.reason), "{e:?}");
+    assert_eq!(o.costs.f_suit, s.thresholds.p1);
+    assert!(o.simulated < 10.0);
+}
+
+#[test]
+fn feet_inside_the_belt_footprint_end_in_conveyor_collision() {
+    let s = scenario_b();
+    // Feet midpoint 5 cm behind the belt's front edge: the toes are inside its footprint.
+    let o = run(&s, 1.75, 24.0, "feet_x_root=0.4,feet_y_root=0.3");
+    assert_early(&o, &s, &[Termination::ConveyorCollision]);
+    assert!(o.ended.unwrap().time < 0.1);
+}
+
+#[test]
+fn a_tool_holder_2_m_away_ends_in_tool_not_reached() {
+    let mut s = scenario_b();
+    s.tool.holder_position = [-0.15, -2.40, 0.95];
+    let o = run(&s, 1.75, 24.0, HAND_TUNED);
+    assert_early(&o, &s, &[Termination::ToolNotReached]);
+    // Beyond trunk + arm from the hips: known before the first step.
+    assert_eq!(o.steps, 0);
+    // A grasp tolerance of 1 µm (the hand gets within 0.1 mm, not 1 µm):
+    // found at the grasp.
+    let mut s = scenario_b();
+    s.thresholds.grasp_tolerance = 1e-6;
+    let o = run(&s, 1.75, 24.0, HAND_TUNED);
+    assert_early(&o, &s, &[Termination::ToolNotReached]);
+    let grasp = s.timeline.settle + s.timeline.reach + s.timeline.grasp;
+    assert!((o.ended.unwrap().time - grasp).abs() < 0.01);
+}
+
+#[test]
+fn zero_torque_limits_end_in_a_fall_or_a_controller_failure() {
+    let mut s = scenario_b();
+    s.controller.bounds.torque_limit_scale = 0.0;
+    let o = run(&s, 1.75, 24.0, HAND_TUNED);
+    assert_early(&o, &s, &[Termination::Fall, Termination::ControllerFailure]);
+}
+
+/// SplitMix64: random genomes and morphologies without extra dependencies.
+fn splitmix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+fn random_genomes(n: usize, seed: u64) {
+    let s = scenario_b();
+    let mut st = seed;
+    let jobs: Vec<(f64, f64, Vec<f64>)> = (0..n)
+        .map(|_| {
+            let h = 1.50 + 0.45 * splitmix(&mut st);
+            let b = 16.0 + 18.0 * splitmix(&mut st);
+            (h, b, (0..10).map(|_| splitmix(&mut st)).collect())
+        })
+        .collect();
+    let outcomes: Vec<Outcome> = jobs
+        .par_iter()
+        .map(|(h, b, g)| {
+            evaluate(
+                &s,
+                &male(*h, *b),
+                &params_from_genome(&s, g),
+                EvalOptions::default(),
+            )
+            .unwrap()
+        })
+        .collect();
+    let mut reasons = std::collections::BTreeMap::new();
+    for o in &outcomes {
+        let c = &o.costs;
+        assert!(c.f_suit.is_finite() && c.f_ergo.is_finite(), "{c:?}");
+        match &o.ended {
+            Some(e) => {
+                assert_eq!(c.f_suit, s.thresholds.p1);
+                *reasons.entry(e.reason.as_str()).or_insert(0) += 1;
+            }
+            None => {
+                assert!(c.eps_p.is_finite() && c.eps_r.is_finite());
+                assert!(c.f_suit < s.thresholds.p1);
+                *reasons.entry("completed").or_insert(0) += 1;
+            }
+        }
+        assert!(o.max_torque_ratio <= 1.0 + 1e-9);
+    }
+    eprintln!("{n} random genomes: {reasons:?}");
+}
+
+#[test]
+fn fifty_random_genomes_never_panic_and_give_finite_costs() {
+    random_genomes(50, 2026);
+}
+
+#[test]
+#[ignore = "about 15 min on 2 cores; run with --ignored and report"]
+fn a_thousand_random_genomes_never_panic_and_give_finite_costs() {
+    random_genomes(1000, 7);
+}
