@@ -1,6 +1,6 @@
 //! The command-line tool's subcommands, as library functions (testable, reusable).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::activity::{EvalOptions, evaluate, params_from_genome};
 use crate::scenario::Scenario;
@@ -115,5 +115,95 @@ pub fn simulate(
             println!("plots: {} files in {}", files.len(), dir.display());
         }
     }
+    Ok(())
+}
+
+/// Arguments of `wsm campaign`.
+#[derive(Debug, Clone)]
+pub struct CampaignArgs {
+    /// Scenario file (required unless resuming).
+    pub scenario: Option<PathBuf>,
+    /// Algorithm name override.
+    pub algorithm: Option<String>,
+    /// Budget override.
+    pub evaluations: Option<u64>,
+    /// Seed override.
+    pub seed: Option<u64>,
+    /// Evaluation threads (0: all cores).
+    pub threads: usize,
+    /// Run directory.
+    pub out: Option<PathBuf>,
+    /// Run directory to resume.
+    pub resume: Option<PathBuf>,
+    /// Show the progress bar.
+    pub progress: bool,
+}
+
+/// `wsm campaign`: runs (or resumes) a campaign and writes its outputs.
+pub fn campaign(args: CampaignArgs) -> Result<(), String> {
+    let (run, dir) = match &args.resume {
+        Some(dir) => (
+            crate::campaign::resume(dir, args.threads, args.progress)?,
+            dir.clone(),
+        ),
+        None => {
+            let path = args
+                .scenario
+                .as_ref()
+                .ok_or("a scenario file is needed (or --resume DIR)")?;
+            let scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
+            let mut config = crate::campaign::CampaignConfig::from_scenario(&scenario);
+            if let Some(a) = &args.algorithm {
+                config.algorithm = a.clone();
+            }
+            if let Some(n) = args.evaluations {
+                config.evaluations = n;
+            }
+            if let Some(s) = args.seed {
+                config.seed = s;
+            }
+            config.threads = args.threads;
+            config.progress = args.progress;
+            let dir = args.out.clone().unwrap_or_else(|| {
+                let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+                PathBuf::from("runs").join(format!("{stem}-{}-{}", config.algorithm, config.seed))
+            });
+            (crate::campaign::run(scenario, &config, &dir)?, dir)
+        }
+    };
+    let files = crate::campaign::write_outputs(&run, &dir)?;
+    let r = crate::campaign::results(&run);
+    let counts = crate::outputs::status_counts(&r);
+    let evals = run.state.evaluations;
+    println!(
+        "{}: {} evaluations in {:.1} s ({:.2} evaluations/s), {}",
+        r.algorithm,
+        evals,
+        run.wall_time,
+        evals as f64 / run.wall_time.max(1e-9),
+        counts.fail_text()
+    );
+    if !run.state.finished {
+        println!(
+            "stopped before the budget; continue with --resume {}",
+            dir.display()
+        );
+    }
+    println!("run directory {}: {} files", dir.display(), files.len() + 2);
+    Ok(())
+}
+
+/// `wsm compare RUN_A RUN_B`: side-by-side and difference maps and a text summary.
+pub fn compare(a: &Path, b: &Path, out: Option<&Path>) -> Result<(), String> {
+    let read = |d: &Path| {
+        crate::outputs::read_archive_json(&d.join("archive.json"))
+            .map_err(|e| format!("{}: {e}", d.display()))
+    };
+    let (ra, rb) = (read(a)?, read(b)?);
+    let dir = out.map_or_else(|| b.join("compare"), Path::to_path_buf);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let summary = crate::outputs::compare(&ra, &rb, &dir).map_err(|e| e.to_string())?;
+    print!("{summary}");
+    println!("written to {}", dir.display());
     Ok(())
 }

@@ -14,6 +14,7 @@ pub use mtme;
 pub use wbc;
 
 pub mod activity;
+pub mod campaign;
 pub mod cli;
 pub mod human_summary;
 pub mod outputs;

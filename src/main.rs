@@ -30,6 +30,43 @@ enum Command {
         #[arg(long)]
         urdf: Option<PathBuf>,
     },
+    /// Optimise the behaviour of every morphology of a scenario's population (MTME or a
+    /// baseline) and write the run directory: archive, log, suitability map, recordings.
+    Campaign {
+        /// Scenario TOML (a bare name is looked up in assets/). Not needed with --resume.
+        scenario: Option<PathBuf>,
+        /// `mtme`, `random`, `cma-single` or `cma-all` (default: the scenario's).
+        #[arg(long)]
+        algorithm: Option<String>,
+        /// Evaluation budget (default: the scenario's).
+        #[arg(long)]
+        evaluations: Option<u64>,
+        /// RNG seed (default: the scenario's).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Evaluation threads (default: all cores). The archive does not depend on it.
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Run directory (default: runs/<scenario file stem>-<algorithm>-<seed>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Continue the campaign of this run directory from its checkpoint.
+        #[arg(long, conflicts_with_all = ["scenario", "algorithm", "evaluations", "seed", "out"])]
+        resume: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Compare two campaigns on the same grid: side-by-side and difference maps, summary.
+    Compare {
+        /// Run directory A.
+        run_a: PathBuf,
+        /// Run directory B.
+        run_b: PathBuf,
+        /// Output directory (default: RUN_B/compare).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Simulate one behaviour of one morphology on a scenario and print its costs.
     Simulate {
         /// Scenario TOML (a bare name is looked up in assets/).
@@ -55,6 +92,26 @@ enum Command {
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
+        Command::Campaign {
+            scenario,
+            algorithm,
+            evaluations,
+            seed,
+            threads,
+            out,
+            resume,
+            quiet,
+        } => wsm::cli::campaign(wsm::cli::CampaignArgs {
+            scenario,
+            algorithm,
+            evaluations,
+            seed,
+            threads,
+            out,
+            resume,
+            progress: !quiet,
+        }),
+        Command::Compare { run_a, run_b, out } => wsm::cli::compare(&run_a, &run_b, out.as_deref()),
         Command::Simulate {
             scenario,
             height,
@@ -83,31 +140,13 @@ fn run(cli: Cli) -> Result<(), String> {
             let model = build_human(&morph).map_err(|e| e.to_string())?;
             print!("{}", wsm::human_summary::summarize(&model));
             if let Some(path) = urdf {
-                write_atomic(&path, model.to_urdf().as_bytes())
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                wsm::outputs::write_atomic(&path, model.to_urdf().as_bytes())
+                    .map_err(|e| e.to_string())?;
                 println!("URDF written to {}", path.display());
             }
             Ok(())
         }
     }
-}
-
-/// Writes a file atomically: a temporary file in the same directory, then a rename.
-fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let tmp = dir.join(format!(
-        ".{}.tmp",
-        path.file_name().and_then(|n| n.to_str()).unwrap_or("out")
-    ));
-    let mut f = std::fs::File::create(&tmp)?;
-    f.write_all(bytes)?;
-    f.sync_all()?;
-    std::fs::rename(&tmp, path)
 }
 
 fn main() -> ExitCode {

@@ -120,3 +120,54 @@ def test_joint_states_and_analysis(recording):
     assert set(a["lumbar"]) == {"flexion", "lateral_bending", "axial_rotation"}
     assert len(a["joint_effort"]) == 20 and "right_shoulder" in a["joint_effort"]
     assert a["back_flexion_deg"] > 5.0
+
+
+# --- a recording of a real evaluation (`wsm simulate --record`) ---------------------------
+
+SIMULATED = ("posture_gain=250,hand_gain=6000,torque_weight=1,feet_x_root=0.25,"
+             "feet_y_root=0.35,com_x_ref=0.2,torso_posture_weight=1,legs_posture_weight=10")
+
+
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory):
+    """Decoded messages of `wsm simulate scenario_b.toml --record` (the hand-tuned
+    behaviour of tests/activity.rs, 10 s at 100 Hz)."""
+    cargo = shutil.which("cargo")
+    assert cargo, "cargo is needed to build the wsm binary"
+    out = tmp_path_factory.mktemp("mcap") / "simulated.mcap"
+    cmd = [cargo, "run", "--release", "--locked", "--quiet", "--", "simulate",
+           "scenario_b.toml", "--height", "1.75", "--bmi", "24", "--params", SIMULATED,
+           "--record", str(out)]
+    subprocess.run(cmd, cwd=ROOT, check=True, timeout=3600)
+    protobuf = DecoderFactory()
+    messages = defaultdict(list)
+    channels = {}
+    with open(out, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        for schema, channel, message in reader.iter_messages(log_time_order=False):
+            channels[channel.topic] = (channel.message_encoding, schema.name, schema.encoding)
+            if channel.message_encoding == "json":
+                decoded = json.loads(message.data)
+            else:
+                decoded = protobuf.decoder_for(channel.message_encoding, schema)(message.data)
+            messages[channel.topic].append((message.log_time, decoded))
+    return {"messages": messages, "channels": channels}
+
+
+def test_simulated_recording_has_every_channel_and_the_tool_reaches_the_holes(simulated):
+    assert simulated["channels"] == CHANNELS
+    msgs = simulated["messages"]
+    n = len(msgs["/tf"])
+    assert n == 1000 and len(msgs["/joint_states"]) == n and len(msgs["/analysis"]) == n
+    tfs = [m for _, m in msgs["/tf"]]
+    tool = [_translation(t, "tool") for t in tfs]
+    # On the holder at the start; at the end 25 cm (tool length) before the panel at x = 0.8
+    # at most, after moving well over 0.5 m.
+    assert abs(tool[0][0] - (-0.15)) < 0.01 and abs(tool[0][1] - (-0.40)) < 0.01
+    travelled = sum((a - b) ** 2 for a, b in zip(tool[0], tool[-1])) ** 0.5
+    assert travelled > 0.5
+    feet = [_translation(t, "left_foot") for t in tfs]
+    slide = max(((a[0] - feet[0][0]) ** 2 + (a[1] - feet[0][1]) ** 2) ** 0.5 for a in feet)
+    assert slide < 0.005
+    _, js = msgs["/joint_states"][n // 2]
+    assert len(js.joints) == 46 and all(j.HasField("effort") for j in js.joints)

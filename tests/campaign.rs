@@ -1,0 +1,152 @@
+//! A small real campaign end to end (issue #5): 4 morphologies of scenario B, a few dozen
+//! MTME evaluations, every output file written and readable; `wsm compare` of two runs.
+
+use std::path::{Path, PathBuf};
+
+use wsm::campaign::{CampaignConfig, results, run, write_outputs};
+use wsm::outputs;
+use wsm::results::Status;
+use wsm::scenario::Scenario;
+
+fn small_scenario() -> Scenario {
+    let text = std::fs::read_to_string("assets/scenario_b.toml").unwrap();
+    let text = text
+        .replace(
+            "heights = { min = 1.50, max = 1.95, count = 10 }",
+            "heights = { min = 1.60, max = 1.85, count = 2 }",
+        )
+        .replace(
+            "bmis = { min = 16.0, max = 34.0, count = 10 }",
+            "bmis = { min = 20.0, max = 28.0, count = 2 }",
+        );
+    let s = Scenario::from_toml_str(&text, "small scenario B").unwrap();
+    assert_eq!(s.morphologies().len(), 4, "the grid replacement must apply");
+    s
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("wsm-campaign-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
+    let be = |k: usize| u32::from_be_bytes(bytes[k..k + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+#[test]
+fn a_small_real_campaign_writes_every_output() {
+    let s = small_scenario();
+    let config = CampaignConfig {
+        algorithm: "mtme".into(),
+        evaluations: 24,
+        seed: 5,
+        threads: 0,
+        progress: false,
+    };
+    let dir = tmp("small");
+    let campaign = run(s.clone(), &config, &dir).unwrap();
+    assert_eq!(campaign.state.evaluations, 24);
+    assert!(campaign.state.finished);
+    let files = write_outputs(&campaign, &dir).unwrap();
+    for name in [
+        "resolved_scenario.toml",
+        "checkpoint.json",
+        "archive.csv",
+        "archive.json",
+        "log.csv",
+        "suitability_map.png",
+        "suitability_map.svg",
+        "fail_rate.png",
+        "parameter_maps.png",
+        "best_smallest.mcap",
+        "best_largest.mcap",
+        "best_middle.mcap",
+    ] {
+        let p = dir.join(name);
+        assert!(p.is_file(), "{name} missing");
+        assert!(
+            std::fs::metadata(&p).unwrap().len() > 100,
+            "{name} is empty"
+        );
+    }
+    assert!(files.len() >= 10);
+    // The resolved scenario reads back to the scenario as run.
+    let resolved = Scenario::from_file(&dir.join("resolved_scenario.toml")).unwrap();
+    assert_eq!(resolved.population, s.population);
+    assert_eq!(resolved.campaign.evaluations, 24);
+    // The archive CSV parses: one row per morphology, parameters inside their ranges.
+    let mut reader = csv::Reader::from_path(dir.join("archive.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    assert_eq!(&header[0], "height_m");
+    assert!(header.iter().any(|h| h == "feet_y_root"));
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 4);
+    let r = results(&campaign);
+    for (row, m) in rows.iter().zip(&r.morphologies) {
+        assert_eq!(row[0].parse::<f64>().unwrap(), m.height_m);
+        assert_ne!(
+            m.status,
+            Status::NotEvaluated,
+            "24 evaluations fill 4 tasks"
+        );
+        let f_suit: f64 = row[3].parse().unwrap();
+        assert!(f_suit.is_finite() && f_suit >= 0.0 && f_suit <= s.thresholds.p1);
+        for (k, range) in r.parameter_ranges.iter().enumerate() {
+            let v = m.parameters[k];
+            assert!(
+                v >= range[0] - 1e-9 && v <= range[1] + 1e-9,
+                "{v} outside {range:?}"
+            );
+        }
+    }
+    // The log: batches add up to the budget.
+    let log: Vec<csv::StringRecord> = csv::Reader::from_path(dir.join("log.csv"))
+        .unwrap()
+        .records()
+        .map(Result::unwrap)
+        .collect();
+    assert_eq!(log.last().unwrap()[1].parse::<u64>().unwrap(), 24);
+    // The map has its size and is not blank: many colours, cells not the background.
+    assert_eq!(
+        png_size(&dir.join("suitability_map.png")),
+        outputs::MAP_SIZE
+    );
+    let img = outputs::render_suitability_map(&r).unwrap();
+    let mut colours = std::collections::HashSet::new();
+    for y in (0..img.height).step_by(7) {
+        for x in (0..img.width).step_by(7) {
+            colours.insert(img.pixel(x, y));
+        }
+    }
+    assert!(colours.len() > 20, "{} colours", colours.len());
+    let layout = outputs::map_layout(&r);
+    let (cx, cy) = layout.cell_center(0, 0);
+    assert_ne!(img.pixel(cx as u32, cy as u32), [255, 255, 255]);
+    // The JSON archive reads back.
+    let back = outputs::read_archive_json(&dir.join("archive.json")).unwrap();
+    assert_eq!(back.morphologies.len(), 4);
+    // A second run directory with the same budget must be refused (use --resume).
+    assert!(run(s, &config, &dir).is_err());
+    // `wsm compare` of the run with itself: zero differences.
+    let cmp = dir.join("compare");
+    wsm::cli::compare(&dir, &dir, Some(&cmp)).unwrap();
+    assert!(cmp.join("summary.txt").is_file());
+    assert_eq!(png_size(&cmp.join("difference.png")), outputs::MAP_SIZE);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn unknown_algorithms_and_empty_budgets_are_errors() {
+    let s = small_scenario();
+    let mut config = CampaignConfig::from_scenario(&s);
+    config.algorithm = "simulated-annealing".into();
+    let e = run(s.clone(), &config, &tmp("bad-alg")).err().unwrap();
+    assert!(e.contains("unknown algorithm"), "{e}");
+    config.algorithm = "random".into();
+    config.evaluations = 0;
+    assert!(run(s, &config, &tmp("zero")).is_err());
+}
