@@ -1,13 +1,31 @@
 """wsm — Workstation Suitability Maps, Python interface.
 
-The first slice exposes the scaled digital human model of the Rust crate ``dhm``:
-:class:`HumanModel` builds a worker of any stature and BMI (de Leva 1996 segment
-parameters, 21 bodies, a free-floating pelvis and 46 revolute DoFs) and evaluates the
-rigid-body algorithms on it (mass matrix, bias forces, inverse dynamics, frame Jacobians,
-centre of mass). The dynamics are checked against Pinocchio loading the model's URDF.
+Does a workstation suit the *whole population* of its future workers? For every
+morphology (height × BMI) a physics-based virtual human performs the activity under a QP
+whole-body controller, Multi-Task MAP-Elites tunes the controller per morphology, and the
+result is a suitability map.
 
-Conventions (Pinocchio's free-flyer ones)
------------------------------------------
+* :class:`Scenario` — a scenario file (workstation, activity, population grid, search
+  space): :meth:`Scenario.from_toml`, :meth:`Scenario.from_dict`.
+* :func:`evaluate` — one behaviour of one worker: costs, termination, time series as numpy
+  arrays, optional MCAP recording.
+* :func:`evaluate_batch` — genomes × morphologies in parallel (GIL released), what an
+  optimiser's ``tell`` takes.
+* :func:`run_campaign` — a whole campaign, as ``wsm campaign``; the :class:`Campaign` has
+  the :class:`Archive` (best behaviour per morphology), the log, ``save``/``load``.
+* :mod:`wsm.optimizers` — ask/tell optimisers (MTME, random, CMA-ES per task, CMA-ES for
+  all) that reproduce :func:`run_campaign` exactly; :mod:`wsm.distributed` — the same
+  campaign with the evaluations on a Dask cluster; :mod:`wsm.plot` — matplotlib figures.
+* :class:`HumanModel` — the scaled digital human model of the Rust crate ``dhm``
+  (de Leva 1996 segment parameters, 21 bodies, a free-floating pelvis and 46 revolute
+  DoFs) and its rigid-body algorithms, checked against Pinocchio.
+
+Units: SI throughout (m, kg, s, N, N·m, rad), except BMI [kg/m²] and angles reported in
+degrees where the name says so (``eps_r``, ``back_flexion``). Genomes are the 10
+optimised controller parameters normalised to [0, 1] on the scenario's search ranges.
+
+Conventions of the human model (Pinocchio's free-flyer ones)
+------------------------------------------------------------
 * World frame: x forward, y left, z up; gravity is -9.81 m/s² along z.
 * ``q`` (shape ``(nq,)``, nq = 53): pelvis position [m], pelvis orientation as a unit
   quaternion ``(x, y, z, w)``, then the 46 joint angles [rad] in :attr:`HumanModel.dof_names`
@@ -20,8 +38,8 @@ Conventions (Pinocchio's free-flyer ones)
   frame origin then the angular velocity, both in world axes.
 
 Every array argument may be any array-like: it is converted with
-``np.require(x, np.float64, ["C", "A"])``. Every result is a new ``float64`` array.
-Invalid arguments raise :class:`ValueError`.
+``np.require(x, np.float64, ["C", "A"])`` (``int64`` for task indices). Every result is a
+new array. Invalid arguments raise :class:`ValueError`.
 """
 
 from __future__ import annotations
@@ -32,20 +50,39 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
+from ._campaign import Archive, Campaign, run_campaign
+from ._evaluate import BatchResult, EvaluationResult, evaluate, evaluate_batch, genome_of
+from ._scenario import ParameterSpace, Scenario
+from ._util import f64 as _f64
 
-__all__ = ["HumanModel", "__version__"]
+__all__ = [
+    "ALGORITHMS",
+    "Archive",
+    "BatchResult",
+    "Campaign",
+    "EvaluationResult",
+    "HumanModel",
+    "PARAMETER_NAMES",
+    "ParameterSpace",
+    "Scenario",
+    "__version__",
+    "distributed",
+    "evaluate",
+    "evaluate_batch",
+    "genome_of",
+    "optimizers",
+    "plot",
+    "run_campaign",
+]
 
 __version__: str = _native.__version__
 
+#: Names of the 10 optimised controller parameters, in genome order.
+PARAMETER_NAMES: List[str] = list(_native.PARAMETER_NAMES)
+#: Campaign algorithms.
+ALGORITHMS: List[str] = list(_native.ALGORITHMS)
+
 _FloatArray = npt.NDArray[np.float64]
-
-
-def _f64(x: Any) -> _FloatArray:
-    """``x`` as a C-contiguous, aligned float64 array (a copy only when needed)."""
-    try:
-        return np.require(x, np.float64, ["C", "A"])
-    except TypeError as e:
-        raise ValueError(f"expected an array of numbers: {e}") from None
 
 
 class HumanModel:
@@ -210,3 +247,6 @@ class HumanModel:
     def com_jacobian(self, q: npt.ArrayLike) -> _FloatArray:
         """Centre-of-mass Jacobian, shape ``(3, nv)``: ċ = J_com(q) ν [m/s]."""
         return self._m.com_jacobian(_f64(q))
+
+
+from . import distributed, optimizers, plot  # noqa: E402  (they import the names above)

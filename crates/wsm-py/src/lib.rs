@@ -1,26 +1,43 @@
-//! # `wsm._native` — Python bindings of the wsm digital human model
+//! # `wsm._native` — Python bindings of wsm
 //!
-//! The private extension module behind the `wsm` Python package (`python/wsm/`). It exposes
-//! one class, [`HumanModel`]: a scaled [`dhm`] human (height × BMI × sex) and the
-//! rigid-body algorithms on it, every result a new numpy `float64` array.
+//! The private extension module behind the `wsm` Python package (`python/wsm/`):
 //!
-//! Contract of every method taking arrays:
-//! * arrays must be 1-D, `float64`, C-contiguous and aligned numpy arrays of the right
-//!   length, with finite values; anything else raises `ValueError` (rust-numpy's
-//!   `as_slice()` would silently read a Fortran-ordered array, so contiguity is checked
-//!   explicitly). The Python facade (`wsm.HumanModel`) passes every input through
-//!   `np.require(x, np.float64, ["C", "A"])` first, so users can hand it any array-like;
+//! * [`HumanModel`]: a scaled [`dhm`] human (height × BMI × sex) and the rigid-body
+//!   algorithms on it, every result a new numpy `float64` array;
+//! * `Scenario` ([`scenario`]): a validated scenario and its population grid;
+//! * `evaluate`, `evaluate_batch` ([`evaluation`]): the activity for one behaviour (costs,
+//!   time series, MCAP recording) or for a batch of genomes × morphologies in parallel;
+//! * `run_campaign`, `CampaignData` ([`campaign`]): a whole campaign, as `wsm campaign`,
+//!   and its archive/log, saved and loaded as a run directory;
+//! * `Optimizer` ([`optimizer`]): the campaign's ask/tell state machine, so that a
+//!   Python driver (a Dask cluster, say) reproduces `run_campaign` exactly.
+//!
+//! Contract of every function taking arrays:
+//! * arrays must be numpy arrays of the documented dtype (`float64`, `int64`, `bool`),
+//!   shape, C-contiguous and aligned, with finite values (unless documented otherwise,
+//!   as the optional costs of `Optimizer.tell`); anything else raises
+//!   `ValueError` (rust-numpy's `as_slice()` would silently read a Fortran-ordered array,
+//!   so contiguity is checked explicitly). The Python facade passes every input through
+//!   `np.require(x, dtype, ["C", "A"])` first, so users can hand it any array-like;
 //! * the pelvis quaternion q[3..7] (x, y, z, w) must be of unit norm within 1e-6: the
 //!   algorithms (like Pinocchio's) assume a normalised quaternion;
 //! * the computation itself runs with the GIL released (`py.detach`), so threads of a
 //!   Dask or `concurrent.futures` pool evaluate models in parallel;
 //! * nothing panics on user input; a panic inside the model (a bug) surfaces as
-//!   `pyo3_runtime.PanicException`, never as an interpreter crash.
+//!   `pyo3_runtime.PanicException`, never as an interpreter crash (a panic inside an
+//!   evaluation of a batch is a failed evaluation, as in a campaign).
 //!
 //! Conventions (Pinocchio's free flyer): q ∈ ℝ⁵³ = (pelvis position [m], pelvis
 //! quaternion (x, y, z, w), 46 joint angles [rad]); ν ∈ ℝ⁵² = (pelvis linear [m/s] and
 //! angular [rad/s] velocity in the pelvis frame, 46 joint rates [rad/s]); world z up,
 //! gravity −9.81 m/s² along z.
+
+mod args;
+mod campaign;
+mod convert;
+mod evaluation;
+mod optimizer;
+mod scenario;
 
 use std::sync::{Mutex, MutexGuard};
 
@@ -31,17 +48,13 @@ use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray,
     PyUntypedArrayMethods,
 };
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
+use args::value_error;
+
 /// Tolerance on the norm of the pelvis quaternion: |‖quat‖ − 1| must not exceed it.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
-
-/// A `ValueError` with a message.
-fn value_error(msg: impl Into<String>) -> PyErr {
-    PyValueError::new_err(msg.into())
-}
 
 /// Copies a 1-D `float64` numpy array of length `len` into a [`DVector`], checking type,
 /// dimension, length, C-contiguity, alignment and finiteness. `what` names the argument
@@ -401,6 +414,14 @@ impl HumanModel {
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<HumanModel>()?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<optimizer::PyOptimizer>()?;
+    m.add_class::<campaign::CampaignData>()?;
+    m.add_function(wrap_pyfunction!(evaluation::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluation::evaluate_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::run_campaign, m)?)?;
+    m.add("PARAMETER_NAMES", wsm::wbc::OPTIMISED_NAMES.to_vec())?;
+    m.add("ALGORITHMS", campaign::ALGORITHMS.to_vec())?;
     m.add("QUATERNION_NORM_TOLERANCE", QUATERNION_NORM_TOLERANCE)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
