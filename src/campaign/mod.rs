@@ -94,8 +94,9 @@ fn options(s: &Scenario, dir: &Path, threads: usize) -> CampaignOptions {
 }
 
 /// A progress bar (evaluations, evaluations/s, ETA, fail rate, mean f_suit) fed by the
-/// campaign's per-batch log.
-fn progress_bar(show: bool, budget: u64, done: u64) -> ProgressBar {
+/// campaign's per-batch log ([`on_batch`]); hidden unless `show`. `done` evaluations are
+/// already counted (a resumed campaign).
+pub fn progress_bar(show: bool, budget: u64, done: u64) -> ProgressBar {
     if !show {
         return ProgressBar::hidden();
     }
@@ -112,7 +113,9 @@ fn progress_bar(show: bool, budget: u64, done: u64) -> ProgressBar {
     bar
 }
 
-fn on_batch(bar: &ProgressBar) -> impl FnMut(&LogRow) -> ControlFlow<()> + '_ {
+/// The per-batch callback of a campaign that moves `bar` and shows the fail rate and the
+/// mean f_suit.
+pub fn on_batch(bar: &ProgressBar) -> impl FnMut(&LogRow) -> ControlFlow<()> + '_ {
     move |row: &LogRow| {
         bar.set_position(row.evaluations);
         bar.set_message(format!(

@@ -69,27 +69,30 @@ pub fn read_archive_json(path: &Path) -> Result<CampaignResults, OutputError> {
     Ok(raw.into())
 }
 
+/// Columns of `log.csv`, in order.
+pub const LOG_COLUMNS: [&str; 13] = [
+    "batch",
+    "evaluations",
+    "batch_evaluations",
+    "improvements",
+    "errors",
+    "t_size",
+    "filled",
+    "fill_ratio",
+    "fail_rate",
+    "mean_cost",
+    "median_cost",
+    "p5_cost",
+    "p95_cost",
+];
+
 /// Writes the evaluation log, one row per batch and one column per field, the archive
 /// statistics flattened: `batch, evaluations, batch_evaluations, improvements, errors,
 /// t_size, filled, fill_ratio, fail_rate, mean_cost, median_cost, p5_cost, p95_cost`
 /// (`None` as an empty cell).
 pub fn write_log_csv(rows: &[mtme::LogRow], path: &Path) -> Result<(), OutputError> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "batch",
-        "evaluations",
-        "batch_evaluations",
-        "improvements",
-        "errors",
-        "t_size",
-        "filled",
-        "fill_ratio",
-        "fail_rate",
-        "mean_cost",
-        "median_cost",
-        "p5_cost",
-        "p95_cost",
-    ])?;
+    w.write_record(LOG_COLUMNS)?;
     for row in rows {
         // Exhaustive destructuring: a new field fails to compile here instead of being lost.
         let mtme::LogRow {

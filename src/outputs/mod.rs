@@ -24,7 +24,9 @@ mod params;
 mod series_plots;
 mod stats;
 
-pub use archive::{read_archive_json, write_archive_csv, write_archive_json, write_log_csv};
+pub use archive::{
+    LOG_COLUMNS, read_archive_json, write_archive_csv, write_archive_json, write_log_csv,
+};
 pub use atomic::write_atomic;
 pub use color::{green_scale, red_scale, viridis};
 pub use compare::{compare, compare_summary};

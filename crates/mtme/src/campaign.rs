@@ -25,8 +25,8 @@ use serde::{Deserialize, Serialize};
 use crate::archive::ArchiveStats;
 use crate::checkpoint::{load_json, save_json};
 use crate::error::MtmeError;
-use crate::eval::{Evaluator, evaluate_safely};
-use crate::optimizer::Optimizer;
+use crate::eval::{Evaluator, Meta, evaluate_safely};
+use crate::optimizer::{Optimizer, TellReport};
 
 /// Version of the checkpoint format.
 pub const CHECKPOINT_FORMAT: u32 = 1;
@@ -81,6 +81,30 @@ pub struct CampaignState<O> {
     pub log: Vec<LogRow>,
     /// Whether the budget is spent (or the optimiser had nothing left to propose).
     pub finished: bool,
+}
+
+impl<O> CampaignState<O> {
+    /// Logs a batch the optimiser has just been told (its [`TellReport`]): appends its
+    /// [`LogRow`] (archive statistics after the batch) and updates the evaluation count.
+    /// What [`continue_campaign`] does after every batch; for drivers that ask and tell
+    /// themselves (the Python bindings) so that their log is the same.
+    pub fn record_batch<M: Meta>(&mut self, report: &TellReport) -> LogRow
+    where
+        O: Optimizer<M>,
+    {
+        let row = LogRow {
+            batch: self.log.len() as u64,
+            evaluations: self.optimizer.evaluations(),
+            batch_evaluations: report.evaluations,
+            improvements: report.improvements,
+            errors: report.errors,
+            t_size: report.t_size,
+            stats: self.optimizer.archive().stats(),
+        };
+        self.evaluations = row.evaluations;
+        self.log.push(row.clone());
+        row
+    }
 }
 
 impl<O> CampaignState<O> {
@@ -222,17 +246,7 @@ where
                 .collect::<Vec<_>>()
         });
         let report = state.optimizer.tell(batch, results)?;
-        let row = LogRow {
-            batch: state.log.len() as u64,
-            evaluations: state.optimizer.evaluations(),
-            batch_evaluations: report.evaluations,
-            improvements: report.improvements,
-            errors: report.errors,
-            t_size: report.t_size,
-            stats: state.optimizer.archive().stats(),
-        };
-        state.evaluations = row.evaluations;
-        state.log.push(row.clone());
+        let row = state.record_batch(&report);
         let stop = progress(&row).is_break();
         if let (Some(n), Some(next)) = (every, next_checkpoint)
             && row.evaluations >= next

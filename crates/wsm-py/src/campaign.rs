@@ -6,7 +6,6 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
@@ -24,22 +23,7 @@ use crate::scenario::{N_PARAMS, PyScenario};
 /// Algorithm names (the scenario's `campaign.algorithm` values).
 pub(crate) const ALGORITHMS: [&str; 4] = ["mtme", "random", "cma-single", "cma-all"];
 
-/// Columns of `log.csv` (see `wsm::outputs::write_log_csv`).
-const LOG_COLUMNS: [&str; 13] = [
-    "batch",
-    "evaluations",
-    "batch_evaluations",
-    "improvements",
-    "errors",
-    "t_size",
-    "filled",
-    "fill_ratio",
-    "fail_rate",
-    "mean_cost",
-    "median_cost",
-    "p5_cost",
-    "p95_cost",
-];
+use wsm::outputs::LOG_COLUMNS;
 
 /// An algorithm given as a name (`mtme`, `random`, `cma-single`, `cma-all`) or as a dict
 /// `{"algorithm": name, **settings}` (e.g. `{"algorithm": "mtme", "batch_size": 20}`).
@@ -112,22 +96,6 @@ pub(crate) fn new_campaign(
     })
 }
 
-/// The progress bar of `wsm campaign` (hidden unless `show`).
-fn progress_bar(show: bool, budget: u64) -> ProgressBar {
-    if !show {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(budget);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {pos}/{len} evals, {per_sec}, ETA {eta} | {msg}",
-        )
-        .expect("a valid template")
-        .progress_chars("=> "),
-    );
-    bar
-}
-
 /// Runs a campaign (see `wsm.run_campaign`). With `out_dir`, exactly `wsm campaign`:
 /// the run directory with its checkpoint, archive, log, figures and recordings. Without,
 /// the same campaign in memory (no file written); Ctrl-C stops it at the next batch.
@@ -185,7 +153,8 @@ pub(crate) fn run_campaign(
         threads: threads.unwrap_or(0),
         ..CampaignOptions::default()
     };
-    let bar = progress_bar(progress, evaluations);
+    let bar = wsm::campaign::progress_bar(progress, evaluations, 0);
+    let mut show = wsm::campaign::on_batch(&bar);
     let mut interrupted: Option<PyErr> = None;
     let result = py.detach(|| {
         wsm::mtme::run_campaign(
@@ -194,14 +163,7 @@ pub(crate) fn run_campaign(
             evaluations,
             &options,
             |row: &LogRow| {
-                bar.set_position(row.evaluations);
-                bar.set_message(format!(
-                    "fail rate {:.0} %, mean f_suit {}",
-                    100.0 * row.stats.fail_rate,
-                    row.stats
-                        .mean_cost
-                        .map_or("-".to_string(), |c| format!("{c:.3}"))
-                ));
+                let _ = show(row);
                 match Python::attach(|py| py.check_signals()) {
                     Ok(()) => ControlFlow::Continue(()),
                     Err(e) => {

@@ -9,7 +9,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use wsm::campaign::{Campaign, CampaignOptimizer, EvalMeta};
-use wsm::mtme::{CampaignState, Candidate, Evaluation, LogRow, Optimizer};
+use wsm::mtme::{CampaignState, Candidate, Evaluation, Optimizer};
 
 use crate::args::{bool_vector, f64_vector, optional_strings, rows_out, value_error};
 use crate::campaign::{CampaignData, algorithm_arg, archive_out, log_out, new_campaign};
@@ -149,17 +149,7 @@ impl PyOptimizer {
             .tell(told, results)
             .map_err(|e| value_error(e.to_string()))?;
         self.pending.clear();
-        let row = LogRow {
-            batch: state.log.len() as u64,
-            evaluations: state.optimizer.evaluations(),
-            batch_evaluations: report.evaluations,
-            improvements: report.improvements,
-            errors: report.errors,
-            t_size: report.t_size,
-            stats: state.optimizer.archive().stats(),
-        };
-        state.evaluations = row.evaluations;
-        state.log.push(row);
+        state.record_batch(&report);
         if state.evaluations >= state.budget {
             state.finished = true;
         }
