@@ -43,11 +43,22 @@ pub struct ToolSpec {
     pub shapes: Vec<CollisionShape>,
 }
 
+/// What a fixed box of the workstation does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum BoxKind {
+    /// Collides with the human and the tool.
+    Solid,
+    /// Collides with the tool only.
+    ToolSupport,
+    /// Detects, exerts no force.
+    Sensor,
+}
+
 struct StaticBox {
     name: String,
     pose: Isometry3<f64>,
     half_extents: Vector3<f64>,
-    sensor: bool,
+    kind: BoxKind,
 }
 
 /// Builds a [`PhysicsHuman`]: the human of a dhm model, the ground plane z = 0 and the
@@ -69,7 +80,6 @@ pub struct WorldBuilder<'a> {
     q0: DVector<f64>,
     v0: DVector<f64>,
     statics: Vec<StaticBox>,
-    tool_only: Vec<usize>,
     tool: Option<ToolSpec>,
 }
 
@@ -82,7 +92,6 @@ impl<'a> WorldBuilder<'a> {
             q0: model.neutral.clone(),
             v0: DVector::zeros(model.nv()),
             statics: Vec::new(),
-            tool_only: Vec::new(),
             tool: None,
         }
     }
@@ -94,53 +103,40 @@ impl<'a> WorldBuilder<'a> {
         self
     }
 
-    /// A fixed, solid box (conveyor belt, panel, tool holder): contacts with the human and
-    /// the tool. `pose` is the box centre and orientation; `half_extents` along its axes.
-    pub fn static_box(
-        mut self,
-        name: &str,
-        pose: Isometry3<f64>,
-        half_extents: Vector3<f64>,
-    ) -> Self {
-        self.statics.push(StaticBox {
-            name: name.into(),
-            pose,
-            half_extents,
-            sensor: false,
-        });
-        self
+    /// A fixed, solid box (conveyor belt, panel): contacts with the human and the tool.
+    /// `pose` is the box centre and orientation; `half_extents` along its axes.
+    pub fn static_box(self, name: &str, pose: Isometry3<f64>, half_extents: Vector3<f64>) -> Self {
+        self.with_box(name, pose, half_extents, BoxKind::Solid)
     }
 
     /// A fixed box that supports the tool only: the human passes through it (a tool
     /// holder is a hook or a cradle the hand closes around, not a shelf the hand rests on).
     pub fn tool_support_box(
-        mut self,
+        self,
         name: &str,
         pose: Isometry3<f64>,
         half_extents: Vector3<f64>,
     ) -> Self {
-        self.statics.push(StaticBox {
-            name: name.into(),
-            pose,
-            half_extents,
-            sensor: false,
-        });
-        self.tool_only.push(self.statics.len() - 1);
-        self
+        self.with_box(name, pose, half_extents, BoxKind::ToolSupport)
     }
 
     /// A fixed sensor box: detects the bodies inside it, exerts no force.
-    pub fn sensor_box(
+    pub fn sensor_box(self, name: &str, pose: Isometry3<f64>, half_extents: Vector3<f64>) -> Self {
+        self.with_box(name, pose, half_extents, BoxKind::Sensor)
+    }
+
+    fn with_box(
         mut self,
         name: &str,
         pose: Isometry3<f64>,
         half_extents: Vector3<f64>,
+        kind: BoxKind,
     ) -> Self {
         self.statics.push(StaticBox {
             name: name.into(),
             pose,
             half_extents,
-            sensor: true,
+            kind,
         });
         self
     }
@@ -181,9 +177,10 @@ impl<'a> WorldBuilder<'a> {
                 .collision_groups(groups(GROUND_GROUP, HUMAN_GROUP | TOOL_GROUP)),
         );
         let mut objects = Vec::new();
-        for (i, b) in self.statics.iter().enumerate() {
+        for b in &self.statics {
             let e = b.half_extents;
-            let filter = if self.tool_only.contains(&i) {
+            let sensor = b.kind == BoxKind::Sensor;
+            let filter = if b.kind == BoxKind::ToolSupport {
                 TOOL_GROUP
             } else {
                 HUMAN_GROUP | TOOL_GROUP
@@ -191,14 +188,14 @@ impl<'a> WorldBuilder<'a> {
             let collider = world.colliders.insert(
                 ColliderBuilder::cuboid(e.x, e.y, e.z)
                     .position(convert::pose(&b.pose))
-                    .sensor(b.sensor)
+                    .sensor(sensor)
                     .friction(s.friction)
                     .collision_groups(groups(STATIC_GROUP, filter)),
             );
             objects.push(WorldObject {
                 name: b.name.clone(),
                 collider,
-                sensor: b.sensor,
+                sensor,
             });
         }
 
