@@ -92,8 +92,9 @@ pub fn simulate(
         outcome.steps
     );
     println!(
-        "feet slide {:.1} mm, max |tau|/tau_max {:.3}",
+        "feet slide {:.1} mm, sole tilt {:.2} deg, max |tau|/tau_max {:.3}",
         outcome.foot_slide * 1e3,
+        outcome.foot_tilt_deg,
         outcome.max_torque_ratio
     );
     if let Some(series) = &outcome.series {

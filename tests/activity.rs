@@ -40,12 +40,13 @@ fn hand_tuned_worker_completes_scenario_b() {
     let o = run(&s, 1.75, 24.0, HAND_TUNED);
     let c = &o.costs;
     eprintln!(
-        "ended {:?}; eps_p {:.4} m, eps_r {:.2} deg, f_ergo {:.4}, slide {:.2} mm, max tau ratio {:.3}",
+        "ended {:?}; eps_p {:.4} m, eps_r {:.2} deg, f_ergo {:.4}, slide {:.2} mm, tilt {:.2} deg, max tau ratio {:.3}",
         o.ended,
         c.eps_p,
         c.eps_r,
         c.f_ergo,
         o.foot_slide * 1e3,
+        o.foot_tilt_deg,
         o.max_torque_ratio
     );
     assert!(o.ended.is_none(), "{:?}", o.ended);
@@ -56,6 +57,34 @@ fn hand_tuned_worker_completes_scenario_b() {
         o.foot_slide < 0.005,
         "feet slid {:.1} mm",
         o.foot_slide * 1e3
+    );
+    // The soles stay flat: well inside the 5° at which a foot counts as rolled over.
+    assert!(
+        o.foot_tilt_deg < 2.0,
+        "a sole tilted {:.2}°",
+        o.foot_tilt_deg
+    );
+}
+
+#[test]
+fn a_sole_that_tilts_or_lifts_beyond_its_threshold_ends_in_a_fall() {
+    // The hand-tuned run tilts its soles by a few tenths of a degree (soft contacts):
+    // with thresholds below that, the same run must end as a fall when it crosses them.
+    let mut s = scenario_b();
+    s.thresholds.foot_tilt_deg = 0.05;
+    let o = run(&s, 1.75, 24.0, HAND_TUNED);
+    assert_early(&o, &s, &[Termination::Fall]);
+    let e = o.ended.as_ref().unwrap();
+    assert!(e.detail.contains("tilted"), "{e:?}");
+    assert!(o.foot_tilt_deg > 0.05, "{}", o.foot_tilt_deg);
+    let mut s = scenario_b();
+    s.thresholds.foot_lift = 1e-6;
+    let o = run(&s, 1.75, 24.0, HAND_TUNED);
+    assert_early(&o, &s, &[Termination::Fall]);
+    assert!(
+        o.ended.as_ref().unwrap().detail.contains("lifted"),
+        "{:?}",
+        o.ended
     );
 }
 

@@ -108,6 +108,16 @@ fn semantic_errors_name_key_and_line() {
             "tool.holder_position",
         ),
         (
+            "foot_tilt_deg = 5.0",
+            "foot_tilt_deg = -5.0",
+            "thresholds.foot_tilt_deg",
+        ),
+        (
+            "contact_settle = 0.1",
+            "contact_settle = -0.1",
+            "simulation.contact_settle",
+        ),
+        (
             "algorithm = \"mtme\"",
             "algorithm = \"ga\"",
             "campaign.algorithm",

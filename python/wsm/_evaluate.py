@@ -35,6 +35,9 @@ class EvaluationResult:
     ``status`` is ``"suitable"`` (completed, C_perf met), ``"inaccurate"`` (completed
     without C_perf) or ``"terminated"`` (ended early: ``termination`` gives the reason,
     ``termination_time`` [s] and ``termination_detail`` the circumstances).
+    ``foot_slide`` [m] and ``foot_tilt_deg`` [deg] are the largest horizontal slide and
+    tilt from flat of either sole in the physics; ``max_torque_ratio`` the largest
+    |τ|/τ_max applied.
 
     Time series (``None`` when evaluated with ``series=False``), one row per recorded
     sample (every ``simulation.record_every`` control steps): ``t`` [s], ``q`` (n, 53)
@@ -60,6 +63,7 @@ class EvaluationResult:
     simulated: float
     steps: int
     foot_slide: float
+    foot_tilt_deg: float
     max_torque_ratio: float
     timing: Dict[str, float]
     genome: FloatArray
@@ -256,6 +260,7 @@ def evaluate(
         simulated=d["simulated"],
         steps=d["steps"],
         foot_slide=d["foot_slide"],
+        foot_tilt_deg=d["foot_tilt_deg"],
         max_torque_ratio=d["max_torque_ratio"],
         timing=d["timing"],
         genome=d["genome"],

@@ -125,6 +125,8 @@ mod tests {
             p2: 1000.0,
             grasp_tolerance: 0.05,
             fall_pelvis_drop: 0.25,
+            foot_tilt_deg: 5.0,
+            foot_lift: 0.02,
         }
     }
 

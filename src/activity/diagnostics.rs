@@ -47,6 +47,10 @@ pub fn log_state(
             v_estimate_max = v_estimate.amax(),
             f_left = fc.left.normal_force,
             f_right = fc.right.normal_force,
+            points_left = fc.left.points,
+            points_right = fc.right.points,
+            cop_left = ?fc.left.cop.map(|c| [c.x, c.y]),
+            cop_right = ?fc.right.cop.map(|c| [c.x, c.y]),
             ok = solved,
             "step"
         );
@@ -72,6 +76,8 @@ pub fn log_qp(model: &Model, out: &StepOutput) {
         dv_max = out.dv.amax(),
         dv_dof = dof_name(model, out.dv.iamax()),
         limits_relaxed = out.limits_relaxed,
+        fz_left = out.wrenches[0].map_or(0.0, |w| w[2]),
+        fz_right = out.wrenches[1].map_or(0.0, |w| w[2]),
         "qp"
     );
 }

@@ -57,6 +57,8 @@ pub struct Outcome {
     /// Largest horizontal displacement of either foot from where it was placed [m]
     /// (physics; the controller assumes 0).
     pub foot_slide: f64,
+    /// Largest tilt of either sole from flat over the run [deg] (physics).
+    pub foot_tilt_deg: f64,
     /// Largest |τ_i| / τ_max,i applied over the run.
     pub max_torque_ratio: f64,
     /// Wall time breakdown.
@@ -88,6 +90,7 @@ struct Run<'a> {
     effort: Vec<f64>,
     steps: usize,
     foot_slide: f64,
+    foot_tilt_deg: f64,
     max_torque_ratio: f64,
 }
 
@@ -115,6 +118,7 @@ pub fn evaluate(
         effort: Vec::new(),
         steps: 0,
         foot_slide: 0.0,
+        foot_tilt_deg: 0.0,
         max_torque_ratio: 0.0,
     };
     let result = run.simulate(model, params);
@@ -131,6 +135,7 @@ pub fn evaluate(
         simulated,
         steps: run.steps,
         foot_slide: run.foot_slide,
+        foot_tilt_deg: run.foot_tilt_deg,
         max_torque_ratio: run.max_torque_ratio,
         timing: run.timing,
         series: run.series,
@@ -209,6 +214,18 @@ impl Run<'_> {
         let conveyor = physics
             .object_id("conveyor")
             .expect("the workstation has a conveyor");
+        // The statue settles on its soft contacts before the controller takes over.
+        let pelvis_z0 = q0[2];
+        physics.hold_joints(true);
+        let settle_steps = (s.simulation.contact_settle / s.simulation.physics.dt).round() as usize;
+        for _ in 0..settle_steps {
+            let tp = Instant::now();
+            let stepped = physics.step();
+            self.timing.physics += tp.elapsed().as_secs_f64();
+            stepped.map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
+            self.check_safety(&physics, conveyor, pelvis_z0, 0.0)?;
+        }
+        physics.hold_joints(false);
         // The controller's model; after the grasp it carries the tool and its tip frame.
         let mut ctrl_model = model.clone();
         let mut data = Data::new(&ctrl_model);
@@ -237,7 +254,6 @@ impl Run<'_> {
         let gaze_frame = frame_placement(&model, &data, model.frame_id("gaze").expect("gaze"));
         let gaze_start = gaze_frame * nalgebra::Point3::new(1.0, 0.0, 0.0);
         let gaze_start = gaze_start.coords;
-        let pelvis_z0 = q0[2];
         let dt = s.simulation.physics.dt;
         let n_steps = (timeline.duration / dt).round() as usize;
         let lumbar = lumbar_dofs(&model);
@@ -249,11 +265,13 @@ impl Run<'_> {
         // Sole centres (the contact frames), measured in the physics.
         let soles = ["left_sole", "right_sole"]
             .map(|f| model.frames[model.frame_id(f).expect("sole frame")].placement);
-        let sole_position = |physics: &PhysicsHuman, k: usize| {
+        let sole_pose = |physics: &PhysicsHuman, k: usize| {
             physics
                 .body_pose(feet_bodies[k])
-                .map_or(Vector3::zeros(), |p| (p * soles[k]).translation.vector)
+                .map_or(Isometry3::identity(), |p| p * soles[k])
         };
+        let sole_position =
+            |physics: &PhysicsHuman, k: usize| sole_pose(physics, k).translation.vector;
         let feet_start = [sole_position(&physics, 0), sole_position(&physics, 1)];
         let mut grasped = false;
         let mut predicted: Option<DVector<f64>> = None;
@@ -365,10 +383,34 @@ impl Run<'_> {
             self.steps += 1;
             stepped.map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
             for (k, p0) in feet_start.iter().enumerate() {
-                let slide = (sole_position(&physics, k) - p0).xy().norm();
+                let pose = sole_pose(&physics, k);
+                let slide = (pose.translation.vector - p0).xy().norm();
                 if slide > self.foot_slide {
                     tracing::trace!(t, foot = k, slide, "foot slide");
                     self.foot_slide = slide;
+                }
+                let tilt = (pose.rotation * Vector3::z())
+                    .angle(&Vector3::z())
+                    .to_degrees();
+                self.foot_tilt_deg = self.foot_tilt_deg.max(tilt);
+                let lift = pose.translation.vector.z - p0.z;
+                let side = ["left", "right"][k];
+                let th = &s.thresholds;
+                if tilt > th.foot_tilt_deg {
+                    return Err(end(
+                        Termination::Fall,
+                        t + dt,
+                        format!(
+                            "the {side} sole tilted {tilt:.1}° from flat: the foot rolls over its edge"
+                        ),
+                    ));
+                }
+                if lift > th.foot_lift {
+                    return Err(end(
+                        Termination::Fall,
+                        t + dt,
+                        format!("the {side} sole lifted {:.0} mm off the ground", lift * 1e3),
+                    ));
                 }
             }
             self.check_safety(&physics, conveyor, pelvis_z0, t + dt)?;

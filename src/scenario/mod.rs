@@ -173,6 +173,22 @@ pub struct Thresholds {
     pub grasp_tolerance: f64,
     /// A fall: the pelvis lower than its start by this much [m].
     pub fall_pelvis_drop: f64,
+    /// A fall: a sole tilted from flat by more than this [deg] (the foot rolls over an
+    /// edge: the flat foot contact the controller relies on is lost). Default 5
+    /// (docs/physics.md: healthy behaviours stay below 1°).
+    #[serde(default = "default_foot_tilt_deg")]
+    pub foot_tilt_deg: f64,
+    /// A fall: a sole lifted above where it stood by more than this [m]. Default 0.02.
+    #[serde(default = "default_foot_lift")]
+    pub foot_lift: f64,
+}
+
+fn default_foot_tilt_deg() -> f64 {
+    5.0
+}
+
+fn default_foot_lift() -> f64 {
+    0.02
 }
 
 /// A set of values: an equally spaced range or an explicit list.
@@ -312,6 +328,12 @@ pub struct Simulation {
     /// not move, and a free 0.1 kg toe link is the first thing to go unstable on soft
     /// contacts (docs/physics.md).
     pub locked_dofs: Vec<String>,
+    /// Physics time [s] the worker stands as a rigid statue (joints held, no controller)
+    /// before the activity starts, so that the soft ground contacts carry its weight when
+    /// the rigid-contact controller takes over. Not part of the activity's time. Default
+    /// 0.1 (docs/physics.md: without it the feet start unloaded and a stiff behaviour can
+    /// make an ankle diverge within the first 0.1 s).
+    pub contact_settle: f64,
 }
 
 impl Default for Simulation {
@@ -320,6 +342,7 @@ impl Default for Simulation {
             record_every: 5,
             physics: crate::physics::PhysicsSettings::default(),
             locked_dofs: vec!["left_toe_extension".into(), "right_toe_extension".into()],
+            contact_settle: 0.1,
         }
     }
 }

@@ -152,6 +152,8 @@ impl Scenario {
         positive("thresholds.p2", th.p2)?;
         positive("thresholds.grasp_tolerance", th.grasp_tolerance)?;
         positive("thresholds.fall_pelvis_drop", th.fall_pelvis_drop)?;
+        positive("thresholds.foot_tilt_deg", th.foot_tilt_deg)?;
+        positive("thresholds.foot_lift", th.foot_lift)?;
         for (name, r) in wbc::params::OPTIMISED_NAMES
             .iter()
             .zip(self.search.ranges())
@@ -173,6 +175,7 @@ impl Scenario {
                 "time steps above 20 ms are not accurate for this model",
             );
         }
+        non_negative("simulation.contact_settle", self.simulation.contact_settle)?;
         if self.simulation.record_every == 0 {
             return fail("simulation.record_every", "must be ≥ 1");
         }

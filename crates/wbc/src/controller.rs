@@ -299,7 +299,8 @@ impl<S: QpSolver> Controller<S> {
     }
 
     /// The measured velocity as this controller's rigid-contact model sees it: `v` with
-    /// the velocity of the active contact frames removed by a plastic impact
+    /// the velocity of the active contact frames and of the locked DoFs
+    /// ([`Controller::set_locked_dofs`]) removed by a plastic impact
     /// ([`crate::estimation::contact_consistent_velocity`]). Use it, with the terms of
     /// `data` recomputed, when the plant's contacts are compliant.
     pub fn contact_consistent_velocity(
@@ -314,7 +315,8 @@ impl<S: QpSolver> Controller<S> {
             .filter(|c| c.active)
             .map(|c| c.frame)
             .collect();
-        crate::estimation::contact_consistent_velocity(model, data, &frames, v)
+        let locked: Vec<usize> = (0..self.locked.len()).filter(|&j| self.locked[j]).collect();
+        crate::estimation::contact_consistent_velocity(model, data, &frames, &locked, v)
     }
 
     /// The QP of the last step (for inspection and benchmarks).

@@ -28,27 +28,44 @@ use nalgebra::{DMatrix, DVector, Matrix6xX};
 use crate::WbcError;
 
 /// Projects `v` (nv) onto the velocities that keep every frame in `contacts` still
-/// (6D), dynamically consistently. `data` must hold the mass matrix and the kinematics of
-/// the current q (`dhm::compute_all_terms`). Returns `v` unchanged when `contacts` is
-/// empty.
+/// (6D) and every actuated DoF in `locked` (indices into `model.dofs`) at rest,
+/// dynamically consistently. `data` must hold the mass matrix and the kinematics of the
+/// current q (`dhm::compute_all_terms`). Returns `v` unchanged when both are empty.
 ///
-/// Errors: the mass matrix or the contact-space inertia J_c M⁻¹ J_cᵀ (12×12 for two feet)
-/// is not positive definite (a singular contact configuration or a corrupted state).
+/// Locked DoFs are held kinematically by the plant (the toes in the activity): treating
+/// them as free here would let the impact push velocity into them, which the controller
+/// then brakes at −ν/dt while the plant never moved them (measured: 150–600 rad/s² of
+/// phantom toe acceleration in the first steps, feeding an ankle divergence).
+///
+/// Errors: the mass matrix or the constraint-space inertia J M⁻¹ Jᵀ (12 + locked rows
+/// for two feet) is not positive definite (a singular contact configuration or a
+/// corrupted state).
 pub fn contact_consistent_velocity(
     model: &Model,
     data: &Data,
     contacts: &[FrameId],
+    locked: &[usize],
     v: &DVector<f64>,
 ) -> Result<DVector<f64>, WbcError> {
-    if contacts.is_empty() {
+    if contacts.is_empty() && locked.is_empty() {
         return Ok(v.clone());
     }
     let nv = model.nv();
-    let mut jc = DMatrix::zeros(6 * contacts.len(), nv);
+    let rows = 6 * contacts.len() + locked.len();
+    let mut jc = DMatrix::zeros(rows, nv);
     let mut j6 = Matrix6xX::zeros(nv);
     for (k, &f) in contacts.iter().enumerate() {
         frame_jacobian(model, data, f, &mut j6);
         jc.rows_mut(6 * k, 6).copy_from(&j6);
+    }
+    for (k, &j) in locked.iter().enumerate() {
+        if j >= model.n_actuated() {
+            return Err(WbcError::Model(format!(
+                "locked DoF {j} out of range ({} actuated)",
+                model.n_actuated()
+            )));
+        }
+        jc[(6 * contacts.len() + k, 6 + j)] = 1.0;
     }
     let m = data
         .mass_matrix
@@ -79,14 +96,14 @@ mod tests {
             model.frame_id("left_sole").unwrap(),
             model.frame_id("right_sole").unwrap(),
         ];
-        let p = contact_consistent_velocity(&model, &data, &feet, &v).unwrap();
+        let p = contact_consistent_velocity(&model, &data, &feet, &[], &v).unwrap();
         let mut j6 = Matrix6xX::zeros(model.nv());
         for &f in &feet {
             frame_jacobian(&model, &data, f, &mut j6);
             assert!((&j6 * &v).norm() > 1e-2, "the test velocity moves the feet");
             assert!((&j6 * &p).norm() < 1e-10, "{}", (&j6 * &p).norm());
         }
-        let pp = contact_consistent_velocity(&model, &data, &feet, &p).unwrap();
+        let pp = contact_consistent_velocity(&model, &data, &feet, &[], &p).unwrap();
         assert!((&pp - &p).amax() < 1e-10);
         // A plastic impact never adds kinetic energy.
         let e = |x: &DVector<f64>| (x.transpose() * &data.mass_matrix * x)[(0, 0)];
@@ -95,5 +112,41 @@ mod tests {
         // (v − p)ᵀ M p = 0 (the projection is the M-orthogonal one).
         let cross = ((&v - &p).transpose() * &data.mass_matrix * &p)[(0, 0)];
         assert!(cross.abs() < 1e-9 * e(&v), "{cross}");
+    }
+
+    #[test]
+    fn locked_dofs_end_at_rest_and_the_feet_stay_still() {
+        let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
+        let mut data = Data::new(&model);
+        let q = model.neutral.clone();
+        let v = DVector::from_fn(model.nv(), |i, _| ((i * 7919 % 13) as f64 - 6.0) * 0.05);
+        compute_all_terms(&model, &mut data, &q, &v);
+        let feet = [
+            model.frame_id("left_sole").unwrap(),
+            model.frame_id("right_sole").unwrap(),
+        ];
+        let toes: Vec<usize> = ["left_toe_extension", "right_toe_extension"]
+            .iter()
+            .map(|n| model.dofs.iter().position(|d| d.name == *n).unwrap())
+            .collect();
+        let free = contact_consistent_velocity(&model, &data, &feet, &[], &v).unwrap();
+        assert!(
+            toes.iter().any(|&j| free[6 + j].abs() > 1e-3),
+            "without locking, the impact moves the toes"
+        );
+        let p = contact_consistent_velocity(&model, &data, &feet, &toes, &v).unwrap();
+        for &j in &toes {
+            assert!(p[6 + j].abs() < 1e-12, "{}", p[6 + j]);
+        }
+        let mut j6 = Matrix6xX::zeros(model.nv());
+        for &f in &feet {
+            frame_jacobian(&model, &data, f, &mut j6);
+            assert!((&j6 * &p).norm() < 1e-10);
+        }
+        // Locking more cannot add kinetic energy: the locked impact dissipates at least as
+        // much as the free one.
+        let e = |x: &DVector<f64>| (x.transpose() * &data.mass_matrix * x)[(0, 0)];
+        assert!(e(&p) <= e(&free) + 1e-12);
+        assert!(contact_consistent_velocity(&model, &data, &feet, &[999], &v).is_err());
     }
 }

@@ -119,6 +119,7 @@ pub(crate) fn evaluate<'py>(
     d.set_item("simulated", o.simulated)?;
     d.set_item("steps", o.steps)?;
     d.set_item("foot_slide", o.foot_slide)?;
+    d.set_item("foot_tilt_deg", o.foot_tilt_deg)?;
     d.set_item("max_torque_ratio", o.max_torque_ratio)?;
     let timing = PyDict::new(py);
     timing.set_item("controller", o.timing.controller)?;
