@@ -226,6 +226,7 @@ impl Run<'_> {
             self.check_safety(&physics, conveyor, pelvis_z0, 0.0)?;
         }
         physics.hold_joints(false);
+        physics.set_time(0.0);
         // The controller's model; after the grasp it carries the tool and its tip frame.
         let mut ctrl_model = model.clone();
         let mut data = Data::new(&ctrl_model);

@@ -107,9 +107,16 @@ impl PhysicsHuman {
         &self.settings
     }
 
-    /// Simulated time since the build [s].
+    /// Simulated time since the build or the last [`PhysicsHuman::set_time`] [s]; the
+    /// time that errors report.
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// Sets the clock (the activity restarts it at 0 after the contact settle, so that
+    /// errors report activity time).
+    pub fn set_time(&mut self, time: f64) {
+        self.time = time;
     }
 
     /// Number of actuated DoFs (46 for the dhm human).
