@@ -85,8 +85,9 @@ mod tests {
     use super::*;
     use dhm::{Morphology, Sex, build_human, compute_all_terms};
 
-    #[test]
-    fn projection_zeroes_contact_velocity_and_is_idempotent() {
+    /// The 1.75 m / BMI 24 human in its N-pose with a velocity that moves every DoF (the
+    /// feet included), its terms computed, and its two sole frames.
+    fn standing_with_velocity() -> (Model, Data, DVector<f64>, [FrameId; 2]) {
         let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
         let mut data = Data::new(&model);
         let q = model.neutral.clone();
@@ -96,6 +97,12 @@ mod tests {
             model.frame_id("left_sole").unwrap(),
             model.frame_id("right_sole").unwrap(),
         ];
+        (model, data, v, feet)
+    }
+
+    #[test]
+    fn projection_zeroes_contact_velocity_and_is_idempotent() {
+        let (model, data, v, feet) = standing_with_velocity();
         let p = contact_consistent_velocity(&model, &data, &feet, &[], &v).unwrap();
         let mut j6 = Matrix6xX::zeros(model.nv());
         for &f in &feet {
@@ -116,15 +123,7 @@ mod tests {
 
     #[test]
     fn locked_dofs_end_at_rest_and_the_feet_stay_still() {
-        let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
-        let mut data = Data::new(&model);
-        let q = model.neutral.clone();
-        let v = DVector::from_fn(model.nv(), |i, _| ((i * 7919 % 13) as f64 - 6.0) * 0.05);
-        compute_all_terms(&model, &mut data, &q, &v);
-        let feet = [
-            model.frame_id("left_sole").unwrap(),
-            model.frame_id("right_sole").unwrap(),
-        ];
+        let (model, data, v, feet) = standing_with_velocity();
         let toes: Vec<usize> = ["left_toe_extension", "right_toe_extension"]
             .iter()
             .map(|n| model.dofs.iter().position(|d| d.name == *n).unwrap())
