@@ -2,8 +2,10 @@
 //! dt (default: the scenario's) and dt/2; prints f_ergo, ε_p, ε_r and the feet slide of
 //! both and their differences (issue #4: |Δf_ergo| < 1 %, |Δε_p| < 2 mm).
 //!
-//! `DT_STUDY_SCENARIO=path.toml` studies another scenario file. With a fourth argument N, also N random genomes over the population (seeded) at both
-//! steps: how their endings and, where both complete, f_ergo and ε_p change.
+//! `DT_STUDY_SCENARIO=path.toml` studies another scenario file. With a fourth argument
+//! N, also N random genomes over the population (seeded) at both steps: how their
+//! endings and, where both complete, f_ergo and ε_p change (`DT_STUDY_DETAIL=1` lists
+//! the genomes whose ending changes, `=all` every genome that ends early).
 //!
 //! `cargo run --release --example dt_study [-- HEIGHT BMI [DT [N]]]`
 
@@ -104,29 +106,27 @@ fn random_genomes(base: &Scenario, dt: f64, n: usize) -> Result<(), String> {
         .collect();
     tilts.sort_by(f64::total_cmp);
     println!("sole tilt of the completed runs at dt {dt:.4} [deg]: {tilts:.2?}");
+    // DT_STUDY_DETAIL=1: the genomes whose ending changes with the step; =all: every one.
+    let detail = std::env::var("DT_STUDY_DETAIL").ok();
     for ((a, b), (h, bmi, g)) in coarse.iter().zip(&fine).zip(&jobs) {
         *table.entry((ending(a), ending(b))).or_insert(0) += 1;
-        if std::env::var_os("DT_STUDY_DETAIL").is_some_and(|v| v == "all")
-            || (std::env::var_os("DT_STUDY_DETAIL").is_some() && ending(a) != ending(b))
-        {
+        let shown = detail
+            .as_deref()
+            .is_some_and(|d| d == "all" || ending(a) != ending(b));
+        if shown && (a.ended.is_some() || b.ended.is_some()) {
+            let params: Vec<String> = wbc::params::OPTIMISED_NAMES
+                .iter()
+                .zip(base.search.to_physical(g))
+                .map(|(n, v)| format!("{n}={v:.4}"))
+                .collect();
+            println!(
+                "  --height {h:.3} --bmi {bmi:.2} --params {}",
+                params.join(",")
+            );
             for (o, step) in [(a, dt), (b, 0.5 * dt)] {
                 if let Some(e) = &o.ended {
-                    let phys = base.search.to_physical(g);
-                    let params: Vec<String> = wbc::params::OPTIMISED_NAMES
-                        .iter()
-                        .zip(phys)
-                        .map(|(n, v)| format!("{n}={v:.4}"))
-                        .collect();
-                    println!(
-                        "  --height {h:.3} --bmi {bmi:.2} --params {}",
-                        params.join(",")
-                    );
-                    println!(
-                        "  dt {step:.4}: {} at {:.3} s: {}",
-                        e.reason.as_str(),
-                        e.time,
-                        e.detail
-                    );
+                    let reason = e.reason.as_str();
+                    println!("  dt {step:.4}: {reason} at {:.3} s: {}", e.time, e.detail);
                 }
             }
         }
@@ -151,10 +151,10 @@ fn random_genomes(base: &Scenario, dt: f64, n: usize) -> Result<(), String> {
             (v[v.len() / 2], v[v.len() - 1])
         }
     };
-    let ((me, xe), (mp, xp)) = (stats(d_ergo.clone()), stats(d_eps));
+    let both = d_ergo.len();
+    let ((me, xe), (mp, xp)) = (stats(d_ergo), stats(d_eps));
     println!(
-        "completed at both ({}): |d f_ergo| median {me:.3} % max {xe:.3} %; |d eps_p| median {mp:.3} mm max {xp:.3} mm",
-        d_ergo.len()
+        "completed at both ({both}): |d f_ergo| median {me:.3} % max {xe:.3} %; |d eps_p| median {mp:.3} mm max {xp:.3} mm"
     );
     Ok(())
 }

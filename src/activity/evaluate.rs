@@ -173,6 +173,35 @@ fn end(reason: Termination, time: f64, detail: impl Into<String>) -> Ended {
     }
 }
 
+/// The two sole frames (the controller's contact frames) as the physics moves them, and
+/// where they stood when the activity began.
+struct Soles {
+    bodies: [usize; 2],
+    placements: [Isometry3<f64>; 2],
+    start: [Vector3<f64>; 2],
+}
+
+impl Soles {
+    fn new(model: &Model, physics: &PhysicsHuman) -> Self {
+        let bodies = ["left_foot", "right_foot"].map(|b| model.body_id(b).expect("foot body"));
+        let placements = ["left_sole", "right_sole"]
+            .map(|f| model.frames[model.frame_id(f).expect("sole frame")].placement);
+        let mut soles = Soles {
+            bodies,
+            placements,
+            start: [Vector3::zeros(); 2],
+        };
+        soles.start = [0, 1].map(|k| soles.pose(physics, k).translation.vector);
+        soles
+    }
+
+    fn pose(&self, physics: &PhysicsHuman, k: usize) -> Isometry3<f64> {
+        physics
+            .body_pose(self.bodies[k])
+            .map_or(Isometry3::identity(), |p| p * self.placements[k])
+    }
+}
+
 impl Run<'_> {
     /// Runs the activity; Ok(simulated time) when it completes.
     fn simulate(&mut self, model: Model, params: &ControllerParams) -> Result<f64, Ended> {
@@ -259,21 +288,7 @@ impl Run<'_> {
         let n_steps = (timeline.duration / dt).round() as usize;
         let lumbar = lumbar_dofs(&model);
         let hand_body = model.body_id("right_hand").expect("right_hand");
-        let feet_bodies = [
-            model.body_id("left_foot").expect("left_foot"),
-            model.body_id("right_foot").expect("right_foot"),
-        ];
-        // Sole centres (the contact frames), measured in the physics.
-        let soles = ["left_sole", "right_sole"]
-            .map(|f| model.frames[model.frame_id(f).expect("sole frame")].placement);
-        let sole_pose = |physics: &PhysicsHuman, k: usize| {
-            physics
-                .body_pose(feet_bodies[k])
-                .map_or(Isometry3::identity(), |p| p * soles[k])
-        };
-        let sole_position =
-            |physics: &PhysicsHuman, k: usize| sole_pose(physics, k).translation.vector;
-        let feet_start = [sole_position(&physics, 0), sole_position(&physics, 1)];
+        let soles = Soles::new(&model, &physics);
         let mut grasped = false;
         let mut predicted: Option<DVector<f64>> = None;
         // The CoM jump when the tool is picked up, faded out over the approach.
@@ -383,37 +398,7 @@ impl Run<'_> {
             self.timing.physics += tp.elapsed().as_secs_f64();
             self.steps += 1;
             stepped.map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
-            for (k, p0) in feet_start.iter().enumerate() {
-                let pose = sole_pose(&physics, k);
-                let slide = (pose.translation.vector - p0).xy().norm();
-                if slide > self.foot_slide {
-                    tracing::trace!(t, foot = k, slide, "foot slide");
-                    self.foot_slide = slide;
-                }
-                let tilt = (pose.rotation * Vector3::z())
-                    .angle(&Vector3::z())
-                    .to_degrees();
-                self.foot_tilt_deg = self.foot_tilt_deg.max(tilt);
-                let lift = pose.translation.vector.z - p0.z;
-                let side = ["left", "right"][k];
-                let th = &s.thresholds;
-                if tilt > th.foot_tilt_deg {
-                    return Err(end(
-                        Termination::Fall,
-                        t + dt,
-                        format!(
-                            "the {side} sole tilted {tilt:.1}° from flat: the foot rolls over its edge"
-                        ),
-                    ));
-                }
-                if lift > th.foot_lift {
-                    return Err(end(
-                        Termination::Fall,
-                        t + dt,
-                        format!("the {side} sole lifted {:.0} mm off the ground", lift * 1e3),
-                    ));
-                }
-            }
+            self.check_feet(&physics, &soles, t + dt)?;
             self.check_safety(&physics, conveyor, pelvis_z0, t + dt)?;
         }
         Ok(n_steps as f64 * dt)
@@ -472,6 +457,47 @@ impl Run<'_> {
         model.add_frame(TOOL_TIP_FRAME, hand_body, tip);
         ctrl.set_hand_frame(model, TOOL_TIP_FRAME)
             .map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))
+    }
+
+    /// The feet as the physics moves them: records the largest slide and tilt, and ends
+    /// the activity as a fall when a sole has rolled over (tilt beyond
+    /// `thresholds.foot_tilt_deg`) or lifted (beyond `thresholds.foot_lift`): the flat
+    /// foot contacts the controller relies on are lost (SPEC §4, "feet lose contact").
+    fn check_feet(&mut self, physics: &PhysicsHuman, soles: &Soles, t: f64) -> Result<(), Ended> {
+        let th = &self.scenario.thresholds;
+        for (k, side) in ["left", "right"].into_iter().enumerate() {
+            let pose = soles.pose(physics, k);
+            let shift = pose.translation.vector - soles.start[k];
+            let slide = shift.xy().norm();
+            if slide > self.foot_slide {
+                tracing::trace!(t, foot = k, slide, "foot slide");
+                self.foot_slide = slide;
+            }
+            let tilt = (pose.rotation * Vector3::z())
+                .angle(&Vector3::z())
+                .to_degrees();
+            self.foot_tilt_deg = self.foot_tilt_deg.max(tilt);
+            if tilt > th.foot_tilt_deg {
+                return Err(end(
+                    Termination::Fall,
+                    t,
+                    format!(
+                        "the {side} sole tilted {tilt:.1}° from flat: the foot rolls over its edge"
+                    ),
+                ));
+            }
+            if shift.z > th.foot_lift {
+                return Err(end(
+                    Termination::Fall,
+                    t,
+                    format!(
+                        "the {side} sole lifted {:.0} mm off the ground",
+                        shift.z * 1e3
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn check_safety(
