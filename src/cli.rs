@@ -6,34 +6,25 @@ use crate::activity::{EvalOptions, evaluate, params_from_genome};
 use crate::scenario::Scenario;
 
 /// Parses `name=value,…` into the 10 optimised parameters (physical units), starting from
-/// the centre of the scenario's ranges. Unknown names are an error listing the valid ones.
+/// the centre of the scenario's ranges ([`crate::scenario::Search::physical`]). Unknown
+/// names, repeated names and values outside the scenario's ranges are errors.
 pub fn parse_params(scenario: &Scenario, text: &str) -> Result<[f64; 10], String> {
-    let ranges = scenario.search.ranges();
-    let mut values: [f64; 10] = std::array::from_fn(|i| 0.5 * (ranges[i][0] + ranges[i][1]));
+    let mut pairs: Vec<(&str, f64)> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (k, v) = item
             .split_once('=')
             .ok_or_else(|| format!("`{item}` is not name=value"))?;
-        let i = wbc::OPTIMISED_NAMES
-            .iter()
-            .position(|n| *n == k.trim())
-            .ok_or_else(|| {
-                format!(
-                    "unknown parameter `{}`; known: {}",
-                    k.trim(),
-                    wbc::OPTIMISED_NAMES.join(", ")
-                )
-            })?;
+        let k = k.trim();
         let x: f64 = v
             .trim()
             .parse()
             .map_err(|_| format!("`{}` is not a number for `{k}`", v.trim()))?;
-        if !x.is_finite() {
-            return Err(format!("`{k}` must be finite"));
+        if pairs.iter().any(|(n, _)| *n == k) {
+            return Err(format!("`{k}` is given twice"));
         }
-        values[i] = x;
+        pairs.push((k, x));
     }
-    Ok(values)
+    scenario.search.physical(pairs)
 }
 
 /// `wsm simulate`: one evaluation, costs printed; optional recording and plots.
@@ -97,6 +88,10 @@ pub fn simulate(
         outcome.foot_tilt_deg,
         outcome.max_torque_ratio
     );
+    println!(
+        "upper body / tool on the belt: {:.2} s, peak force {:.1} N",
+        outcome.belt_contact_time, outcome.belt_peak_force
+    );
     if let Some(series) = &outcome.series {
         if let Some(path) = record {
             let model = dhm::build_human(&morph).map_err(|e| e.to_string())?;
@@ -138,6 +133,8 @@ pub struct CampaignArgs {
     pub resume: Option<PathBuf>,
     /// Show the progress bar.
     pub progress: bool,
+    /// Warm start from this run directory's elites.
+    pub init_from: Option<PathBuf>,
 }
 
 /// `wsm campaign`: runs (or resumes) a campaign and writes its outputs.
@@ -165,6 +162,7 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
             }
             config.threads = args.threads;
             config.progress = args.progress;
+            config.init_from = args.init_from.clone();
             let dir = args.out.clone().unwrap_or_else(|| {
                 let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
                 PathBuf::from("runs").join(format!("{stem}-{}-{}", config.algorithm, config.seed))
@@ -172,8 +170,17 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
             (crate::campaign::run(scenario, &config, &dir)?, dir)
         }
     };
-    let files = crate::campaign::write_outputs(&run, &dir)?;
-    let r = crate::campaign::results(&run);
+    let written = crate::campaign::write_outputs(&run, &dir);
+    for f in &written.failures {
+        eprintln!("warning: output skipped: {f}");
+    }
+    report_campaign(&run, &dir, written.files.len());
+    Ok(())
+}
+
+/// Prints the summary of a finished (or stopped) campaign.
+fn report_campaign(run: &crate::campaign::Campaign, dir: &Path, n_files: usize) {
+    let r = crate::campaign::results(run);
     let counts = crate::outputs::status_counts(&r);
     let evals = run.state.evaluations;
     println!(
@@ -190,7 +197,119 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
             dir.display()
         );
     }
-    println!("run directory {}: {} files", dir.display(), files.len() + 2);
+    println!("run directory {}: {} files", dir.display(), n_files + 3);
+}
+
+/// Arguments of `wsm reference`.
+#[derive(Debug, Clone)]
+pub struct ReferenceArgs {
+    /// Scenario file (required unless resuming).
+    pub scenario: Option<PathBuf>,
+    /// The reference CSV to write.
+    pub out: PathBuf,
+    /// Run directory of the search (default `runs/reference-<scenario stem>`).
+    pub run_dir: Option<PathBuf>,
+    /// Evaluations per morphology.
+    pub per_morphology: u64,
+    /// Panel heights [m].
+    pub heights: Vec<f64>,
+    /// Panel BMIs.
+    pub bmis: Vec<f64>,
+    /// RNG seed.
+    pub seed: u64,
+    /// Evaluation threads (0: all cores).
+    pub threads: usize,
+    /// Extra starting points: the elites of this run directory (nearest morphology).
+    pub init_from: Option<PathBuf>,
+    /// Continue the search of this run directory.
+    pub resume: Option<PathBuf>,
+    /// Show the progress bar.
+    pub progress: bool,
+}
+
+/// `wsm reference`: the intensive per-morphology search of a panel and its CSV
+/// ([`crate::reference`]).
+pub fn reference(args: ReferenceArgs) -> Result<(), String> {
+    let (run, dir) = match &args.resume {
+        Some(dir) => (
+            crate::campaign::resume(dir, args.threads, args.progress)?,
+            dir.clone(),
+        ),
+        None => {
+            let path = args
+                .scenario
+                .as_ref()
+                .ok_or("a scenario file is needed (or --resume DIR)")?;
+            let mut scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
+            if args.per_morphology == 0 {
+                return Err("--evaluations-per-morphology must be at least 1".into());
+            }
+            for (key, values) in [("--heights", &args.heights), ("--bmis", &args.bmis)] {
+                if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
+                    return Err(format!("{key}: a comma-separated list of numbers"));
+                }
+            }
+            scenario.population.heights = crate::scenario::Axis::List(args.heights.clone());
+            scenario.population.bmis = crate::scenario::Axis::List(args.bmis.clone());
+            scenario.campaign.checkpoint_every = 100;
+            scenario.campaign.record.clear();
+            scenario
+                .validate()
+                .map_err(|(k, m)| format!("panel: `{k}`: {m}"))?;
+            let n = scenario.morphologies().len() as u64;
+            let config = crate::campaign::CampaignConfig {
+                algorithm: "cma-restarts".into(),
+                evaluations: args.per_morphology * n,
+                seed: args.seed,
+                threads: args.threads,
+                progress: args.progress,
+                init_from: args.init_from.clone(),
+                seeds_extra: true,
+            };
+            let dir = args.run_dir.clone().unwrap_or_else(|| {
+                let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+                PathBuf::from("runs").join(format!("reference-{stem}"))
+            });
+            (crate::campaign::run(scenario, &config, &dir)?, dir)
+        }
+    };
+    let written = crate::campaign::write_outputs(&run, &dir);
+    for f in &written.failures {
+        eprintln!("warning: output skipped: {f}");
+    }
+    report_campaign(&run, &dir, written.files.len());
+    if !run.state.finished {
+        return Ok(());
+    }
+    let evals = crate::outputs::read_evaluations_csv(&dir.join(crate::campaign::EVALUATIONS))
+        .map_err(|e| e.to_string())?;
+    let n_tasks = run.evaluator.morphologies().len();
+    let mut per_task = vec![0u64; n_tasks];
+    for e in &evals {
+        if let Some(c) = per_task.get_mut(e.task) {
+            *c += 1;
+        }
+    }
+    let archive = mtme::Optimizer::archive(&run.state.optimizer);
+    let genomes: Vec<Option<Vec<f64>>> = archive
+        .elites()
+        .iter()
+        .map(|e| e.as_ref().map(|e| e.genome.clone()))
+        .collect();
+    let rows =
+        crate::reference::reference_rows(&crate::campaign::results(&run), &genomes, &per_task);
+    crate::reference::write_reference_csv(&rows, &args.out).map_err(|e| e.to_string())?;
+    for r in &rows {
+        println!(
+            "  {:.3} m, BMI {:>4.1}: {:<11} f_suit {:.4} ({} evaluations)",
+            r.height_m,
+            r.bmi,
+            r.verdict.as_str(),
+            r.f_suit,
+            r.evaluations
+        );
+    }
+    println!("reference verdicts written to {}", args.out.display());
     Ok(())
 }
 
@@ -206,5 +325,93 @@ pub fn compare(a: &Path, b: &Path, out: Option<&Path>) -> Result<(), String> {
     let summary = crate::outputs::compare(&ra, &rb, &dir).map_err(|e| e.to_string())?;
     print!("{summary}");
     println!("written to {}", dir.display());
+    Ok(())
+}
+
+/// `wsm curves RUN… --out DIR [--reference FILE] [--at N,…]`: the convergence of several
+/// campaigns ([`crate::convergence`]): `curves.png` (fail rate and mean f_suit, median and
+/// min–max band per label), `curves.csv` (every run at every `at`), and a summary on
+/// stdout. A run is `DIR` (labelled by its algorithm) or `LABEL=DIR`.
+pub fn curves(
+    runs: &[String],
+    out: &Path,
+    reference: Option<&Path>,
+    at: &[u64],
+) -> Result<(), String> {
+    use crate::convergence::{RunCurve, by_label};
+    if runs.is_empty() {
+        return Err("give at least one run directory".into());
+    }
+    let runs: Vec<RunCurve> = runs
+        .iter()
+        .map(|r| match r.split_once('=') {
+            Some((label, dir)) if !Path::new(r).exists() => {
+                RunCurve::read(Path::new(dir), Some(label))
+            }
+            _ => RunCurve::read(Path::new(r), None),
+        })
+        .collect::<Result<_, _>>()?;
+    let refs = reference
+        .map(|p| crate::reference::read_reference_csv(p).map_err(|e| e.to_string()))
+        .transpose()?;
+    let mut at = at.to_vec();
+    at.sort_unstable();
+    at.dedup();
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    crate::convergence::plot(&runs, &out.join("curves.png")).map_err(|e| e.to_string())?;
+    crate::convergence::write_table(&runs, &at, refs.as_deref(), &out.join("curves.csv"))
+        .map_err(|e| e.to_string())?;
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            v[v.len() / 2]
+        }
+    };
+    for (label, group) in by_label(&runs) {
+        println!(
+            "{label} ({} runs): median fail rate [agreement with the reference]",
+            group.len()
+        );
+        for &k in &at {
+            let maps: Vec<_> = group
+                .iter()
+                .map(|r| r.maps(&[k], refs.as_deref())[0])
+                .collect();
+            if maps.iter().all(|m| m.evaluations < k) && k > at[0] {
+                break;
+            }
+            let fail = median(maps.iter().map(|m| m.fail_rate).collect());
+            let agree: Vec<String> = maps
+                .iter()
+                .filter_map(|m| m.agree.map(|a| a.to_string()))
+                .collect();
+            println!(
+                "  {k:>6} evaluations: {:>5.1} %{}",
+                100.0 * fail,
+                if agree.is_empty() {
+                    String::new()
+                } else {
+                    format!("  [{}]", agree.join(", "))
+                }
+            );
+        }
+        if let Some(refs) = &refs {
+            for r in &group {
+                match r.converged_at(refs) {
+                    Some(k) => println!(
+                        "  {}: agrees with the reference from evaluation {k}",
+                        r.dir.display()
+                    ),
+                    None => println!(
+                        "  {}: does not agree with the reference by its end",
+                        r.dir.display()
+                    ),
+                }
+            }
+        }
+    }
+    println!("written to {}", out.display());
     Ok(())
 }

@@ -51,11 +51,68 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Continue the campaign of this run directory from its checkpoint.
-        #[arg(long, conflicts_with_all = ["scenario", "algorithm", "evaluations", "seed", "out"])]
+        #[arg(long, conflicts_with_all = ["scenario", "algorithm", "evaluations", "seed", "out", "init_from"])]
         resume: Option<PathBuf>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Warm start: evaluate this run directory's elites first, each morphology getting
+        /// those of the source's nearest morphology (a new workstation reuses what was
+        /// learnt on the previous one).
+        #[arg(long, value_name = "RUN_DIR")]
+        init_from: Option<PathBuf>,
+    },
+    /// Reference verdicts: an intensive search (CMA-ES restarts) on each morphology of a
+    /// panel alone; writes one CSV row per morphology with its best behaviour.
+    Reference {
+        /// Scenario TOML (a bare name is looked up in assets/). Not needed with --resume.
+        scenario: Option<PathBuf>,
+        /// The reference CSV to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// Run directory of the search (default runs/reference-<scenario file stem>).
+        #[arg(long)]
+        run_dir: Option<PathBuf>,
+        /// Evaluations per morphology.
+        #[arg(long, default_value_t = 400)]
+        evaluations_per_morphology: u64,
+        /// Panel heights [m], comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = wsm::reference::PANEL_HEIGHTS)]
+        heights: Vec<f64>,
+        /// Panel BMIs, comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = wsm::reference::PANEL_BMIS)]
+        bmis: Vec<f64>,
+        /// RNG seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Evaluation threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Also start from this run directory's elites (nearest morphology).
+        #[arg(long, value_name = "RUN_DIR")]
+        init_from: Option<PathBuf>,
+        /// Continue the search of this run directory, then write --out.
+        #[arg(long, conflicts_with_all = ["scenario", "run_dir", "init_from"])]
+        resume: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Convergence of several campaigns: fail rate and mean f_suit against evaluations
+    /// (median and min–max band per algorithm), agreement with reference verdicts.
+    Curves {
+        /// Run directories, each `DIR` (labelled by its algorithm) or `LABEL=DIR`.
+        #[arg(required = true)]
+        runs: Vec<String>,
+        /// Output directory (curves.png, curves.csv).
+        #[arg(long, default_value = "curves")]
+        out: PathBuf,
+        /// Reference verdicts (`wsm reference`) to check the maps against.
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        /// Evaluation counts of the table, comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = [100, 250, 500, 1000, 2000, 4000, 8000, 16000])]
+        at: Vec<u64>,
     },
     /// Compare two campaigns on the same grid: side-by-side and difference maps, summary.
     Compare {
@@ -101,6 +158,7 @@ fn run(cli: Cli) -> Result<(), String> {
             out,
             resume,
             quiet,
+            init_from,
         } => wsm::cli::campaign(wsm::cli::CampaignArgs {
             scenario,
             algorithm,
@@ -110,7 +168,39 @@ fn run(cli: Cli) -> Result<(), String> {
             out,
             resume,
             progress: !quiet,
+            init_from,
         }),
+        Command::Reference {
+            scenario,
+            out,
+            run_dir,
+            evaluations_per_morphology,
+            heights,
+            bmis,
+            seed,
+            threads,
+            init_from,
+            resume,
+            quiet,
+        } => wsm::cli::reference(wsm::cli::ReferenceArgs {
+            scenario,
+            out,
+            run_dir,
+            per_morphology: evaluations_per_morphology,
+            heights,
+            bmis,
+            seed,
+            threads,
+            init_from,
+            resume,
+            progress: !quiet,
+        }),
+        Command::Curves {
+            runs,
+            out,
+            reference,
+            at,
+        } => wsm::cli::curves(&runs, &out, reference.as_deref(), &at),
         Command::Compare { run_a, run_b, out } => wsm::cli::compare(&run_a, &run_b, out.as_deref()),
         Command::Simulate {
             scenario,

@@ -17,6 +17,18 @@ pub enum Status {
 }
 
 impl Status {
+    /// The class of an evaluation: `Suitable` when it meets C_perf, `Inaccurate` when it
+    /// completed without, `Terminated` when it ended early or failed.
+    pub fn of(feasible: bool, terminated: bool, failed: bool) -> Status {
+        if feasible {
+            Status::Suitable
+        } else if !terminated && !failed {
+            Status::Inaccurate
+        } else {
+            Status::Terminated
+        }
+    }
+
     /// Snake-case name.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -49,6 +61,12 @@ pub struct MorphologyResult {
     pub eps_r: f64,
     /// Early-termination reason, if any (`fall`, `conveyor_collision`…).
     pub termination: Option<String>,
+    /// How long the upper body or the tool touched the conveyor belt [s].
+    #[serde(default)]
+    pub belt_contact_time: f64,
+    /// Largest normal force between the belt and the upper body or the tool [N].
+    #[serde(default)]
+    pub belt_peak_force: f64,
     /// The 10 optimised parameters in physical units (names: `parameter_names`).
     pub parameters: Vec<f64>,
     /// Evaluation index (1-based) at which this elite was found.

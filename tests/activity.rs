@@ -153,6 +153,39 @@ fn feet_inside_the_belt_footprint_end_in_conveyor_collision() {
 }
 
 #[test]
+fn the_upper_body_and_the_tool_may_rest_on_the_belt() {
+    // Only a lower-body segment touching the belt ends the activity. With the belt top
+    // raised from 0.75 to 0.92 m (holes unchanged) the tool is pushed onto the belt on
+    // its way to the holes: the physics resolves that contact, the activity goes on, and
+    // the time and force are measured.
+    let mut s = scenario_b();
+    s.conveyor.height = 0.92;
+    let phys = wsm::cli::parse_params(&s, HAND_TUNED).unwrap();
+    let mut p = s.controller.clone();
+    p.set_optimised_physical(&phys);
+    let o = evaluate(&s, &male(1.75, 24.0), &p, EvalOptions { series: true }).unwrap();
+    eprintln!(
+        "ended {:?}; belt contact {:.2} s, peak {:.1} N, eps_p {:.3}",
+        o.ended, o.belt_contact_time, o.belt_peak_force, o.costs.eps_p
+    );
+    assert!(
+        o.ended
+            .as_ref()
+            .is_none_or(|e| e.reason != Termination::ConveyorCollision),
+        "{:?}",
+        o.ended
+    );
+    assert!(o.belt_contact_time > 1.0, "{}", o.belt_contact_time);
+    assert!(o.belt_peak_force > 10.0, "{}", o.belt_peak_force);
+    let series = o.series.unwrap();
+    let recorded_peak = series.belt_force.iter().cloned().fold(0.0, f64::max);
+    assert!(recorded_peak > 0.0 && recorded_peak <= o.belt_peak_force + 1e-9);
+    // At the shipped belt height the reference behaviour never touches it.
+    let o = run(&scenario_b(), 1.75, 24.0, HAND_TUNED);
+    assert_eq!((o.belt_contact_time, o.belt_peak_force), (0.0, 0.0));
+}
+
+#[test]
 fn a_tool_holder_2_m_away_ends_in_tool_not_reached() {
     let mut s = scenario_b();
     s.tool.holder_position = [-0.15, -2.40, 0.95];

@@ -46,15 +46,20 @@ fn a_small_real_campaign_writes_every_output() {
         seed: 5,
         threads: 0,
         progress: false,
+        init_from: None,
+        seeds_extra: false,
     };
     let dir = tmp("small");
     let campaign = run(s.clone(), &config, &dir).unwrap();
     assert_eq!(campaign.state.evaluations, 24);
     assert!(campaign.state.finished);
-    let files = write_outputs(&campaign, &dir).unwrap();
+    let written = write_outputs(&campaign, &dir);
+    assert!(written.failures.is_empty(), "{:?}", written.failures);
+    let files = written.files;
     for name in [
         "resolved_scenario.toml",
         "checkpoint.json",
+        "evaluations.csv",
         "archive.csv",
         "archive.json",
         "log.csv",
@@ -126,6 +131,24 @@ fn a_small_real_campaign_writes_every_output() {
     let layout = outputs::map_layout(&r);
     let (cx, cy) = layout.cell_center(0, 0);
     assert_ne!(img.pixel(cx as u32, cy as u32), [255, 255, 255]);
+    // The evaluation log holds every evaluation once, in order, and each elite is the
+    // best (lowest f_suit, first found) of its morphology's evaluations.
+    let evals = outputs::read_evaluations_csv(&dir.join("evaluations.csv")).unwrap();
+    assert_eq!(
+        evals.iter().map(|e| e.evaluation).collect::<Vec<_>>(),
+        (1..=24).collect::<Vec<_>>()
+    );
+    for (task, m) in r.morphologies.iter().enumerate() {
+        let best = evals
+            .iter()
+            .filter(|e| e.task == task)
+            .min_by(|a, b| a.f_suit.total_cmp(&b.f_suit))
+            .unwrap();
+        assert_eq!(best.evaluation, m.found_at);
+        assert_eq!(best.f_suit, m.f_suit);
+        assert_eq!(best.status, m.status);
+        assert_eq!((best.height_m, best.bmi), (m.height_m, m.bmi));
+    }
     // The JSON archive reads back.
     let back = outputs::read_archive_json(&dir.join("archive.json")).unwrap();
     assert_eq!(back.morphologies.len(), 4);

@@ -84,6 +84,8 @@ fn synthetic() -> CampaignResults {
                 eps_p: 0.01 + 0.003 * j as f64,
                 eps_r: 1.0 + 0.7 * i as f64,
                 termination: (status == Status::Terminated).then(|| "fall".to_string()),
+                belt_contact_time: 0.01 * j as f64,
+                belt_peak_force: 3.0 * i as f64,
                 parameters,
                 found_at: (i * N + j + 1) as u64 * 37,
             });
@@ -132,6 +134,8 @@ fn archive_csv_parses_back_to_the_input() {
         "eps_p",
         "eps_r",
         "termination",
+        "belt_contact_time",
+        "belt_peak_force",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -154,9 +158,10 @@ fn archive_csv_parses_back_to_the_input() {
             row[8].to_string(),
             m.termination.clone().unwrap_or_default()
         );
-        let params: Vec<f64> = (9..19).map(f).collect();
+        assert_eq!([f(9), f(10)], [m.belt_contact_time, m.belt_peak_force]);
+        let params: Vec<f64> = (11..21).map(f).collect();
         assert_eq!(params, m.parameters);
-        assert_eq!(row[19].parse::<u64>().unwrap(), m.found_at);
+        assert_eq!(row[21].parse::<u64>().unwrap(), m.found_at);
     }
     assert!(
         !path.with_file_name(".archive.csv.tmp").exists(),

@@ -61,6 +61,12 @@ pub struct Outcome {
     pub foot_tilt_deg: f64,
     /// Largest |τ_i| / τ_max,i applied over the run.
     pub max_torque_ratio: f64,
+    /// How long the upper body or the tool touched the conveyor belt [s] (allowed: the
+    /// physics resolves the contact, which the controller does not know about; only a
+    /// lower-body segment touching the belt ends the activity).
+    pub belt_contact_time: f64,
+    /// Largest normal force between the belt and the upper body or the tool [N].
+    pub belt_peak_force: f64,
     /// Wall time breakdown.
     pub timing: Timing,
     /// Time series, when asked for.
@@ -92,6 +98,18 @@ struct Run<'a> {
     foot_slide: f64,
     foot_tilt_deg: f64,
     max_torque_ratio: f64,
+    belt: BeltContact,
+    /// Per dhm body, whether it is a lower-body segment.
+    lower_body: Vec<bool>,
+}
+
+/// The upper body's and the tool's contact with the belt, accumulated per step.
+#[derive(Debug, Clone, Copy, Default)]
+struct BeltContact {
+    time: f64,
+    peak_force: f64,
+    /// The force of the last step [N] (for the time series).
+    force: f64,
 }
 
 /// Evaluates one behaviour (controller parameters `params`, physical units) for one
@@ -120,6 +138,12 @@ pub fn evaluate(
         foot_slide: 0.0,
         foot_tilt_deg: 0.0,
         max_torque_ratio: 0.0,
+        belt: BeltContact::default(),
+        lower_body: model
+            .bodies
+            .iter()
+            .map(|b| b.segment.is_none_or(|seg| seg.is_lower_body()))
+            .collect(),
     };
     let result = run.simulate(model, params);
     let (simulated, ended) = match result {
@@ -137,6 +161,8 @@ pub fn evaluate(
         foot_slide: run.foot_slide,
         foot_tilt_deg: run.foot_tilt_deg,
         max_torque_ratio: run.max_torque_ratio,
+        belt_contact_time: run.belt.time,
+        belt_peak_force: run.belt.peak_force,
         timing: run.timing,
         series: run.series,
     })
@@ -252,7 +278,7 @@ impl Run<'_> {
             let stepped = physics.step();
             self.timing.physics += tp.elapsed().as_secs_f64();
             stepped.map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
-            self.check_safety(&physics, conveyor, pelvis_z0, 0.0)?;
+            self.check_safety(&physics, conveyor, pelvis_z0, 0.0, 0.0)?;
         }
         physics.hold_joints(false);
         physics.set_time(0.0);
@@ -391,6 +417,7 @@ impl Run<'_> {
                     &lumbar,
                     t,
                     tracking,
+                    self.belt.force,
                 );
             }
             let tp = Instant::now();
@@ -399,7 +426,7 @@ impl Run<'_> {
             self.steps += 1;
             stepped.map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
             self.check_feet(&physics, &soles, t + dt)?;
-            self.check_safety(&physics, conveyor, pelvis_z0, t + dt)?;
+            self.check_safety(&physics, conveyor, pelvis_z0, t + dt, dt)?;
         }
         Ok(n_steps as f64 * dt)
     }
@@ -500,17 +527,26 @@ impl Run<'_> {
         Ok(())
     }
 
+    /// Ends the activity when a lower-body segment touches the conveyor (SPEC §3.1: the
+    /// worker may not lean on the belt with the legs or hips) or the worker falls; the
+    /// upper body's and the tool's contacts with the belt are allowed and accumulated over
+    /// `dt` (0 during the contact settle).
     fn check_safety(
-        &self,
+        &mut self,
         physics: &PhysicsHuman,
         conveyor: usize,
         pelvis_z0: f64,
         t: f64,
+        dt: f64,
     ) -> Result<(), Ended> {
-        let touching = physics
-            .bodies_touching(conveyor)
+        let contact = physics
+            .object_contact(conveyor)
             .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
-        if let Some(b) = touching.first() {
+        let lower = contact
+            .bodies
+            .iter()
+            .find(|&&b| self.lower_body.get(b).copied().unwrap_or(true));
+        if let Some(b) = lower {
             return Err(end(
                 Termination::ConveyorCollision,
                 t,
@@ -519,6 +555,12 @@ impl Run<'_> {
                     physics.body_name(*b).unwrap_or("?")
                 ),
             ));
+        }
+        let touching = contact.tool || !contact.bodies.is_empty();
+        self.belt.force = contact.normal_force;
+        if touching {
+            self.belt.time += dt;
+            self.belt.peak_force = self.belt.peak_force.max(contact.normal_force);
         }
         let fallen = physics.non_foot_ground_contacts();
         if let Some(b) = fallen.first() {
@@ -555,8 +597,10 @@ fn record(
     lumbar: &[usize],
     t: f64,
     tracking: f64,
+    belt_force: f64,
 ) {
     series.t.push(t);
+    series.belt_force.push(belt_force);
     series.q.push(q.iter().cloned().collect());
     series.tau.push(tau.iter().cloned().collect());
     series.tau_normalised.push(

@@ -26,6 +26,10 @@ pub struct TimeSeries {
     pub com_margin: Vec<f64>,
     /// Distance of the controlled frame (grip, then tool tip) to its reference [m].
     pub tracking_error: Vec<f64>,
+    /// Normal force between the conveyor belt and the upper body or the tool [N] (0 when
+    /// they do not touch it).
+    #[serde(default)]
+    pub belt_force: Vec<f64>,
     /// World pose of every body (in `body_names` order) — for recordings.
     #[serde(skip)]
     pub body_poses: Vec<Vec<Isometry3<f64>>>,

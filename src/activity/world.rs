@@ -98,10 +98,10 @@ pub fn tool_spec(s: &Scenario) -> ToolSpec {
 pub fn add_workstation<'a>(mut b: WorldBuilder<'a>, s: &Scenario) -> WorldBuilder<'a> {
     for (name, c, h) in workstation_boxes(s) {
         let pose = Isometry3::translation(c.x, c.y, c.z);
-        b = if name == "tool_holder" {
-            b.tool_support_box(name, pose, h)
-        } else {
-            b.static_box(name, pose, h)
+        b = match name {
+            "tool_holder" => b.tool_support_box(name, pose, h),
+            "panel" => b.panel_box(name, pose, h),
+            _ => b.static_box(name, pose, h),
         };
     }
     b.tool(tool_spec(s))

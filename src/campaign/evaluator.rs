@@ -23,6 +23,12 @@ pub struct EvalMeta {
     pub termination: Option<String>,
     /// Simulated time [s].
     pub simulated: f64,
+    /// How long the upper body or the tool touched the conveyor belt [s].
+    #[serde(default)]
+    pub belt_contact_time: f64,
+    /// Largest normal force between the belt and the upper body or the tool [N].
+    #[serde(default)]
+    pub belt_peak_force: f64,
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -96,8 +102,11 @@ impl Evaluator for ActivityEvaluator {
             &params,
             EvalOptions::default(),
         ) {
+            // Early terminations all cost p1: the secondary cost prefers the behaviour that
+            // kept going longest (it only orders evaluations of equal f_suit).
             Ok(o) => {
                 let c = &o.costs;
+                let secondary = -o.simulated;
                 Evaluation::new(
                     c.f_suit,
                     c.c_perf && o.ended.is_none(),
@@ -108,8 +117,11 @@ impl Evaluator for ActivityEvaluator {
                         eps_r: finite(c.eps_r),
                         termination: o.ended.map(|e| e.reason.as_str().to_string()),
                         simulated: o.simulated,
+                        belt_contact_time: o.belt_contact_time,
+                        belt_peak_force: o.belt_peak_force,
                     },
                 )
+                .with_secondary(secondary)
             }
             Err(e) => Evaluation::failed(e),
         }

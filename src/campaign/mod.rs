@@ -16,21 +16,26 @@
 //! | `best_<which>.mcap` | recordings of the best behaviour of the smallest / largest / middle morphology |
 
 mod evaluator;
+pub mod run_dir;
 
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use mtme::{AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, LogRow, Optimizer};
+use mtme::{
+    AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, Candidate, LogRow, Optimizer,
+};
 
 pub use evaluator::{ActivityEvaluator, EvalMeta};
+pub use run_dir::{ARCHIVE_OUTPUTS, CHECKPOINT, EVALUATIONS, RESOLVED_SCENARIO, RunWriter};
 
 use crate::activity::evaluate::{EvalOptions, evaluate, params_from_genome};
 use crate::activity::world::{recording_world, tool_geometry};
 use crate::outputs;
 use crate::results::{CampaignResults, CurvePoint, MorphologyResult, Status};
 use crate::scenario::Scenario;
+use run_dir::write_archive_outputs;
 
 /// The optimiser type of a campaign.
 pub type CampaignOptimizer = AnyOptimizer<EvalMeta>;
@@ -48,6 +53,13 @@ pub struct CampaignConfig {
     pub threads: usize,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// Warm start: a run directory whose elites are evaluated first, each target
+    /// morphology getting the elites of the source's nearest morphology
+    /// ([`warm_start_candidates`]).
+    pub init_from: Option<PathBuf>,
+    /// Whether the seed and warm-start evaluations come on top of `evaluations` (the
+    /// budget of the search proper) instead of out of it.
+    pub seeds_extra: bool,
 }
 
 impl CampaignConfig {
@@ -59,8 +71,95 @@ impl CampaignConfig {
             seed: s.campaign.seed,
             threads: 0,
             progress: true,
+            init_from: None,
+            seeds_extra: false,
         }
     }
+}
+
+/// The scenario's seed behaviours ([`crate::scenario::Search::seeds`]) as candidates:
+/// every seed on every morphology, seed after seed.
+pub fn seed_candidates(ev: &ActivityEvaluator) -> Result<Vec<Candidate>, String> {
+    let genomes = ev.scenario().search.seed_genomes()?;
+    let n = mtme::Evaluator::n_tasks(ev);
+    Ok(genomes
+        .iter()
+        .flat_map(|g| {
+            (0..n).map(|task| Candidate {
+                genome: g.to_vec(),
+                task,
+            })
+        })
+        .collect())
+}
+
+/// The warm start from run directory `source`: for every morphology of `ev` (in task
+/// order), the elite of the source's nearest morphology (height and BMI each normalised on
+/// the extent of both grids together), and when that elite does not meet C_perf, also the
+/// nearest source elite that does. Parameters are carried over in physical units and clipped into
+/// the target's ranges.
+pub fn warm_start_candidates(
+    ev: &ActivityEvaluator,
+    source: &Path,
+) -> Result<Vec<Candidate>, String> {
+    let scenario = Scenario::from_file(&source.join(RESOLVED_SCENARIO))
+        .map_err(|e| format!("--init-from: {e}"))?;
+    let state: CampaignState<CampaignOptimizer> =
+        mtme::load_checkpoint(&checkpoint_path(source))
+            .map_err(|e| format!("--init-from {}: {e}", checkpoint_path(source).display()))?;
+    let archive = state.optimizer.archive();
+    let src_morph = scenario.morphologies();
+    if archive.n_tasks() != src_morph.len() {
+        return Err(format!(
+            "--init-from {}: the checkpoint has {} morphologies, its scenario {}",
+            source.display(),
+            archive.n_tasks(),
+            src_morph.len()
+        ));
+    }
+    let all: Vec<&dhm::Morphology> = src_morph.iter().chain(ev.morphologies()).collect();
+    let extent = |f: fn(&dhm::Morphology) -> f64| {
+        let lo = all.iter().map(|m| f(m)).fold(f64::INFINITY, f64::min);
+        let hi = all.iter().map(|m| f(m)).fold(f64::NEG_INFINITY, f64::max);
+        (lo, if hi > lo { hi - lo } else { 1.0 })
+    };
+    let (h0, hs) = extent(|m| m.height_m);
+    let (b0, bs) = extent(|m| m.bmi);
+    let coords = |m: &dhm::Morphology| [(m.height_m - h0) / hs, (m.bmi - b0) / bs];
+    let target = ev.scenario();
+    let mut out = Vec::new();
+    for (task, m) in ev.morphologies().iter().enumerate() {
+        let here = coords(m);
+        let mut order: Vec<usize> = (0..src_morph.len())
+            .filter(|&s| archive.get(s).is_some())
+            .collect();
+        let d2 = |s: usize| {
+            let c = coords(&src_morph[s]);
+            (c[0] - here[0]).powi(2) + (c[1] - here[1]).powi(2)
+        };
+        order.sort_by(|&a, &b| d2(a).total_cmp(&d2(b)).then(a.cmp(&b)));
+        let nearest = order.first().copied();
+        let feasible = order
+            .iter()
+            .copied()
+            .find(|&s| archive.get(s).is_some_and(|e| e.feasible));
+        for s in nearest
+            .into_iter()
+            .chain(feasible.filter(|f| Some(*f) != nearest))
+        {
+            let e = archive.get(s).expect("filtered on elites");
+            let physical = scenario.search.to_physical(&e.genome);
+            let genome = target
+                .search
+                .to_genome(&physical)
+                .map(|g| g.clamp(0.0, 1.0));
+            out.push(Candidate {
+                genome: genome.to_vec(),
+                task,
+            });
+        }
+    }
+    Ok(out)
 }
 
 /// A finished (or stopped) campaign.
@@ -75,13 +174,11 @@ pub struct Campaign {
 
 /// The optimiser configuration of an algorithm name, with its default settings.
 pub fn algorithm_config(name: &str) -> Result<AlgorithmConfig, String> {
-    serde_json::from_value(serde_json::json!({ "algorithm": name })).map_err(|_| {
-        format!("unknown algorithm `{name}`; known: mtme, random, cma-single, cma-all")
-    })
+    AlgorithmConfig::named(name).map_err(|e| e.to_string())
 }
 
 fn checkpoint_path(dir: &Path) -> PathBuf {
-    dir.join("checkpoint.json")
+    dir.join(CHECKPOINT)
 }
 
 fn options(s: &Scenario, dir: &Path, threads: usize) -> CampaignOptions {
@@ -117,14 +214,7 @@ pub fn progress_bar(show: bool, budget: u64, done: u64) -> ProgressBar {
 /// mean f_suit.
 pub fn on_batch(bar: &ProgressBar) -> impl FnMut(&LogRow) -> ControlFlow<()> + '_ {
     move |row: &LogRow| {
-        bar.set_position(row.evaluations);
-        bar.set_message(format!(
-            "fail rate {:.0} %, mean f_suit {}",
-            100.0 * row.stats.fail_rate,
-            row.stats
-                .mean_cost
-                .map_or("-".to_string(), |c| format!("{c:.3}"))
-        ));
+        run_dir::show_row(bar, row);
         ControlFlow::Continue(())
     }
 }
@@ -150,7 +240,7 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     resolved.campaign.evaluations = config.evaluations as usize;
     resolved.campaign.seed = config.seed;
     outputs::write_atomic(
-        &dir.join("resolved_scenario.toml"),
+        &dir.join(RESOLVED_SCENARIO),
         resolved.to_toml_string().as_bytes(),
     )
     .map_err(|e| e.to_string())?;
@@ -166,13 +256,23 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
             config.seed,
         )
         .map_err(|e| e.to_string())?;
-    let bar = progress_bar(config.progress, config.evaluations, 0);
-    let state = mtme::run_campaign(
-        optimizer,
+    let mut seeds = seed_candidates(&evaluator)?;
+    if let Some(source) = &config.init_from {
+        seeds.extend(warm_start_candidates(&evaluator, source)?);
+    }
+    let budget = config.evaluations
+        + if config.seeds_extra {
+            seeds.len() as u64
+        } else {
+            0
+        };
+    let bar = progress_bar(config.progress, budget, 0);
+    let writer = RunWriter::new(dir, &evaluator, optimizer.name(), bar.clone());
+    let state = mtme::continue_campaign(
+        CampaignState::with_seeds(optimizer, budget, seeds),
         &evaluator,
-        config.evaluations,
         &options(evaluator.scenario(), dir, config.threads),
-        on_batch(&bar),
+        writer,
     )
     .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
@@ -187,17 +287,20 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
 /// had never stopped.
 pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, String> {
     let start = Instant::now();
-    let scenario =
-        Scenario::from_file(&dir.join("resolved_scenario.toml")).map_err(|e| e.to_string())?;
+    let scenario = Scenario::from_file(&dir.join(RESOLVED_SCENARIO)).map_err(|e| e.to_string())?;
     let evaluator = ActivityEvaluator::new(scenario);
     let state: CampaignState<CampaignOptimizer> =
         mtme::load_checkpoint(&checkpoint_path(dir)).map_err(|e| e.to_string())?;
+    // The evaluations past the checkpoint are regenerated exactly: drop their rows.
+    outputs::truncate_evaluations(&dir.join(EVALUATIONS), state.evaluations)
+        .map_err(|e| e.to_string())?;
     let bar = progress_bar(progress, state.budget, state.evaluations);
+    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone());
     let state = mtme::continue_campaign(
         state,
         &evaluator,
         &options(evaluator.scenario(), dir, threads),
-        on_batch(&bar),
+        writer,
     )
     .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
@@ -210,9 +313,22 @@ pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, St
 
 /// The archive of a campaign as [`CampaignResults`] (what every output reads).
 pub fn results(campaign: &Campaign) -> CampaignResults {
-    let ev = &campaign.evaluator;
+    results_of(
+        &campaign.evaluator,
+        campaign.state.optimizer.name(),
+        campaign.state.optimizer.archive(),
+        &campaign.state.log,
+    )
+}
+
+/// An archive and its log as [`CampaignResults`].
+pub fn results_of(
+    ev: &ActivityEvaluator,
+    algorithm: &str,
+    archive: &mtme::Archive<EvalMeta>,
+    log: &[LogRow],
+) -> CampaignResults {
     let s = ev.scenario();
-    let archive = campaign.state.optimizer.archive();
     let morphologies = ev
         .morphologies()
         .iter()
@@ -228,48 +344,41 @@ pub fn results(campaign: &Campaign) -> CampaignResults {
                 eps_p: f64::NAN,
                 eps_r: f64::NAN,
                 termination: None,
+                belt_contact_time: f64::NAN,
+                belt_peak_force: f64::NAN,
                 parameters: vec![f64::NAN; wbc::OPTIMISED_NAMES.len()],
                 found_at: 0,
             },
-            Some(e) => {
-                let status = if e.feasible {
-                    Status::Suitable
-                } else if e.meta.termination.is_none() && e.error.is_none() {
-                    Status::Inaccurate
-                } else {
-                    Status::Terminated
-                };
-                MorphologyResult {
-                    height_m: m.height_m,
-                    bmi: m.bmi,
-                    status,
-                    f_suit: e.cost,
-                    f_perf: e.meta.f_perf.unwrap_or(f64::INFINITY),
-                    f_ergo: e.meta.f_ergo,
-                    eps_p: e.meta.eps_p.unwrap_or(f64::INFINITY),
-                    eps_r: e.meta.eps_r.unwrap_or(f64::INFINITY),
-                    termination: e
-                        .meta
-                        .termination
-                        .clone()
-                        .or_else(|| e.error.clone().map(|_| "numerical".to_string())),
-                    parameters: s.search.to_physical(&e.genome).to_vec(),
-                    found_at: e.found_at,
-                }
-            }
+            Some(e) => MorphologyResult {
+                height_m: m.height_m,
+                bmi: m.bmi,
+                status: Status::of(e.feasible, e.meta.termination.is_some(), e.error.is_some()),
+                f_suit: e.cost,
+                f_perf: e.meta.f_perf.unwrap_or(f64::INFINITY),
+                f_ergo: e.meta.f_ergo,
+                eps_p: e.meta.eps_p.unwrap_or(f64::INFINITY),
+                eps_r: e.meta.eps_r.unwrap_or(f64::INFINITY),
+                termination: e
+                    .meta
+                    .termination
+                    .clone()
+                    .or_else(|| e.error.clone().map(|_| "numerical".to_string())),
+                belt_contact_time: e.meta.belt_contact_time,
+                belt_peak_force: e.meta.belt_peak_force,
+                parameters: s.search.to_physical(&e.genome).to_vec(),
+                found_at: e.found_at,
+            },
         })
         .collect();
     CampaignResults {
         scenario: s.scenario.name.clone(),
-        algorithm: campaign.state.optimizer.name().to_string(),
+        algorithm: algorithm.to_string(),
         heights: s.population.heights.values(),
         bmis: s.population.bmis.values(),
         morphologies,
         parameter_names: wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()).collect(),
         parameter_ranges: s.search.ranges().to_vec(),
-        curve: campaign
-            .state
-            .log
+        curve: log
             .iter()
             .map(|r| CurvePoint {
                 evaluations: r.evaluations,
@@ -293,43 +402,31 @@ fn pick(ev: &ActivityEvaluator, which: &str) -> Option<usize> {
     }
 }
 
-/// Writes every output of a campaign into `dir`; returns the files written.
-pub fn write_outputs(campaign: &Campaign, dir: &Path) -> Result<Vec<PathBuf>, String> {
+/// What [`write_outputs`] wrote, and what it could not.
+#[derive(Debug, Clone, Default)]
+pub struct WrittenOutputs {
+    /// The files written.
+    pub files: Vec<PathBuf>,
+    /// One message per output that could not be made (reported, skipped).
+    pub failures: Vec<String>,
+}
+
+/// Writes every output of a campaign into `dir`: [`ARCHIVE_OUTPUTS`] and the recordings of
+/// the best behaviours named by `campaign.record`. An output that cannot be made is
+/// reported in [`WrittenOutputs::failures`] and skipped; the others are still written.
+pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
     let r = results(campaign);
-    let e = |x: outputs::OutputError| x.to_string();
-    let f = |n: &str| dir.join(n);
-    outputs::write_archive_csv(&r, &f("archive.csv")).map_err(e)?;
-    outputs::write_archive_json(&r, &f("archive.json")).map_err(e)?;
-    outputs::write_log_csv(&campaign.state.log, &f("log.csv")).map_err(e)?;
-    outputs::suitability_map(&r, &f("suitability_map.png"), &f("suitability_map.svg"))
-        .map_err(e)?;
-    outputs::fail_rate_plot(
-        &[(r.algorithm.clone(), vec![r.curve.clone()])],
-        &f("fail_rate.png"),
-    )
-    .map_err(e)?;
-    outputs::parameter_maps(&r, &f("parameter_maps.png")).map_err(e)?;
-    let mut files: Vec<PathBuf> = [
-        "archive.csv",
-        "archive.json",
-        "log.csv",
-        "suitability_map.png",
-        "suitability_map.svg",
-        "fail_rate.png",
-        "parameter_maps.png",
-    ]
-    .iter()
-    .map(|n| f(n))
-    .collect();
+    let (mut files, mut failures) = write_archive_outputs(&r, &campaign.state.log, dir);
     let ev = &campaign.evaluator;
     let s = ev.scenario();
     let archive = campaign.state.optimizer.archive();
     let mut recorded = Vec::new();
     for which in &s.campaign.record {
         let Some(task) = pick(ev, which) else {
-            return Err(format!(
+            failures.push(format!(
                 "campaign.record: unknown `{which}` (smallest, largest, middle)"
             ));
+            continue;
         };
         let Some(elite) = archive.get(task) else {
             continue;
@@ -338,22 +435,32 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> Result<Vec<PathBuf>, St
             continue;
         }
         recorded.push(task);
-        let morph = &ev.morphologies()[task];
-        let params = params_from_genome(s, &elite.genome);
-        let o = evaluate(s, morph, &params, EvalOptions { series: true })?;
-        let model = dhm::build_human(morph).map_err(|e| e.to_string())?;
-        let path = f(&format!("best_{which}.mcap"));
-        if let Some(series) = &o.series {
-            crate::recording::write_mcap(
-                &path,
-                &model,
-                &recording_world(s),
-                Some(&tool_geometry(s)),
-                series,
-            )
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-            files.push(path);
+        let path = dir.join(format!("best_{which}.mcap"));
+        match record_best(s, &ev.morphologies()[task], &elite.genome, &path) {
+            Ok(()) => files.push(path),
+            Err(e) => failures.push(format!("{}: {e}", path.display())),
         }
     }
-    Ok(files)
+    WrittenOutputs { files, failures }
+}
+
+/// Re-evaluates `genome` on `morph` with its time series and writes the MCAP recording.
+fn record_best(
+    s: &Scenario,
+    morph: &dhm::Morphology,
+    genome: &[f64],
+    path: &Path,
+) -> Result<(), String> {
+    let params = params_from_genome(s, genome);
+    let o = evaluate(s, morph, &params, EvalOptions { series: true })?;
+    let model = dhm::build_human(morph).map_err(|e| e.to_string())?;
+    let series = o.series.ok_or("no time series")?;
+    crate::recording::write_mcap(
+        path,
+        &model,
+        &recording_world(s),
+        Some(&tool_geometry(s)),
+        &series,
+    )
+    .map_err(|e| e.to_string())
 }

@@ -13,7 +13,8 @@ use super::error::OutputError;
 use crate::results::{CampaignResults, CurvePoint, MorphologyResult, Status};
 
 /// Writes one CSV row per morphology: `height_m, bmi, status, f_suit, f_perf, f_ergo,
-/// eps_p, eps_r, termination` (empty when none), one column per parameter named by
+/// eps_p, eps_r, termination` (empty when none), `belt_contact_time, belt_peak_force`,
+/// one column per parameter named by
 /// `parameter_names` (physical units), `found_at`. Floats are written in Rust's shortest
 /// round-trip form, so they parse back to the same values.
 pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), OutputError> {
@@ -29,6 +30,8 @@ pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), O
         "eps_p",
         "eps_r",
         "termination",
+        "belt_contact_time",
+        "belt_peak_force",
     ];
     header.extend(results.parameter_names.iter().map(String::as_str));
     header.push("found_at");
@@ -48,6 +51,8 @@ pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), O
                 .map(f64::to_string),
         );
         row.push(m.termination.clone().unwrap_or_default());
+        row.push(m.belt_contact_time.to_string());
+        row.push(m.belt_peak_force.to_string());
         row.extend(m.parameters.iter().map(f64::to_string));
         row.push(m.found_at.to_string());
         w.write_record(&row)?;
@@ -167,6 +172,10 @@ struct RawMorphology {
     eps_p: Option<f64>,
     eps_r: Option<f64>,
     termination: Option<String>,
+    #[serde(default)]
+    belt_contact_time: Option<f64>,
+    #[serde(default)]
+    belt_peak_force: Option<f64>,
     parameters: Vec<Option<f64>>,
     found_at: u64,
 }
@@ -199,6 +208,8 @@ impl From<RawResults> for CampaignResults {
                     eps_p: num(m.eps_p),
                     eps_r: num(m.eps_r),
                     termination: m.termination,
+                    belt_contact_time: num(m.belt_contact_time),
+                    belt_peak_force: num(m.belt_peak_force),
                     parameters: nums(m.parameters),
                     found_at: m.found_at,
                 })

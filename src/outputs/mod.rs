@@ -17,6 +17,7 @@ mod contour;
 mod curves;
 mod draw;
 mod error;
+mod evaluations;
 mod font;
 mod layout;
 mod map;
@@ -34,6 +35,10 @@ pub use contour::{Segment, marching_squares, percentile};
 pub use curves::fail_rate_plot;
 pub use draw::RgbImage;
 pub use error::OutputError;
+pub use evaluations::{
+    EVALUATION_COLUMNS, EvaluationRow, append_evaluations, read_evaluations_csv,
+    truncate_evaluations,
+};
 pub use font::{FONT_FAMILY, ensure_fonts};
 pub use layout::{MapLayout, Margins};
 pub use map::{MAP_SIZE, map_layout, render_suitability_map, suitability_map};

@@ -21,10 +21,15 @@ use crate::physics::settings::{JointModel, PhysicsSettings};
 pub const HUMAN_GROUP: Group = Group::GROUP_1;
 /// Collision group of the ground.
 pub const GROUND_GROUP: Group = Group::GROUP_2;
-/// Collision group of the workstation objects.
+/// Collision group of the workstation objects that also stop the held tool (the belt).
 pub const STATIC_GROUP: Group = Group::GROUP_3;
 /// Collision group of the tool.
 pub const TOOL_GROUP: Group = Group::GROUP_4;
+/// Collision group of the workstation objects the held tool passes through: the panel,
+/// whose holes receive the tool's tip, and the tool holder it is lifted out of.
+pub const PANEL_GROUP: Group = Group::GROUP_5;
+/// What the held tool collides with: the ground and the [`STATIC_GROUP`] objects.
+pub(crate) const HELD_TOOL_FILTER: Group = GROUND_GROUP.union(STATIC_GROUP);
 
 pub(crate) fn groups(member: Group, filter: Group) -> InteractionGroups {
     InteractionGroups::new(member, filter, InteractionTestMode::And)
@@ -46,8 +51,10 @@ pub struct ToolSpec {
 /// What a fixed box of the workstation does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum BoxKind {
-    /// Collides with the human and the tool.
+    /// Collides with the human and the tool, held or not.
     Solid,
+    /// Collides with the human and the loose tool; the held tool passes through it.
+    Panel,
     /// Collides with the tool only.
     ToolSupport,
     /// Detects, exerts no force.
@@ -103,10 +110,17 @@ impl<'a> WorldBuilder<'a> {
         self
     }
 
-    /// A fixed, solid box (conveyor belt, panel): contacts with the human and the tool.
+    /// A fixed, solid box (conveyor belt): contacts with the human and the tool, held or not.
     /// `pose` is the box centre and orientation; `half_extents` along its axes.
     pub fn static_box(self, name: &str, pose: Isometry3<f64>, half_extents: Vector3<f64>) -> Self {
         self.with_box(name, pose, half_extents, BoxKind::Solid)
+    }
+
+    /// A fixed panel: solid for the human and for the tool lying loose, but the held tool
+    /// passes through it (its tip enters the panel's holes; a solid face would push the tip
+    /// back by the tool's radius).
+    pub fn panel_box(self, name: &str, pose: Isometry3<f64>, half_extents: Vector3<f64>) -> Self {
+        self.with_box(name, pose, half_extents, BoxKind::Panel)
     }
 
     /// A fixed box that supports the tool only: the human passes through it (a tool
@@ -185,12 +199,17 @@ impl<'a> WorldBuilder<'a> {
             } else {
                 HUMAN_GROUP | TOOL_GROUP
             };
+            let member = if b.kind == BoxKind::Solid {
+                STATIC_GROUP
+            } else {
+                PANEL_GROUP
+            };
             let collider = world.colliders.insert(
                 ColliderBuilder::cuboid(e.x, e.y, e.z)
                     .position(convert::pose(&b.pose))
                     .sensor(sensor)
                     .friction(s.friction)
-                    .collision_groups(groups(STATIC_GROUP, filter)),
+                    .collision_groups(groups(member, filter)),
             );
             objects.push(WorldObject {
                 name: b.name.clone(),
@@ -292,7 +311,10 @@ impl<'a> WorldBuilder<'a> {
                 let builder = collider_builder(cs)
                     .density(0.0)
                     .friction(s.friction)
-                    .collision_groups(groups(HUMAN_GROUP, GROUND_GROUP | STATIC_GROUP));
+                    .collision_groups(groups(
+                        HUMAN_GROUP,
+                        GROUND_GROUP | STATIC_GROUP | PANEL_GROUP,
+                    ));
                 let h =
                     world
                         .colliders
@@ -329,7 +351,10 @@ impl<'a> WorldBuilder<'a> {
                         let b = collider_builder(cs)
                             .density(0.0)
                             .friction(s.friction)
-                            .collision_groups(groups(TOOL_GROUP, GROUND_GROUP | STATIC_GROUP));
+                            .collision_groups(groups(
+                                TOOL_GROUP,
+                                GROUND_GROUP | STATIC_GROUP | PANEL_GROUP,
+                            ));
                         world
                             .colliders
                             .insert_with_parent(b, body, &mut world.bodies)

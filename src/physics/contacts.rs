@@ -6,7 +6,7 @@ use nalgebra::{DVector, Isometry3, Rotation3, Unit, Vector3};
 use rapier3d_f64::dynamics::{GenericJointBuilder, JointAxesMask};
 use rapier3d_f64::geometry::{ColliderHandle, ContactPair};
 
-use crate::physics::build::{GROUND_GROUP, TOOL_GROUP, groups};
+use crate::physics::build::{HELD_TOOL_FILTER, TOOL_GROUP, groups};
 use crate::physics::error::PhysicsError;
 use crate::physics::human::PhysicsHuman;
 use crate::physics::mapping::convert;
@@ -34,6 +34,17 @@ impl FootContact {
             points: 0,
         }
     }
+}
+
+/// What touches a workstation object ([`PhysicsHuman::object_contact`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ObjectContact {
+    /// The dhm bodies touching it, sorted.
+    pub bodies: Vec<usize>,
+    /// Whether the tool touches it.
+    pub tool: bool,
+    /// Total normal force between the object and the human and tool [N].
+    pub normal_force: f64,
 }
 
 /// Ground reaction on both feet over the last step.
@@ -155,18 +166,49 @@ impl PhysicsHuman {
     /// The dhm bodies touching object `object` (contact closer than
     /// `settings.touch_distance`, or inside a sensor), sorted, as of the last step.
     pub fn bodies_touching(&self, object: usize) -> Result<Vec<usize>, PhysicsError> {
+        Ok(self.object_contact(object)?.bodies)
+    }
+
+    /// What touches object `object` as of the last step: the dhm bodies and the tool
+    /// (contact closer than `settings.touch_distance`, or inside a sensor) and the total
+    /// normal force the object exerts on them (normal impulses / dt; 0 for a sensor).
+    pub fn object_contact(&self, object: usize) -> Result<ObjectContact, PhysicsError> {
         let o = self
             .objects
             .get(object)
             .ok_or_else(|| PhysicsError::Unknown(format!("object {object}")))?;
-        let mut out: Vec<usize> = self
-            .human_colliders
+        let mut contact = ObjectContact::default();
+        for &(c, b) in &self.human_colliders {
+            if self.collider_touches(c, o.collider, o.sensor) {
+                contact.bodies.push(b);
+            }
+            contact.normal_force += self.normal_force(c, o.collider, o.sensor);
+        }
+        contact.bodies.dedup();
+        if let Some(tool) = &self.tool {
+            for &c in &tool.colliders {
+                contact.tool |= self.collider_touches(c, o.collider, o.sensor);
+                contact.normal_force += self.normal_force(c, o.collider, o.sensor);
+            }
+        }
+        Ok(contact)
+    }
+
+    /// Total normal force between two colliders over the last step [N].
+    fn normal_force(&self, a: ColliderHandle, b: ColliderHandle, sensor: bool) -> f64 {
+        if sensor {
+            return 0.0;
+        }
+        let Some(pair) = self.world.narrow_phase.contact_pair(a, b) else {
+            return 0.0;
+        };
+        let impulse: f64 = pair
+            .solver_manifolds()
             .iter()
-            .filter(|(c, _)| self.collider_touches(*c, o.collider, o.sensor))
-            .map(|&(_, b)| b)
-            .collect();
-        out.dedup();
-        Ok(out)
+            .flat_map(|m| m.points.iter())
+            .map(|p| p.data.impulse.max(0.0))
+            .sum();
+        impulse / self.settings.dt
     }
 
     /// The dhm bodies touching the ground, sorted, as of the last step.
@@ -208,7 +250,8 @@ impl PhysicsHuman {
     /// The grasp: welds the tool to dhm body `hand` with a fixed multibody joint, the tool
     /// frame at `hand_to_tool` in the hand's body frame (the tool jumps there). The tool
     /// becomes a 0-DoF link of the human multibody (state sizes do not change) and then
-    /// only collides with the ground. The controller's model must get the payload
+    /// collides with the ground and the solid boxes ([`crate::physics::WorldBuilder::static_box`]),
+    /// not with panels. The controller's model must get the payload
     /// (`dhm::Model::add_payload`) at the same time.
     pub fn attach_tool(
         &mut self,
@@ -239,7 +282,7 @@ impl PhysicsHuman {
             .ok_or_else(|| PhysicsError::InvalidInput("cannot attach the tool".into()))?;
         tool.attached_to = Some(hand);
         for &c in &tool.colliders {
-            self.world.colliders[c].set_collision_groups(groups(TOOL_GROUP, GROUND_GROUP));
+            self.world.colliders[c].set_collision_groups(groups(TOOL_GROUP, HELD_TOOL_FILTER));
         }
         let world = &mut self.world;
         let mb = world

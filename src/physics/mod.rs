@@ -31,8 +31,10 @@ mod human;
 pub mod mapping;
 mod settings;
 
-pub use build::{GROUND_GROUP, HUMAN_GROUP, STATIC_GROUP, TOOL_GROUP, ToolSpec, WorldBuilder};
-pub use contacts::{FootContact, FootContacts};
+pub use build::{
+    GROUND_GROUP, HUMAN_GROUP, PANEL_GROUP, STATIC_GROUP, TOOL_GROUP, ToolSpec, WorldBuilder,
+};
+pub use contacts::{FootContact, FootContacts, ObjectContact};
 pub use error::PhysicsError;
 pub use human::PhysicsHuman;
 pub use settings::{JointModel, PhysicsSettings};

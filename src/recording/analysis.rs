@@ -49,6 +49,8 @@ pub struct AnalysisMessage {
     pub com_margin_m: f64,
     /// Distance of the controlled frame to its reference [m].
     pub tracking_error_m: f64,
+    /// Normal force between the belt and the upper body or the tool [N].
+    pub belt_force_n: f64,
     /// Normalised lumbar torques.
     pub lumbar: Lumbar,
     /// Centre of mass [m].
@@ -76,12 +78,13 @@ pub fn json_schema() -> serde_json::Value {
             "back_flexion_deg": num,
             "com_margin_m": num,
             "tracking_error_m": num,
+            "belt_force_n": num,
             "lumbar": obj(&["flexion", "lateral_bending", "axial_rotation"]),
             "com": obj(&["x", "y", "z"]),
             "joint_effort": { "type": "object", "additionalProperties": num },
             "joint_effort_mean": num,
         },
-        "required": ["t", "back_flexion_deg", "com_margin_m", "tracking_error_m", "lumbar",
+        "required": ["t", "back_flexion_deg", "com_margin_m", "tracking_error_m", "belt_force_n", "lumbar",
                      "com", "joint_effort", "joint_effort_mean"],
     })
 }
@@ -101,6 +104,7 @@ pub fn sample(s: &TimeSeries, i: usize) -> AnalysisMessage {
         back_flexion_deg: s.back_flexion[i],
         com_margin_m: s.com_margin[i],
         tracking_error_m: s.tracking_error[i],
+        belt_force_n: s.belt_force.get(i).copied().unwrap_or(0.0),
         lumbar: Lumbar {
             flexion: fl,
             lateral_bending: lb,

@@ -106,6 +106,7 @@ pub fn demo_series(model: &Model, duration_s: f64, rate_hz: f64) -> TimeSeries {
         s.tool_pose.push(hand);
         s.back_flexion.push(back_flexion_deg(model, &data));
         s.com_margin.push(com_margin(model, &data, &com));
+        s.belt_force.push(0.0);
         s.t.push(t);
         s.q.push(q.iter().copied().collect());
         s.tau.push(tau.iter().copied().collect());

@@ -39,6 +39,7 @@ pub(super) fn check(
     len("back_flexion", series.back_flexion.len(), n)?;
     len("com_margin", series.com_margin.len(), n)?;
     len("tracking_error", series.tracking_error.len(), n)?;
+    len("belt_force", series.belt_force.len(), n)?;
     if let Some(tool) = tool {
         len("tool_pose", series.tool_pose.len(), n)?;
         check_tool(tool)?;

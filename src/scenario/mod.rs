@@ -265,6 +265,21 @@ pub struct Search {
     pub feet_x_root: Range,
     /// Feet midpoint Y in the stance frame [m]. Default [0.1, 0.6].
     pub feet_y_root: Range,
+    /// Known behaviours, each evaluated on every morphology in the first batches of a
+    /// campaign (`[[search.seeds]]` tables of physical values; unset parameters are the
+    /// centre of their range). Default none.
+    pub seeds: Vec<Seed>,
+}
+
+/// A known behaviour: some of the optimised parameters in physical units, by name.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Seed {
+    /// What it is (free text).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub name: String,
+    /// Parameter values in physical units, by Table I name (`posture_gain = 250`).
+    #[serde(flatten)]
+    pub values: std::collections::BTreeMap<String, f64>,
 }
 
 impl Default for Search {
@@ -281,6 +296,7 @@ impl Default for Search {
             feet_dy: b[7],
             feet_x_root: b[8],
             feet_y_root: b[9],
+            seeds: Vec::new(),
         }
     }
 }
@@ -306,6 +322,45 @@ impl Search {
     pub fn to_physical(&self, genome: &[f64]) -> [f64; 10] {
         let r = self.ranges();
         std::array::from_fn(|i| r[i][0] + genome[i].clamp(0.0, 1.0) * (r[i][1] - r[i][0]))
+    }
+
+    /// The ten parameters (physical units) of named values, starting from the centre of
+    /// every range. Unknown names, non-finite values and values outside their range are
+    /// errors naming the parameter.
+    pub fn physical<'a>(
+        &self,
+        values: impl IntoIterator<Item = (&'a str, f64)>,
+    ) -> Result<[f64; 10], String> {
+        let ranges = self.ranges();
+        let mut out: [f64; 10] = std::array::from_fn(|i| 0.5 * (ranges[i][0] + ranges[i][1]));
+        for (name, x) in values {
+            let i = wbc::OPTIMISED_NAMES
+                .iter()
+                .position(|n| *n == name)
+                .ok_or_else(|| {
+                    format!(
+                        "unknown parameter `{name}`; known: {}",
+                        wbc::OPTIMISED_NAMES.join(", ")
+                    )
+                })?;
+            let [lo, hi] = ranges[i];
+            if !x.is_finite() || x < lo || x > hi {
+                return Err(format!("`{name}` = {x} is outside its range [{lo}, {hi}]"));
+            }
+            out[i] = x;
+        }
+        Ok(out)
+    }
+
+    /// Normalised genomes of the seeds ([`Search::seeds`]), in order.
+    pub fn seed_genomes(&self) -> Result<Vec<[f64; 10]>, String> {
+        self.seeds
+            .iter()
+            .map(|s| {
+                let p = self.physical(s.values.iter().map(|(k, v)| (k.as_str(), *v)))?;
+                Ok(self.to_genome(&p))
+            })
+            .collect()
     }
 
     /// Normalised genome of physical values (not clipped).

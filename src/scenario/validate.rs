@@ -37,9 +37,6 @@ fn finite(key: &str, v: &[f64]) -> Check {
 /// holders out of any reach) [m, from the nearest point of the stance area].
 const MAX_REACH_FRACTION_OF_HEIGHT: f64 = 1.0;
 
-/// Algorithm names a campaign accepts.
-pub const ALGORITHMS: [&str; 4] = ["mtme", "random", "cma-single", "cma-all"];
-
 impl Scenario {
     /// All semantic checks; `Err((dotted key, message))` on the first failure.
     pub fn validate(&self) -> Result<(), (String, String)> {
@@ -165,6 +162,13 @@ impl Scenario {
                 );
             }
         }
+        for (i, seed) in self.search.seeds.iter().enumerate() {
+            for (name, &v) in &seed.values {
+                if let Err(e) = self.search.physical([(name.as_str(), v)]) {
+                    return fail(&format!("search.seeds[{i}].{name}"), e);
+                }
+            }
+        }
         self.simulation
             .physics
             .validate()
@@ -179,14 +183,8 @@ impl Scenario {
         if self.simulation.record_every == 0 {
             return fail("simulation.record_every", "must be ≥ 1");
         }
-        if !ALGORITHMS.contains(&self.campaign.algorithm.as_str()) {
-            return fail(
-                "campaign.algorithm",
-                format!(
-                    "unknown algorithm `{}` (mtme, random, cma-single, cma-all)",
-                    self.campaign.algorithm
-                ),
-            );
+        if let Err(e) = mtme::AlgorithmConfig::named(&self.campaign.algorithm) {
+            return fail("campaign.algorithm", e.to_string());
         }
         Ok(())
     }

@@ -115,7 +115,8 @@ def test_joint_states_and_analysis(recording):
     (sh,) = [j for j in js.joints if j.name == "right_shoulder_flexion"]
     assert sh.position > 1.0 and sh.HasField("effort")
     _, a = recording["messages"]["/analysis"][N // 2]
-    assert set(a) == {"t", "back_flexion_deg", "com_margin_m", "tracking_error_m", "lumbar",
+    assert set(a) == {"t", "back_flexion_deg", "com_margin_m", "tracking_error_m",
+                      "belt_force_n", "lumbar",
                       "com", "joint_effort", "joint_effort_mean"}
     assert set(a["lumbar"]) == {"flexion", "lateral_bending", "axial_rotation"}
     assert len(a["joint_effort"]) == 20 and "right_shoulder" in a["joint_effort"]

@@ -110,6 +110,15 @@ impl Segment {
         }
     }
 
+    /// Whether the segment belongs to the lower body (pelvis, thighs, shanks, feet, toes):
+    /// the segments whose contact with a conveyor belt ends an activity.
+    pub fn is_lower_body(self) -> bool {
+        matches!(
+            self,
+            Segment::Pelvis | Segment::Thigh | Segment::Shank | Segment::Foot | Segment::Toes
+        )
+    }
+
     /// Whether the segment exists on both sides.
     pub fn sided(self) -> bool {
         !matches!(

@@ -1,16 +1,17 @@
-//! Compares the four algorithms on the multi-task planar arm.
+//! Compares the algorithms on the multi-task planar arm.
 //!
 //! `cargo run --release -p mtme --example arm_benchmark -- [budget] [seeds]`. `PYMAP=1`
 //! selects [`PlanarArmConfig::pymap_elites`]; the ranges can be changed with the environment
-//! variables `A0 A1` (per-joint angular range) and `L0 L1` (total length). Prints, per algorithm, the median over seeds of the final mean
+//! variables `A0 A1` (per-joint angular range) and `L0 L1` (total length), MT-CMA-ME's
+//! settings by `MT_CMA_ME` (JSON, e.g. `{"cma_emitters": 3}`). Prints, per algorithm, the median over seeds of the final mean
 //! elite cost and fail rate.
 
 use std::ops::ControlFlow;
 
 use ::mtme::problems::{PlanarArm, PlanarArmConfig};
 use ::mtme::{
-    AlgorithmConfig, AnyOptimizer, CampaignOptions, CmaConfig, CmaSingleConfig, Evaluator,
-    MtmeConfig, Optimizer, RandomSearchConfig, run_campaign,
+    AlgorithmConfig, AnyOptimizer, CampaignOptions, CmaConfig, CmaRestartsConfig, CmaSingleConfig,
+    Evaluator, LogRow, MtCmaMeConfig, MtmeConfig, Optimizer, RandomSearchConfig, run_campaign,
 };
 
 fn env(key: &str, default: f64) -> f64 {
@@ -48,6 +49,15 @@ fn main() {
     let algorithms = [
         ("mtme", AlgorithmConfig::Mtme(MtmeConfig::default())),
         (
+            "mt-cma-me",
+            AlgorithmConfig::MtCmaMe(
+                std::env::var("MT_CMA_ME")
+                    .ok()
+                    .map(|j| serde_json::from_str::<MtCmaMeConfig>(&j).expect("MT_CMA_ME: JSON"))
+                    .unwrap_or_default(),
+            ),
+        ),
+        (
             "cma-single",
             AlgorithmConfig::CmaSingle(CmaSingleConfig::default()),
         ),
@@ -56,6 +66,10 @@ fn main() {
             AlgorithmConfig::Random(RandomSearchConfig::default()),
         ),
         ("cma-all", AlgorithmConfig::CmaAll(CmaConfig::default())),
+        (
+            "cma-restarts",
+            AlgorithmConfig::CmaRestarts(CmaRestartsConfig::default()),
+        ),
     ];
     println!("budget {budget}, {seeds} seeds, arm {:?}", arm.config());
     for (name, config) in &algorithms {
@@ -68,8 +82,10 @@ fn main() {
                 threads: 1,
                 ..CampaignOptions::default()
             };
-            let state =
-                run_campaign(opt, &arm, budget, &options, |_| ControlFlow::Continue(())).unwrap();
+            let state = run_campaign(opt, &arm, budget, &options, |_: &LogRow| {
+                ControlFlow::Continue(())
+            })
+            .unwrap();
             costs.push(state.optimizer.archive().mean_cost().unwrap_or(f64::NAN));
             fails.push(state.optimizer.archive().fail_rate());
         }

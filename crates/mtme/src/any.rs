@@ -5,10 +5,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::archive::Archive;
 use crate::cma_all::CmaAll;
+use crate::cma_restarts::{CmaRestarts, CmaRestartsConfig};
 use crate::cma_single::{CmaSingle, CmaSingleConfig};
 use crate::cmaes::CmaConfig;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
+use crate::mt_cma_me::{MtCmaMe, MtCmaMeConfig};
 use crate::mtme::{Mtme, MtmeConfig};
 use crate::optimizer::{Optimizer, TellReport};
 use crate::random_search::{RandomSearch, RandomSearchConfig};
@@ -20,12 +22,16 @@ use crate::random_search::{RandomSearch, RandomSearchConfig};
 pub enum AlgorithmConfig {
     /// Multi-Task MAP-Elites.
     Mtme(MtmeConfig),
+    /// Multi-task CMA-ME: CMA-ES emitters per task, transfers, MTME variation, random.
+    MtCmaMe(MtCmaMeConfig),
     /// Random search.
     Random(RandomSearchConfig),
     /// One CMA-ES per task.
     CmaSingle(CmaSingleConfig),
     /// One CMA-ES on the mean cost over all tasks.
     CmaAll(CmaConfig),
+    /// Per task: Latin-hypercube starts, CMA-ES runs, IPOP restarts.
+    CmaRestarts(CmaRestartsConfig),
 }
 
 impl Default for AlgorithmConfig {
@@ -34,7 +40,46 @@ impl Default for AlgorithmConfig {
     }
 }
 
+/// The name of every algorithm, as [`AlgorithmConfig`] spells it in `algorithm = "…"`.
+pub const ALGORITHM_NAMES: [&str; 6] = [
+    "mt-cma-me",
+    "mtme",
+    "random",
+    "cma-single",
+    "cma-all",
+    "cma-restarts",
+];
+
 impl AlgorithmConfig {
+    /// The configuration of algorithm `name` with its default settings.
+    ///
+    /// # Errors
+    /// [`MtmeError::InvalidConfig`] naming the known algorithms.
+    pub fn named(name: &str) -> Result<Self, MtmeError> {
+        let unknown = || {
+            MtmeError::InvalidConfig(format!(
+                "unknown algorithm `{name}`; known: {}",
+                ALGORITHM_NAMES.join(", ")
+            ))
+        };
+        if !ALGORITHM_NAMES.contains(&name) {
+            return Err(unknown());
+        }
+        serde_json::from_value(serde_json::json!({ "algorithm": name })).map_err(|_| unknown())
+    }
+
+    /// The algorithm's name (one of [`ALGORITHM_NAMES`]).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::MtCmaMe(_) => "mt-cma-me",
+            Self::Mtme(_) => "mtme",
+            Self::Random(_) => "random",
+            Self::CmaSingle(_) => "cma-single",
+            Self::CmaAll(_) => "cma-all",
+            Self::CmaRestarts(_) => "cma-restarts",
+        }
+    }
+
     /// Builds the optimiser. `task_coords` has one normalised point per task; `budget` is the
     /// campaign's total number of evaluations (used by CMA-single to split it).
     ///
@@ -52,6 +97,9 @@ impl AlgorithmConfig {
             Self::Mtme(c) => {
                 AnyOptimizer::Mtme(Mtme::new(c.clone(), genome_dim, task_coords, seed)?)
             }
+            Self::MtCmaMe(c) => {
+                AnyOptimizer::MtCmaMe(MtCmaMe::new(c.clone(), genome_dim, task_coords, seed)?)
+            }
             Self::Random(c) => {
                 AnyOptimizer::Random(RandomSearch::new(c.clone(), genome_dim, n_tasks, seed)?)
             }
@@ -63,6 +111,13 @@ impl AlgorithmConfig {
                 seed,
             )?),
             Self::CmaAll(c) => AnyOptimizer::CmaAll(CmaAll::new(c, genome_dim, n_tasks, seed)?),
+            Self::CmaRestarts(c) => AnyOptimizer::CmaRestarts(CmaRestarts::new(
+                c.clone(),
+                genome_dim,
+                n_tasks,
+                budget,
+                seed,
+            )?),
         })
     }
 }
@@ -72,21 +127,27 @@ impl AlgorithmConfig {
 pub enum AnyOptimizer<M> {
     /// Multi-Task MAP-Elites.
     Mtme(Mtme<M>),
+    /// Multi-task CMA-ME.
+    MtCmaMe(MtCmaMe<M>),
     /// Random search.
     Random(RandomSearch<M>),
     /// One CMA-ES per task.
     CmaSingle(CmaSingle<M>),
     /// One CMA-ES on the mean cost.
     CmaAll(CmaAll<M>),
+    /// Per-task CMA-ES with restarts.
+    CmaRestarts(CmaRestarts<M>),
 }
 
 macro_rules! dispatch {
     ($self:expr, $o:ident => $e:expr) => {
         match $self {
             AnyOptimizer::Mtme($o) => $e,
+            AnyOptimizer::MtCmaMe($o) => $e,
             AnyOptimizer::Random($o) => $e,
             AnyOptimizer::CmaSingle($o) => $e,
             AnyOptimizer::CmaAll($o) => $e,
+            AnyOptimizer::CmaRestarts($o) => $e,
         }
     };
 }
@@ -110,6 +171,14 @@ impl<M: Meta> Optimizer<M> for AnyOptimizer<M> {
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError> {
         dispatch!(self, o => o.tell(candidates, results))
+    }
+
+    fn inject(
+        &mut self,
+        candidates: &[Candidate],
+        results: Vec<Evaluation<M>>,
+    ) -> Result<TellReport, MtmeError> {
+        dispatch!(self, o => o.inject(candidates, results))
     }
 
     fn archive(&self) -> &Archive<M> {

@@ -15,6 +15,9 @@ pub struct Elite<M> {
     pub feasible: bool,
     /// Problem-specific metadata of the evaluation.
     pub meta: M,
+    /// Its secondary cost (see [`Evaluation::secondary`]).
+    #[serde(default)]
+    pub secondary: f64,
     /// Failure reason when the evaluation failed (see [`Evaluation::error`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
@@ -56,8 +59,9 @@ impl<M: Clone> Archive<M> {
     }
 
     /// Offers an evaluation of `genome` on `task`; it becomes the elite if the task is empty
-    /// or its (sanitised) cost is *strictly* lower than the current elite's. Returns whether
-    /// the archive changed. `found_at` is the 1-based evaluation index.
+    /// or it is *strictly* better than the current elite ([`Evaluation::beats`]: a lower
+    /// sanitised cost, or an equal cost and a lower secondary cost). Returns whether the
+    /// archive changed. `found_at` is the 1-based evaluation index.
     ///
     /// # Panics
     /// If `task >= n_tasks`.
@@ -71,7 +75,7 @@ impl<M: Clone> Archive<M> {
         let evaluation = evaluation.sanitized();
         let slot = &mut self.elites[task];
         if let Some(elite) = slot
-            && evaluation.cost >= elite.cost
+            && !evaluation.beats(elite.cost, elite.secondary)
         {
             return false;
         }
@@ -80,6 +84,7 @@ impl<M: Clone> Archive<M> {
             cost: evaluation.cost,
             feasible: evaluation.feasible,
             meta: evaluation.meta,
+            secondary: evaluation.secondary,
             error: evaluation.error,
             found_at,
         });

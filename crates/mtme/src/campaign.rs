@@ -4,10 +4,14 @@
 //!   parallel in a dedicated rayon pool of `threads` threads, and told in batch order, so the
 //!   result depends on the seed only, not on the thread count (provided the evaluator is a
 //!   pure function).
+//! * Seeds ([`CampaignState::with_seeds`]: candidates given by the caller, e.g. known
+//!   behaviours or the elites of another campaign) are evaluated first, in batches of
+//!   [`SEED_BATCH`], and injected into the optimiser's archive.
 //! * The campaign stops exactly at the budget: the last batch is truncated to the remaining
 //!   evaluations (its prefix is kept).
-//! * After each batch a [`LogRow`] is appended to the log and passed to the progress
-//!   callback; returning [`ControlFlow::Break`] stops the campaign after a checkpoint.
+//! * After each batch a [`LogRow`] is appended to the log and passed, with the batch's
+//!   candidates and results, to the [`CampaignObserver`] (a closure over the log row is
+//!   one); returning [`ControlFlow::Break`] stops the campaign after a checkpoint.
 //! * A checkpoint ([`CampaignState`] as JSON: optimiser state with its generator, bandit or
 //!   CMA-ES states and archive, the budget, the log) is written atomically at the first batch
 //!   boundary at or past every multiple of `checkpoint_every` evaluations, when the campaign
@@ -17,15 +21,16 @@
 
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use crate::archive::ArchiveStats;
+use crate::archive::{Archive, ArchiveStats};
 use crate::checkpoint::{load_json, save_json};
 use crate::error::MtmeError;
-use crate::eval::{Evaluator, Meta, evaluate_safely};
+use crate::eval::{Candidate, Evaluation, Evaluator, Meta, evaluate_safely};
 use crate::optimizer::{Optimizer, TellReport};
 
 /// Version of the checkpoint format.
@@ -66,6 +71,43 @@ pub struct LogRow {
     pub stats: ArchiveStats,
 }
 
+/// One batch as the campaign driver hands it to its [`CampaignObserver`]: the log row and
+/// every candidate with its result, in batch order.
+#[derive(Debug, Clone, Copy)]
+pub struct BatchReport<'a, M> {
+    /// The batch's log row (archive statistics after the batch).
+    pub row: &'a LogRow,
+    /// The candidates evaluated, in order.
+    pub candidates: &'a [Candidate],
+    /// Their results, in the same order (as told to the optimiser, before sanitising).
+    pub results: &'a [Evaluation<M>],
+    /// The archive after the batch.
+    pub archive: &'a Archive<M>,
+    /// The whole log so far (its last row is `row`).
+    pub log: &'a [LogRow],
+}
+
+/// What a campaign tells its caller while it runs.
+///
+/// Closures `FnMut(&LogRow) -> ControlFlow<()>` are observers that only see the log rows.
+pub trait CampaignObserver<M> {
+    /// Called after every batch has been told to the optimiser (before any checkpoint of
+    /// that batch is written); [`ControlFlow::Break`] stops the campaign after a checkpoint.
+    fn on_batch(&mut self, batch: &BatchReport<'_, M>) -> ControlFlow<()>;
+
+    /// A function the evaluation threads call after each evaluation (a progress bar that
+    /// moves per evaluation); `None` (default) for none.
+    fn evaluation_done(&self) -> Option<Arc<dyn Fn() + Send + Sync>> {
+        None
+    }
+}
+
+impl<M, F: FnMut(&LogRow) -> ControlFlow<()>> CampaignObserver<M> for F {
+    fn on_batch(&mut self, batch: &BatchReport<'_, M>) -> ControlFlow<()> {
+        self(batch.row)
+    }
+}
+
 /// Everything a checkpoint holds; also what a campaign returns.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CampaignState<O> {
@@ -81,7 +123,18 @@ pub struct CampaignState<O> {
     pub log: Vec<LogRow>,
     /// Whether the budget is spent (or the optimiser had nothing left to propose).
     pub finished: bool,
+    /// Candidates evaluated before the optimiser proposes anything (seed behaviours, a warm
+    /// start), in batches of [`SEED_BATCH`], their results injected
+    /// ([`Optimizer::inject`]).
+    #[serde(default)]
+    pub seeds: Vec<Candidate>,
+    /// How many of `seeds` have been evaluated.
+    #[serde(default)]
+    pub seeds_done: usize,
 }
+
+/// Seeds per batch.
+pub const SEED_BATCH: usize = 100;
 
 impl<O> CampaignState<O> {
     /// Logs a batch the optimiser has just been told (its [`TellReport`]): appends its
@@ -110,6 +163,12 @@ impl<O> CampaignState<O> {
 impl<O> CampaignState<O> {
     /// A campaign that has not started.
     pub fn new(optimizer: O, budget: u64) -> Self {
+        Self::with_seeds(optimizer, budget, Vec::new())
+    }
+
+    /// A campaign that first evaluates `seeds` (in order, within the budget), then lets the
+    /// optimiser propose.
+    pub fn with_seeds(optimizer: O, budget: u64, seeds: Vec<Candidate>) -> Self {
         Self {
             format: CHECKPOINT_FORMAT,
             budget,
@@ -117,6 +176,8 @@ impl<O> CampaignState<O> {
             optimizer,
             log: Vec::new(),
             finished: false,
+            seeds,
+            seeds_done: 0,
         }
     }
 }
@@ -135,7 +196,7 @@ pub fn run_campaign<E, O, P>(
 where
     E: Evaluator,
     O: Optimizer<E::Meta> + Serialize,
-    P: FnMut(&LogRow) -> ControlFlow<()>,
+    P: CampaignObserver<E::Meta>,
 {
     continue_campaign(
         CampaignState::new(optimizer, budget),
@@ -158,7 +219,7 @@ pub fn resume<E, O, P>(
 where
     E: Evaluator,
     O: Optimizer<E::Meta> + Serialize + DeserializeOwned,
-    P: FnMut(&LogRow) -> ControlFlow<()>,
+    P: CampaignObserver<E::Meta>,
 {
     let state = load_checkpoint(checkpoint_path)?;
     continue_campaign(state, evaluator, options, progress)
@@ -195,7 +256,7 @@ pub fn continue_campaign<E, O, P>(
 where
     E: Evaluator,
     O: Optimizer<E::Meta> + Serialize,
-    P: FnMut(&LogRow) -> ControlFlow<()>,
+    P: CampaignObserver<E::Meta>,
 {
     let opt = &state.optimizer;
     if opt.archive().n_tasks() != evaluator.n_tasks() || opt.genome_dim() != evaluator.genome_dim()
@@ -233,21 +294,48 @@ where
         if options.stop_after.is_some_and(|s| done >= s) {
             break;
         }
-        let mut batch = state.optimizer.ask();
+        let seeding = state.seeds_done < state.seeds.len();
+        let mut batch = if seeding {
+            let end = (state.seeds_done + SEED_BATCH).min(state.seeds.len());
+            state.seeds[state.seeds_done..end].to_vec()
+        } else {
+            state.optimizer.ask()
+        };
         if batch.is_empty() {
             state.finished = true;
             break;
         }
         batch.truncate(usize::try_from(state.budget - done).unwrap_or(usize::MAX));
+        let tick = progress.evaluation_done();
         let results = pool.install(|| {
             batch
                 .par_iter()
-                .map(|c| evaluate_safely(evaluator, c))
+                .map(|c| {
+                    let r = evaluate_safely(evaluator, c);
+                    if let Some(tick) = &tick {
+                        tick();
+                    }
+                    r
+                })
                 .collect::<Vec<_>>()
         });
-        let report = state.optimizer.tell(batch, results)?;
+        let told = (batch.clone(), results.clone());
+        let report = if seeding {
+            state.seeds_done += batch.len();
+            state.optimizer.inject(&batch, results)?
+        } else {
+            state.optimizer.tell(batch, results)?
+        };
         let row = state.record_batch(&report);
-        let stop = progress(&row).is_break();
+        let stop = progress
+            .on_batch(&BatchReport {
+                row: &row,
+                candidates: &told.0,
+                results: &told.1,
+                archive: state.optimizer.archive(),
+                log: &state.log,
+            })
+            .is_break();
         if let (Some(n), Some(next)) = (every, next_checkpoint)
             && row.evaluations >= next
             && row.evaluations < state.budget

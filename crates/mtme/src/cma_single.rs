@@ -205,6 +205,20 @@ impl<M: Meta> Optimizer<M> for CmaSingle<M> {
         })
     }
 
+    fn inject(
+        &mut self,
+        candidates: &[Candidate],
+        results: Vec<Evaluation<M>>,
+    ) -> Result<TellReport, MtmeError> {
+        crate::optimizer::inject(
+            &mut self.archive,
+            &mut self.evaluations,
+            &self.pending,
+            candidates,
+            results,
+        )
+    }
+
     fn archive(&self) -> &Archive<M> {
         &self.archive
     }

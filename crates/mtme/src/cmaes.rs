@@ -167,6 +167,30 @@ impl CmaEs {
         self.sigma
     }
 
+    /// A CMA-ES like [`Self::new`] whose distribution starts at `mean` (its length is the
+    /// dimension) with step size `config.sigma0`.
+    ///
+    /// # Errors
+    /// As [`Self::new`]; also a non-finite mean.
+    pub fn starting_at(mean: &[f64], config: &CmaConfig) -> Result<Self, MtmeError> {
+        if mean.iter().any(|v| !v.is_finite()) {
+            return Err(MtmeError::InvalidConfig(
+                "CMA-ES mean must be finite".into(),
+            ));
+        }
+        let mut es = Self::new(mean.len(), config)?;
+        es.mean = mean.to_vec();
+        Ok(es)
+    }
+
+    /// The largest standard deviation of the distribution along a coordinate,
+    /// `σ · max_i sqrt(C_ii)` (a restart criterion: the search has converged when it is
+    /// small).
+    pub fn max_std(&self) -> f64 {
+        let c = (0..self.n).map(|i| self.c[(i, i)]).fold(0.0, f64::max);
+        self.sigma * c.sqrt()
+    }
+
     /// Number of completed generations.
     pub fn generation(&self) -> u64 {
         self.generation
@@ -214,7 +238,17 @@ impl CmaEs {
     /// # Errors
     /// [`MtmeError::TellMismatch`] if no generation is pending or `costs.len() != λ`.
     pub fn tell(&mut self, costs: &[f64]) -> Result<(), MtmeError> {
-        if self.samples.is_empty() || costs.len() != self.lambda {
+        self.tell_ranked(costs, &vec![0.0; costs.len()])
+    }
+
+    /// As [`Self::tell`], with a secondary cost per point that orders points of equal cost
+    /// (before the distance to the box): a plateau of the cost is climbed by the secondary
+    /// cost.
+    ///
+    /// # Errors
+    /// [`MtmeError::TellMismatch`] if no generation is pending or a length is not λ.
+    pub fn tell_ranked(&mut self, costs: &[f64], secondary: &[f64]) -> Result<(), MtmeError> {
+        if self.samples.is_empty() || costs.len() != self.lambda || secondary.len() != self.lambda {
             return Err(MtmeError::TellMismatch(format!(
                 "CMA-ES expects {} costs for a pending generation, got {}",
                 self.lambda,
@@ -231,6 +265,7 @@ impl CmaEs {
         order.sort_by(|&a, &b| {
             costs[a]
                 .total_cmp(&costs[b])
+                .then(secondary[a].total_cmp(&secondary[b]))
                 .then(outside[a].total_cmp(&outside[b]))
         });
         let best = order[0];

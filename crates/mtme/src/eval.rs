@@ -39,6 +39,12 @@ pub struct Evaluation<M> {
     pub feasible: bool,
     /// Problem-specific data kept with the elite (e.g. `f_perf`, `f_ergo`).
     pub meta: M,
+    /// A secondary cost, compared only between evaluations of equal `cost` (lower is
+    /// better; default 0). It orders the evaluations of a plateau of the cost: for `wsm`,
+    /// every early termination costs the same p1, and the secondary cost (minus the
+    /// simulated time) prefers the behaviour that kept going longest.
+    #[serde(default)]
+    pub secondary: f64,
     /// Why the evaluation failed (panic message, non-finite cost); `None` when it did not.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
@@ -51,8 +57,26 @@ impl<M> Evaluation<M> {
             cost,
             feasible,
             meta,
+            secondary: 0.0,
             error: None,
         }
+    }
+
+    /// The same evaluation with secondary cost `secondary` (non-finite values become 0).
+    #[must_use]
+    pub fn with_secondary(mut self, secondary: f64) -> Self {
+        self.secondary = if secondary.is_finite() {
+            secondary
+        } else {
+            0.0
+        };
+        self
+    }
+
+    /// Whether this evaluation is strictly better than one of cost `cost` and secondary
+    /// cost `secondary`: a lower cost, or the same cost and a lower secondary cost.
+    pub fn beats(&self, cost: f64, secondary: f64) -> bool {
+        self.cost < cost || (self.cost == cost && self.secondary < secondary)
     }
 
     /// A failed evaluation: worst cost, infeasible, default metadata, with a reason.
@@ -64,6 +88,7 @@ impl<M> Evaluation<M> {
             cost: WORST_COST,
             feasible: false,
             meta: M::default(),
+            secondary: 0.0,
             error: Some(reason.into()),
         }
     }

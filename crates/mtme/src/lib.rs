@@ -7,8 +7,12 @@
 //! trait and keep an [`Archive`] of one elite per task:
 //!
 //! * [`Mtme`] — Multi-Task MAP-Elites (Mouret & Maguire, GECCO 2020);
+//! * [`MtCmaMe`] — a scheduler of [`emitters`]: per-task CMA-ES improvement emitters,
+//!   transfers between neighbouring tasks, MTME's variation and random exploration;
 //! * [`RandomSearch`] — random genome, random task;
 //! * [`CmaSingle`] — one [`CmaEs`] per task, budget split evenly;
+//! * [`CmaRestarts`] — per task, a Latin hypercube of starts, CMA-ES runs from the best
+//!   starts and IPOP restarts (the intensive search of reference verdicts);
 //! * [`CmaAll`] — one [`CmaEs`] on the mean cost over all tasks.
 //!
 //! [`run_campaign`] drives an optimiser for a budget of evaluations, evaluating batches in
@@ -25,7 +29,7 @@
 //! let config = AlgorithmConfig::default(); // MTME with the paper's parameters
 //! let optimizer = config.build(arm.genome_dim(), arm.all_task_coords(), 2_000, 42)?;
 //! let options = CampaignOptions { threads: 2, ..CampaignOptions::default() };
-//! let state = run_campaign(optimizer, &arm, 2_000, &options, |row| {
+//! let state = run_campaign(optimizer, &arm, 2_000, &options, |row: &mtme::LogRow| {
 //!     // row.evaluations, row.stats.fail_rate, row.t_size, ...
 //!     ControlFlow::Continue(())
 //! })?;
@@ -63,28 +67,33 @@ pub mod bandit;
 pub mod campaign;
 pub mod checkpoint;
 pub mod cma_all;
+pub mod cma_restarts;
 pub mod cma_single;
 pub mod cmaes;
+pub mod emitters;
 pub mod error;
 pub mod eval;
+pub mod mt_cma_me;
 pub mod mtme;
 pub mod optimizer;
 pub mod problems;
 pub mod random_search;
 pub mod sampling;
 
-pub use any::{AlgorithmConfig, AnyOptimizer};
+pub use any::{ALGORITHM_NAMES, AlgorithmConfig, AnyOptimizer};
 pub use archive::{Archive, ArchiveStats, Elite};
 pub use bandit::Ucb1;
 pub use campaign::{
-    CampaignOptions, CampaignState, LogRow, continue_campaign, load_checkpoint, resume,
-    run_campaign,
+    BatchReport, CampaignObserver, CampaignOptions, CampaignState, LogRow, SEED_BATCH,
+    continue_campaign, load_checkpoint, resume, run_campaign,
 };
 pub use cma_all::CmaAll;
+pub use cma_restarts::{CmaRestarts, CmaRestartsConfig};
 pub use cma_single::{CmaSingle, CmaSingleConfig};
 pub use cmaes::{CmaConfig, CmaEs};
 pub use error::MtmeError;
 pub use eval::{Candidate, Evaluation, Evaluator, Meta, WORST_COST, evaluate_safely};
+pub use mt_cma_me::{MtCmaMe, MtCmaMeConfig};
 pub use mtme::{Mtme, MtmeConfig};
 pub use optimizer::{Optimizer, TellReport};
 pub use random_search::{RandomSearch, RandomSearchConfig};

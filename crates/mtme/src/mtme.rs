@@ -152,38 +152,57 @@ impl<M: Meta> Mtme<M> {
 
     fn variation_batch(&mut self, t_size: usize) -> Vec<Candidate> {
         let filled = self.archive.filled_tasks();
-        let n_tasks = self.archive.n_tasks();
-        let mut batch = Vec::with_capacity(self.config.batch_size);
-        for _ in 0..self.config.batch_size {
-            let px = filled[index(&mut self.rng, filled.len())];
-            let py = filled[index(&mut self.rng, filled.len())];
-            let (x, y) = match (self.archive.get(px), self.archive.get(py)) {
-                (Some(x), Some(y)) => (&x.genome, &y.genome),
-                _ => unreachable!("filled tasks have elites"),
-            };
-            let mut child: Vec<f64> = x
-                .iter()
-                .map(|&xi| xi + self.config.sigma_iso * normal(&mut self.rng))
-                .collect();
-            let line = self.config.sigma_line * normal(&mut self.rng);
-            for ((c, &xi), &yi) in child.iter_mut().zip(x).zip(y) {
-                *c = (*c + line * (yi - xi)).clamp(0.0, 1.0);
-            }
-            let origin = &self.task_coords[px];
-            let mut best = (px, f64::INFINITY);
-            for _ in 0..t_size {
-                let t = index(&mut self.rng, n_tasks);
-                let d2 = squared_distance(origin, &self.task_coords[t]);
-                if d2 < best.1 {
-                    best = (t, d2);
-                }
-            }
-            batch.push(Candidate {
-                genome: child,
-                task: best.0,
-            });
+        (0..self.config.batch_size)
+            .map(|_| {
+                iso_line_child(
+                    &mut self.rng,
+                    &self.archive,
+                    &filled,
+                    &self.task_coords,
+                    (self.config.sigma_iso, self.config.sigma_line),
+                    t_size,
+                )
+            })
+            .collect()
+    }
+}
+
+/// One child of MTME's variation: parents `x`, `y` drawn uniformly among the `filled`
+/// tasks' elites, `clip(x + σ_iso·N(0, I) + σ_line·N(0, 1)·(y − x), 0, 1)`, evaluated on
+/// the task closest to `x`'s among `t_size` uniform draws (ties: first drawn). Draw order:
+/// `x`, `y`, the `d` iso normals, the line normal, the `t_size` task draws.
+pub(crate) fn iso_line_child<M>(
+    rng: &mut ChaCha8Rng,
+    archive: &Archive<M>,
+    filled: &[usize],
+    task_coords: &[Vec<f64>],
+    (sigma_iso, sigma_line): (f64, f64),
+    t_size: usize,
+) -> Candidate {
+    let n_tasks = archive.n_tasks();
+    let px = filled[index(rng, filled.len())];
+    let py = filled[index(rng, filled.len())];
+    let (x, y) = match (archive.get(px), archive.get(py)) {
+        (Some(x), Some(y)) => (&x.genome, &y.genome),
+        _ => unreachable!("filled tasks have elites"),
+    };
+    let mut child: Vec<f64> = x.iter().map(|&xi| xi + sigma_iso * normal(rng)).collect();
+    let line = sigma_line * normal(rng);
+    for ((c, &xi), &yi) in child.iter_mut().zip(x).zip(y) {
+        *c = (*c + line * (yi - xi)).clamp(0.0, 1.0);
+    }
+    let origin = &task_coords[px];
+    let mut best = (px, f64::INFINITY);
+    for _ in 0..t_size {
+        let t = index(rng, n_tasks);
+        let d2 = squared_distance(origin, &task_coords[t]);
+        if d2 < best.1 {
+            best = (t, d2);
         }
-        batch
+    }
+    Candidate {
+        genome: child,
+        task: best.0,
     }
 }
 
@@ -238,6 +257,20 @@ impl<M: Meta> Optimizer<M> for Mtme<M> {
             errors,
             t_size,
         })
+    }
+
+    fn inject(
+        &mut self,
+        candidates: &[Candidate],
+        results: Vec<Evaluation<M>>,
+    ) -> Result<TellReport, MtmeError> {
+        crate::optimizer::inject(
+            &mut self.archive,
+            &mut self.evaluations,
+            &self.pending,
+            candidates,
+            results,
+        )
     }
 
     fn archive(&self) -> &Archive<M> {

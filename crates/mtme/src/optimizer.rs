@@ -57,6 +57,18 @@ pub trait Optimizer<M: Meta> {
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError>;
 
+    /// Records the results of candidates this optimiser did not propose (behaviours given
+    /// as seeds, the elites of another campaign as a warm start): they enter the archive
+    /// as told results do, and count as evaluations.
+    ///
+    /// # Errors
+    /// [`MtmeError::TellMismatch`] if a batch is pending or the lengths differ.
+    fn inject(
+        &mut self,
+        candidates: &[Candidate],
+        results: Vec<Evaluation<M>>,
+    ) -> Result<TellReport, MtmeError>;
+
     /// The per-task elites found so far.
     fn archive(&self) -> &Archive<M>;
 
@@ -99,6 +111,43 @@ impl Pending {
         }
         Ok(())
     }
+}
+
+/// The shared body of [`Optimizer::inject`]: checks that nothing is pending, then
+/// [`record`]s the results.
+pub(crate) fn inject<M: Meta>(
+    archive: &mut Archive<M>,
+    evaluations: &mut u64,
+    pending: &Pending,
+    candidates: &[Candidate],
+    results: Vec<Evaluation<M>>,
+) -> Result<TellReport, MtmeError> {
+    if pending.is_active() {
+        return Err(MtmeError::TellMismatch(
+            "cannot inject results while a batch is pending".into(),
+        ));
+    }
+    if candidates.len() != results.len() {
+        return Err(MtmeError::TellMismatch(format!(
+            "{} candidates but {} results",
+            candidates.len(),
+            results.len()
+        )));
+    }
+    if let Some(c) = candidates.iter().find(|c| c.task >= archive.n_tasks()) {
+        return Err(MtmeError::TellMismatch(format!(
+            "task {} of an injected candidate (the archive has {})",
+            c.task,
+            archive.n_tasks()
+        )));
+    }
+    let (improvements, errors) = record(archive, evaluations, candidates, results);
+    Ok(TellReport {
+        evaluations: candidates.len(),
+        improvements,
+        errors,
+        t_size: None,
+    })
 }
 
 /// Inserts told results into an archive; returns `(improvements, errors)` and advances the

@@ -10,7 +10,7 @@ use std::ops::ControlFlow;
 use mtme::Mtme;
 use mtme::problems::PlanarArm;
 use mtme::{
-    AlgorithmConfig, AnyOptimizer, CampaignOptions, CmaConfig, CmaSingleConfig, Evaluator,
+    AlgorithmConfig, AnyOptimizer, CampaignOptions, CmaConfig, CmaSingleConfig, Evaluator, LogRow,
     MtmeConfig, Optimizer, RandomSearchConfig, run_campaign,
 };
 
@@ -30,7 +30,10 @@ fn final_mean_cost(config: &AlgorithmConfig, arm: &PlanarArm, seed: u64) -> (f64
         threads: 2,
         ..CampaignOptions::default()
     };
-    let state = run_campaign(opt, arm, BUDGET, &options, |_| ControlFlow::Continue(())).unwrap();
+    let state = run_campaign(opt, arm, BUDGET, &options, |_: &LogRow| {
+        ControlFlow::Continue(())
+    })
+    .unwrap();
     assert_eq!(state.optimizer.evaluations(), BUDGET);
     let archive = state.optimizer.archive();
     assert_eq!(archive.filled(), arm.n_tasks());
@@ -84,9 +87,13 @@ fn mtme_logs_the_bandit_tournament_size() {
         3,
     )
     .unwrap();
-    let state = run_campaign(opt, &arm, 10_000, &CampaignOptions::default(), |_| {
-        ControlFlow::Continue(())
-    })
+    let state = run_campaign(
+        opt,
+        &arm,
+        10_000,
+        &CampaignOptions::default(),
+        |_: &LogRow| ControlFlow::Continue(()),
+    )
     .unwrap();
     let arms = state.optimizer.bandit().arms().to_vec();
     assert_eq!(

@@ -6,9 +6,10 @@ use std::path::PathBuf;
 
 use mtme::problems::{ArmMeta, MultiSphere, PlanarArm};
 use mtme::{
-    AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, CmaConfig, CmaSingle,
-    CmaSingleConfig, Evaluation, Evaluator, MtmeConfig, MtmeError, Optimizer, RandomSearchConfig,
-    WORST_COST, load_checkpoint, resume, run_campaign,
+    AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, Candidate, CmaConfig,
+    CmaRestartsConfig, CmaSingle, CmaSingleConfig, Evaluation, Evaluator, MtCmaMeConfig,
+    MtmeConfig, MtmeError, Optimizer, RandomSearchConfig, WORST_COST, continue_campaign,
+    load_checkpoint, resume, run_campaign,
 };
 
 fn algorithms() -> Vec<AlgorithmConfig> {
@@ -17,6 +18,8 @@ fn algorithms() -> Vec<AlgorithmConfig> {
         AlgorithmConfig::Random(RandomSearchConfig::default()),
         AlgorithmConfig::CmaSingle(CmaSingleConfig::default()),
         AlgorithmConfig::CmaAll(CmaConfig::default()),
+        AlgorithmConfig::MtCmaMe(MtCmaMeConfig::default()),
+        AlgorithmConfig::CmaRestarts(CmaRestartsConfig::default()),
     ]
 }
 
@@ -340,4 +343,108 @@ fn mismatched_evaluator_is_rejected() {
     let opt: AnyOptimizer<()> = build(&algorithms()[0], &sphere, 100, 0);
     let r = run_campaign(opt, &other, 100, &Default::default(), go);
     assert!(matches!(r, Err(MtmeError::InvalidConfig(_))));
+}
+
+#[test]
+fn seeds_are_evaluated_first_and_a_resume_in_the_middle_of_them_is_exact() {
+    let arm = PlanarArm::default();
+    let n = arm.n_tasks();
+    // 2.5 seed batches: one genome on every task, then half of the tasks again.
+    let seeds: Vec<Candidate> = (0..n)
+        .map(|task| Candidate {
+            genome: vec![0.3; 10],
+            task,
+        })
+        .chain((0..n / 2).map(|task| Candidate {
+            genome: vec![0.6; 10],
+            task,
+        }))
+        .collect();
+    for config in algorithms() {
+        let budget = 1_000;
+        let start =
+            || CampaignState::with_seeds(build(&config, &arm, budget, 3), budget, seeds.clone());
+        let options = CampaignOptions {
+            threads: 2,
+            ..CampaignOptions::default()
+        };
+        let full = continue_campaign(start(), &arm, &options, go).unwrap();
+        assert_eq!(full.seeds_done, seeds.len());
+        // The first batches are the seeds, in order, in batches of SEED_BATCH.
+        assert_eq!(full.log[0].batch_evaluations, mtme::SEED_BATCH);
+        assert_eq!(full.log[1].evaluations, 150);
+        // Every task got the first seed: the archive is full after it.
+        assert_eq!(full.log[0].stats.filled, n);
+        for t in 0..n {
+            let e = full.optimizer.archive().get(t).unwrap();
+            let seed_cost = arm.evaluate(&[0.3; 10], t).cost;
+            assert!(
+                e.cost <= seed_cost,
+                "an elite is at least as good as its seed"
+            );
+        }
+        // Stop after the first seed batch, resume from the checkpoint: the same campaign.
+        let path = temp_path(&format!("seeds-{}.json", config.name()));
+        let first = CampaignOptions {
+            threads: 1,
+            checkpoint_path: Some(path.clone()),
+            stop_after: Some(100),
+            ..CampaignOptions::default()
+        };
+        let part = continue_campaign(start(), &arm, &first, go).unwrap();
+        assert_eq!(part.seeds_done, 100);
+        let resumed: CampaignState<AnyOptimizer<ArmMeta>> =
+            resume(&path, &arm, &options, go).unwrap();
+        assert_eq!(
+            serde_json::to_string(&resumed).unwrap(),
+            serde_json::to_string(&full).unwrap(),
+            "{config:?}"
+        );
+    }
+}
+
+#[test]
+fn the_improved_searches_beat_their_baselines_on_the_planar_arm_at_equal_budget() {
+    // cma-restarts against cma-single (both split the budget per task: 200 evaluations
+    // each, of which 40 go to its Latin hypercube), mt-cma-me against random search at
+    // 5 000; median over 3 seeds of the mean elite cost.
+    let arm = PlanarArm::default();
+    let mean_cost = |config: &AlgorithmConfig, budget: u64, seed: u64| {
+        let options = CampaignOptions {
+            threads: 2,
+            ..CampaignOptions::default()
+        };
+        let s = run_campaign(
+            build(config, &arm, budget, seed),
+            &arm,
+            budget,
+            &options,
+            go,
+        )
+        .unwrap();
+        s.optimizer.archive().mean_cost().unwrap()
+    };
+    let median = |config: &AlgorithmConfig, budget: u64| {
+        let mut v: Vec<f64> = (0..3).map(|s| mean_cost(config, budget, s)).collect();
+        v.sort_by(f64::total_cmp);
+        v[1]
+    };
+    let restarts = median(
+        &AlgorithmConfig::CmaRestarts(CmaRestartsConfig::default()),
+        20_000,
+    );
+    let single = median(
+        &AlgorithmConfig::CmaSingle(CmaSingleConfig::default()),
+        20_000,
+    );
+    let mt = median(&AlgorithmConfig::MtCmaMe(MtCmaMeConfig::default()), 5_000);
+    let random = median(
+        &AlgorithmConfig::Random(RandomSearchConfig::default()),
+        5_000,
+    );
+    eprintln!(
+        "cma-restarts {restarts:.4}, cma-single {single:.4}, mt-cma-me {mt:.4}, random {random:.4}"
+    );
+    assert!(restarts < single, "{restarts} !< {single}");
+    assert!(mt < random, "{mt} !< {random}");
 }

@@ -21,7 +21,7 @@ use crate::convert::py_to_toml;
 use crate::scenario::{N_PARAMS, PyScenario};
 
 /// Algorithm names (the scenario's `campaign.algorithm` values).
-pub(crate) const ALGORITHMS: [&str; 4] = ["mtme", "random", "cma-single", "cma-all"];
+pub(crate) const ALGORITHMS: [&str; 6] = wsm::mtme::ALGORITHM_NAMES;
 
 use wsm::outputs::LOG_COLUMNS;
 
@@ -33,15 +33,17 @@ pub(crate) fn algorithm_arg(obj: &Bound<'_, PyAny>) -> PyResult<AlgorithmConfig>
     }
     let v = py_to_toml(obj, "algorithm")?;
     if !v.is_table() {
-        return Err(value_error(
-            "algorithm must be a name (mtme, random, cma-single, cma-all) or a dict with an \
-             `algorithm` key and the algorithm's settings",
-        ));
+        return Err(value_error(format!(
+            "algorithm must be a name ({}) or a dict with an `algorithm` key and the \
+                 algorithm's settings",
+            ALGORITHMS.join(", ")
+        )));
     }
     v.try_into().map_err(|e: toml::de::Error| {
         value_error(format!(
-            "invalid algorithm settings: {} (algorithms: mtme, random, cma-single, cma-all)",
-            e.message()
+            "invalid algorithm settings: {} (algorithms: {})",
+            e.message(),
+            ALGORITHMS.join(", ")
         ))
     })
 }
@@ -57,12 +59,7 @@ pub(crate) fn resolved(s: &Scenario, algorithm: &str, evaluations: u64, seed: u6
 
 /// Name of an algorithm configuration (`mtme`, `random`, `cma-single`, `cma-all`).
 pub(crate) fn algorithm_name(c: &AlgorithmConfig) -> &'static str {
-    match c {
-        AlgorithmConfig::Mtme(_) => "mtme",
-        AlgorithmConfig::Random(_) => "random",
-        AlgorithmConfig::CmaSingle(_) => "cma-single",
-        AlgorithmConfig::CmaAll(_) => "cma-all",
-    }
+    c.name()
 }
 
 /// A new campaign (not started) of `scenario` with `algorithm`.
@@ -135,10 +132,14 @@ pub(crate) fn run_campaign(
             seed,
             threads: threads.unwrap_or(0),
             progress,
+            init_from: None,
+            seeds_extra: false,
         };
         let run = py.detach(|| {
             let c = wsm::campaign::run(s.clone(), &cc, &dir)?;
-            wsm::campaign::write_outputs(&c, &dir)?;
+            for f in wsm::campaign::write_outputs(&c, &dir).failures {
+                eprintln!("warning: output skipped: {f}");
+            }
             Ok::<_, String>(c)
         });
         let c = run.map_err(value_error)?;

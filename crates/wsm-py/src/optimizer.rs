@@ -128,18 +128,24 @@ impl PyOptimizer {
         let termination = optional_strings(termination, n, "termination")?;
         let error = optional_strings(error, n, "error")?;
         let results: Vec<Evaluation<EvalMeta>> = (0..n)
-            .map(|i| Evaluation {
-                cost: cost[i],
-                feasible: feasible[i],
-                meta: EvalMeta {
-                    f_perf: finite(f_perf[i]),
-                    f_ergo: f_ergo[i],
-                    eps_p: finite(eps_p[i]),
-                    eps_r: finite(eps_r[i]),
-                    termination: termination[i].clone(),
-                    simulated: simulated[i],
-                },
-                error: error[i].clone(),
+            .map(|i| {
+                let mut e = Evaluation::new(
+                    cost[i],
+                    feasible[i],
+                    EvalMeta {
+                        f_perf: finite(f_perf[i]),
+                        f_ergo: f_ergo[i],
+                        eps_p: finite(eps_p[i]),
+                        eps_r: finite(eps_r[i]),
+                        termination: termination[i].clone(),
+                        simulated: simulated[i],
+                        belt_contact_time: 0.0,
+                        belt_peak_force: 0.0,
+                    },
+                )
+                .with_secondary(-simulated[i]);
+                e.error = error[i].clone();
+                e
             })
             .collect();
         let told: Vec<Candidate> = self.pending[..n].to_vec();

@@ -1,0 +1,303 @@
+//! MT-CMA-ME: a multi-task archive filled by a scheduler of emitters (CMA-ES improvement
+//! emitters per task, transfers between neighbouring tasks, MTME's iso+line variation and
+//! space-filling random exploration).
+//!
+//! Why: Multi-Task MAP-Elites varies elites with a fixed small isotropic step (σ_iso =
+//! 0.01) and line steps between parents; when the archive is filled by near-copies of one
+//! early genome, the line steps vanish and the search crawls. A CMA-ES adapts its step
+//! size and covariance to the task it improves; transfers carry a behaviour that works for
+//! one task to its neighbours at the price of one evaluation; a random share keeps the
+//! exploration alive. The scheduler follows pyribs (archive, emitters, scheduler are
+//! separate pieces); the CMA emitters follow CMA-ME (Fontaine et al., GECCO 2020), run per
+//! task as in CMA-MAE's multi-task uses.
+//!
+//! **A batch** (the first is `initial_random` random genomes when the archive starts
+//! empty): each CMA emitter adds one generation on its home task, the transfer emitter up
+//! to `transfer_share · batch_size` candidates, the iso+line emitter `iso_line_share ·
+//! batch_size`, and the random emitter fills the batch up to `batch_size` (making up for
+//! transfers that found nothing to transfer). Emitters ask in this order, all from the one
+//! seeded generator; results enter the archive in batch order, then each emitter is told
+//! its own slice.
+
+use serde::{Deserialize, Serialize};
+
+use crate::archive::Archive;
+use crate::emitters::{
+    AnyEmitter, CmaEmitter, CmaEmitterConfig, Context, Emitter, IsoLineEmitter, RandomEmitter,
+    Told, TransferEmitter, neighbour_lists,
+};
+use crate::error::MtmeError;
+use crate::eval::{Candidate, Evaluation, Meta};
+use crate::mtme::check_problem;
+use crate::optimizer::{Optimizer, Pending, TellReport};
+use crate::sampling::{ChaCha8Rng, rng_from_seed};
+
+/// Parameters of [`MtCmaMe`]; every default is documented on its field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MtCmaMeConfig {
+    /// Candidates per batch (default 100).
+    pub batch_size: usize,
+    /// Random genomes (a Latin hypercube on uniform tasks) of the first batch when the
+    /// archive starts empty (default 100).
+    pub initial_random: usize,
+    /// Number of CMA emitters (default 6: 60 candidates per batch with λ = 10).
+    pub cma_emitters: usize,
+    /// Settings of every CMA emitter.
+    pub cma: CmaEmitterConfig,
+    /// Share of a batch for transfers of elites to neighbouring tasks (default 0.2).
+    pub transfer_share: f64,
+    /// How many nearest tasks a transfer may come from (default 8).
+    pub transfer_neighbours: usize,
+    /// Share of a batch for MTME's iso+line variation (default 0.1).
+    pub iso_line_share: f64,
+    /// σ_iso of the iso+line variation (default 0.01, the paper's).
+    pub sigma_iso: f64,
+    /// σ_line of the iso+line variation (default 0.2, the paper's).
+    pub sigma_line: f64,
+    /// Tournament sizes of the iso+line variation's bandit (default {1, 10, 50, 100, 500}).
+    pub tournament_sizes: Vec<usize>,
+}
+
+impl Default for MtCmaMeConfig {
+    fn default() -> Self {
+        MtCmaMeConfig {
+            batch_size: 100,
+            initial_random: 100,
+            cma_emitters: 6,
+            cma: CmaEmitterConfig::default(),
+            transfer_share: 0.2,
+            transfer_neighbours: 8,
+            iso_line_share: 0.1,
+            sigma_iso: 0.01,
+            sigma_line: 0.2,
+            tournament_sizes: vec![1, 10, 50, 100, 500],
+        }
+    }
+}
+
+/// The part of a pending batch that one emitter proposed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Slice {
+    emitter: usize,
+    start: usize,
+    len: usize,
+}
+
+/// The MT-CMA-ME optimiser (see the module documentation).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct MtCmaMe<M> {
+    config: MtCmaMeConfig,
+    genome_dim: usize,
+    task_coords: Vec<Vec<f64>>,
+    neighbours: Vec<Vec<usize>>,
+    rng: ChaCha8Rng,
+    archive: Archive<M>,
+    /// CMA emitters, then transfer, iso+line and random (fixed order: the draw order).
+    emitters: Vec<AnyEmitter>,
+    evaluations: u64,
+    pending: Pending,
+    slices: Vec<Slice>,
+}
+
+impl<M: Meta> MtCmaMe<M> {
+    /// A new optimiser for genomes in `[0, 1]^genome_dim` and tasks at `task_coords`.
+    ///
+    /// # Errors
+    /// [`MtmeError::InvalidConfig`] for no task, a zero dimension or batch size, shares
+    /// outside [0, 1] or summing above 1, or a CMA population below 2.
+    pub fn new(
+        config: MtCmaMeConfig,
+        genome_dim: usize,
+        task_coords: Vec<Vec<f64>>,
+        seed: u64,
+    ) -> Result<Self, MtmeError> {
+        check_problem(genome_dim, task_coords.len())?;
+        let share_ok = |s: f64| (0.0..=1.0).contains(&s);
+        if config.batch_size == 0
+            || !share_ok(config.transfer_share)
+            || !share_ok(config.iso_line_share)
+            || config.transfer_share + config.iso_line_share > 1.0
+            || config.cma.population.is_some_and(|p| p < 2)
+            || !(config.cma.sigma0 > 0.0 && config.cma.sigma0.is_finite())
+        {
+            return Err(MtmeError::InvalidConfig(
+                "mt-cma-me: batch_size > 0, shares in [0, 1] summing to at most 1, CMA \
+                 population >= 2 and sigma0 > 0 are required"
+                    .into(),
+            ));
+        }
+        let n_tasks = task_coords.len();
+        let mut emitters: Vec<AnyEmitter> = (0..config.cma_emitters)
+            .map(|_| AnyEmitter::Cma(Box::new(CmaEmitter::new(config.cma.clone()))))
+            .collect();
+        emitters.push(AnyEmitter::Transfer(TransferEmitter::new(
+            config.transfer_neighbours,
+        )));
+        emitters.push(AnyEmitter::IsoLine(IsoLineEmitter::new(
+            config.sigma_iso,
+            config.sigma_line,
+            &config.tournament_sizes,
+            n_tasks,
+        )));
+        emitters.push(AnyEmitter::Random(RandomEmitter::default()));
+        Ok(MtCmaMe {
+            neighbours: neighbour_lists(&task_coords),
+            config,
+            genome_dim,
+            task_coords,
+            rng: rng_from_seed(seed),
+            archive: Archive::new(n_tasks),
+            emitters,
+            evaluations: 0,
+            pending: Pending::default(),
+            slices: Vec::new(),
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &MtCmaMeConfig {
+        &self.config
+    }
+
+    /// The emitters, in their draw order.
+    pub fn emitters(&self) -> &[AnyEmitter] {
+        &self.emitters
+    }
+
+    /// Candidates per batch of the transfer and of the iso+line emitter.
+    fn shares(&self) -> (usize, usize) {
+        let b = self.config.batch_size as f64;
+        (
+            (self.config.transfer_share * b).round() as usize,
+            (self.config.iso_line_share * b).round() as usize,
+        )
+    }
+
+    /// The next batch and who proposed which part of it.
+    fn compose(&mut self) -> (Vec<Candidate>, Vec<Slice>) {
+        let initial = self.archive.filled() == 0;
+        let (transfer, iso_line) = self.shares();
+        let n_emitters = self.emitters.len();
+        let mut batch: Vec<Candidate> = Vec::new();
+        let mut slices = Vec::new();
+        for i in 0..n_emitters {
+            let n = match (&self.emitters[i], initial) {
+                (AnyEmitter::Random(_), true) => self.config.initial_random.max(1),
+                (_, true) => continue,
+                (AnyEmitter::Cma(_), false) => 0, // one whole generation
+                (AnyEmitter::Transfer(_), false) => transfer,
+                (AnyEmitter::IsoLine(_), false) => iso_line,
+                // The random emitter fills the batch, making up for any shortfall.
+                (AnyEmitter::Random(_), false) => {
+                    self.config.batch_size.saturating_sub(batch.len())
+                }
+            };
+            if n == 0 && !matches!(self.emitters[i], AnyEmitter::Cma(_)) {
+                continue;
+            }
+            let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
+            let ctx = Context {
+                archive: &self.archive,
+                task_coords: &self.task_coords,
+                neighbours: &self.neighbours,
+                genome_dim: self.genome_dim,
+                busy: &busy,
+            };
+            let proposed = self.emitters[i].ask(&ctx, n, &mut self.rng);
+            slices.push(Slice {
+                emitter: i,
+                start: batch.len(),
+                len: proposed.len(),
+            });
+            batch.extend(proposed);
+        }
+        (batch, slices)
+    }
+}
+
+impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
+    fn name(&self) -> &'static str {
+        "mt-cma-me"
+    }
+
+    fn genome_dim(&self) -> usize {
+        self.genome_dim
+    }
+
+    fn ask(&mut self) -> Vec<Candidate> {
+        if !self.pending.is_active() {
+            let (batch, slices) = self.compose();
+            self.pending.candidates = batch;
+            self.slices = slices;
+        }
+        self.pending.candidates.clone()
+    }
+
+    fn tell(
+        &mut self,
+        candidates: Vec<Candidate>,
+        results: Vec<Evaluation<M>>,
+    ) -> Result<TellReport, MtmeError> {
+        self.pending.check(&candidates, results.len())?;
+        let mut told = Vec::with_capacity(candidates.len());
+        let (mut improvements, mut errors) = (0, 0);
+        for (c, r) in candidates.iter().zip(results) {
+            self.evaluations += 1;
+            let r = r.sanitized();
+            errors += usize::from(r.is_error());
+            let (cost, secondary, feasible) = (r.cost, r.secondary, r.feasible);
+            let improved = self.archive.insert(c.task, &c.genome, r, self.evaluations);
+            improvements += usize::from(improved);
+            told.push(Told {
+                candidate: c,
+                cost,
+                secondary,
+                feasible,
+                improved,
+            });
+        }
+        let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
+        let ctx = Context {
+            archive: &self.archive,
+            task_coords: &self.task_coords,
+            neighbours: &self.neighbours,
+            genome_dim: self.genome_dim,
+            busy: &busy,
+        };
+        for s in std::mem::take(&mut self.slices) {
+            let start = s.start.min(told.len());
+            let end = (s.start + s.len).min(told.len());
+            self.emitters[s.emitter].tell(&ctx, &told[start..end], &mut self.rng);
+        }
+        self.pending = Pending::default();
+        Ok(TellReport {
+            evaluations: candidates.len(),
+            improvements,
+            errors,
+            t_size: None,
+        })
+    }
+
+    fn inject(
+        &mut self,
+        candidates: &[Candidate],
+        results: Vec<Evaluation<M>>,
+    ) -> Result<TellReport, MtmeError> {
+        crate::optimizer::inject(
+            &mut self.archive,
+            &mut self.evaluations,
+            &self.pending,
+            candidates,
+            results,
+        )
+    }
+
+    fn archive(&self) -> &Archive<M> {
+        &self.archive
+    }
+
+    fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+}

@@ -1,0 +1,198 @@
+//! The run directory of a campaign: its file names, the outputs rewritten after every
+//! batch (so that a long campaign can be watched while it runs) and the evaluation log.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use indicatif::ProgressBar;
+use mtme::{BatchReport, CampaignObserver, LogRow};
+
+use super::{ActivityEvaluator, EvalMeta, results_of};
+use crate::outputs::{self, EvaluationRow};
+use crate::results::{CampaignResults, Status};
+
+/// The scenario as run (written first; `--resume` reads it).
+pub const RESOLVED_SCENARIO: &str = "resolved_scenario.toml";
+/// Optimiser state, generator, archive and log.
+pub const CHECKPOINT: &str = "checkpoint.json";
+/// Every evaluation, one row each ([`outputs::append_evaluations`]).
+pub const EVALUATIONS: &str = "evaluations.csv";
+
+/// The files rewritten (atomically) after every batch and at the end, in this order.
+pub const ARCHIVE_OUTPUTS: [&str; 7] = [
+    "archive.csv",
+    "archive.json",
+    "log.csv",
+    "suitability_map.png",
+    "suitability_map.svg",
+    "fail_rate.png",
+    "parameter_maps.png",
+];
+
+/// Writes [`ARCHIVE_OUTPUTS`] of `results` and `log` into `dir`. Every file is attempted;
+/// returns the files written and one message per file that could not be.
+pub fn write_archive_outputs(
+    results: &CampaignResults,
+    log: &[LogRow],
+    dir: &Path,
+) -> (Vec<PathBuf>, Vec<String>) {
+    let f = |n: &str| dir.join(n);
+    let attempts: [(&[&str], Result<(), outputs::OutputError>); 6] = [
+        (
+            &["archive.csv"],
+            outputs::write_archive_csv(results, &f("archive.csv")),
+        ),
+        (
+            &["archive.json"],
+            outputs::write_archive_json(results, &f("archive.json")),
+        ),
+        (&["log.csv"], outputs::write_log_csv(log, &f("log.csv"))),
+        (
+            &["suitability_map.png", "suitability_map.svg"],
+            outputs::suitability_map(
+                results,
+                &f("suitability_map.png"),
+                &f("suitability_map.svg"),
+            ),
+        ),
+        (
+            &["fail_rate.png"],
+            outputs::fail_rate_plot(
+                &[(results.algorithm.clone(), vec![results.curve.clone()])],
+                &f("fail_rate.png"),
+            ),
+        ),
+        (
+            &["parameter_maps.png"],
+            outputs::parameter_maps(results, &f("parameter_maps.png")),
+        ),
+    ];
+    let mut files = Vec::new();
+    let mut failures = Vec::new();
+    for (names, result) in attempts {
+        match result {
+            Ok(()) => files.extend(names.iter().map(|n| f(n))),
+            Err(e) => failures.push(format!("{}: {e}", names.join(", "))),
+        }
+    }
+    (files, failures)
+}
+
+/// The rows of `evaluations.csv` for one batch.
+pub fn evaluation_rows(
+    ev: &ActivityEvaluator,
+    batch: &BatchReport<'_, EvalMeta>,
+) -> Vec<EvaluationRow> {
+    let first = batch.row.evaluations - batch.candidates.len() as u64;
+    let s = ev.scenario();
+    batch
+        .candidates
+        .iter()
+        .zip(batch.results)
+        .enumerate()
+        .map(|(i, (c, r))| {
+            let m = &ev.morphologies()[c.task];
+            let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
+            let failed = r.is_error();
+            EvaluationRow {
+                evaluation: first + i as u64 + 1,
+                batch: batch.row.batch,
+                task: c.task,
+                height_m: m.height_m,
+                bmi: m.bmi,
+                status: Status::of(r.feasible && !failed, r.meta.termination.is_some(), failed),
+                f_suit: if failed { mtme::WORST_COST } else { r.cost },
+                f_perf: nan(r.meta.f_perf),
+                f_ergo: r.meta.f_ergo,
+                eps_p: nan(r.meta.eps_p),
+                eps_r: nan(r.meta.eps_r),
+                termination: r.meta.termination.clone(),
+                simulated: r.meta.simulated,
+                belt_contact_time: r.meta.belt_contact_time,
+                belt_peak_force: r.meta.belt_peak_force,
+                error: r.error.clone(),
+                parameters: s.search.to_physical(&c.genome).to_vec(),
+            }
+        })
+        .collect()
+}
+
+/// The observer of a campaign with a run directory: after every batch it appends the
+/// batch to `evaluations.csv` and rewrites [`ARCHIVE_OUTPUTS`]; it moves the progress bar
+/// per evaluation. A write that fails is reported on stderr and the campaign goes on
+/// (evaluation rows that could not be appended are kept and appended with the next batch;
+/// the checkpoint holds the archive in any case).
+pub struct RunWriter<'a> {
+    dir: PathBuf,
+    evaluator: &'a ActivityEvaluator,
+    algorithm: &'static str,
+    bar: ProgressBar,
+    pending: Vec<EvaluationRow>,
+    parameter_names: Vec<String>,
+    /// Every failed write so far.
+    pub failures: Vec<String>,
+}
+
+impl<'a> RunWriter<'a> {
+    /// A writer into `dir` for a campaign of `algorithm` on `evaluator`.
+    pub fn new(
+        dir: &Path,
+        evaluator: &'a ActivityEvaluator,
+        algorithm: &'static str,
+        bar: ProgressBar,
+    ) -> Self {
+        RunWriter {
+            dir: dir.to_path_buf(),
+            evaluator,
+            algorithm,
+            bar,
+            pending: Vec::new(),
+            parameter_names: wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()).collect(),
+            failures: Vec::new(),
+        }
+    }
+
+    fn report(&mut self, message: String) {
+        self.bar.suspend(|| eprintln!("warning: {message}"));
+        self.failures.push(message);
+    }
+}
+
+impl CampaignObserver<EvalMeta> for RunWriter<'_> {
+    fn on_batch(&mut self, batch: &BatchReport<'_, EvalMeta>) -> ControlFlow<()> {
+        self.pending.extend(evaluation_rows(self.evaluator, batch));
+        let path = self.dir.join(EVALUATIONS);
+        match outputs::append_evaluations(&path, &self.parameter_names, &self.pending) {
+            Ok(()) => self.pending.clear(),
+            Err(e) => self.report(format!(
+                "{e} ({} evaluations kept in memory, retried after the next batch)",
+                self.pending.len()
+            )),
+        }
+        let results = results_of(self.evaluator, self.algorithm, batch.archive, batch.log);
+        let (_, failures) = write_archive_outputs(&results, batch.log, &self.dir);
+        for f in failures {
+            self.report(f);
+        }
+        show_row(&self.bar, batch.row);
+        ControlFlow::Continue(())
+    }
+
+    fn evaluation_done(&self) -> Option<Arc<dyn Fn() + Send + Sync>> {
+        let bar = self.bar.clone();
+        Some(Arc::new(move || bar.inc(1)))
+    }
+}
+
+/// Moves `bar` to the row's evaluation count and shows its fail rate and mean f_suit.
+pub(crate) fn show_row(bar: &ProgressBar, row: &LogRow) {
+    bar.set_position(row.evaluations);
+    bar.set_message(format!(
+        "fail rate {:.0} %, mean f_suit {}",
+        100.0 * row.stats.fail_rate,
+        row.stats
+            .mean_cost
+            .map_or("-".to_string(), |c| format!("{c:.3}"))
+    ));
+}

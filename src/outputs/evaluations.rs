@@ -1,0 +1,228 @@
+//! `evaluations.csv`: every evaluation of a campaign, one row each, in the order the
+//! optimiser was told them.
+//!
+//! The file is appended one whole batch at a time (one write, then `fsync`), so a reader
+//! sees whole batches, except that a write cut short by a kill may leave a last line
+//! without its newline ([`read_evaluations_csv`] ignores it). A resumed campaign first cuts
+//! the file back to the rows of its checkpoint ([`truncate_evaluations`]) and then appends
+//! again the same rows it regenerates, so the file matches the archive exactly.
+
+use std::fs::OpenOptions;
+use std::io::Write;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::atomic::write_atomic;
+use super::error::OutputError;
+use crate::results::Status;
+
+/// The columns before the parameters (whose names follow, then nothing).
+pub const EVALUATION_COLUMNS: [&str; 16] = [
+    "evaluation",
+    "batch",
+    "task",
+    "height_m",
+    "bmi",
+    "status",
+    "f_suit",
+    "f_perf",
+    "f_ergo",
+    "eps_p",
+    "eps_r",
+    "termination",
+    "simulated",
+    "belt_contact_time",
+    "belt_peak_force",
+    "error",
+];
+
+/// One evaluation of a campaign.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationRow {
+    /// 1-based index of the evaluation in the campaign.
+    pub evaluation: u64,
+    /// Batch index, from 0.
+    pub batch: u64,
+    /// Task (morphology) index.
+    pub task: usize,
+    /// Stature [m].
+    pub height_m: f64,
+    /// BMI [kg/m²].
+    pub bmi: f64,
+    /// Outcome class.
+    pub status: Status,
+    /// f_suit (the optimised cost).
+    pub f_suit: f64,
+    /// f_perf (NaN when the activity ended early).
+    pub f_perf: f64,
+    /// f_ergo.
+    pub f_ergo: f64,
+    /// ε_p [m] (NaN when never on a hole).
+    pub eps_p: f64,
+    /// ε_r [deg].
+    pub eps_r: f64,
+    /// Early-termination reason, if any.
+    pub termination: Option<String>,
+    /// Simulated time [s].
+    pub simulated: f64,
+    /// How long the upper body or the tool touched the belt [s].
+    pub belt_contact_time: f64,
+    /// Largest belt contact force [N].
+    pub belt_peak_force: f64,
+    /// Why the evaluation failed (panic, non-finite cost), if it did.
+    pub error: Option<String>,
+    /// The optimised parameters in physical units.
+    pub parameters: Vec<f64>,
+}
+
+fn header(parameter_names: &[String]) -> Vec<&str> {
+    let mut h: Vec<&str> = EVALUATION_COLUMNS.to_vec();
+    h.extend(parameter_names.iter().map(String::as_str));
+    h
+}
+
+/// Appends `rows` to the log at `path` (created with its header when missing), in one
+/// write followed by `fsync`.
+pub fn append_evaluations(
+    path: &Path,
+    parameter_names: &[String],
+    rows: &[EvaluationRow],
+) -> Result<(), OutputError> {
+    let exists = path.exists();
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    if !exists {
+        w.write_record(header(parameter_names))?;
+    }
+    for r in rows {
+        if r.parameters.len() != parameter_names.len() {
+            return Err(OutputError::Invalid(format!(
+                "evaluation {} has {} parameters, {} names",
+                r.evaluation,
+                r.parameters.len(),
+                parameter_names.len()
+            )));
+        }
+        let mut cells = vec![
+            r.evaluation.to_string(),
+            r.batch.to_string(),
+            r.task.to_string(),
+            r.height_m.to_string(),
+            r.bmi.to_string(),
+            r.status.as_str().to_string(),
+        ];
+        cells.extend([r.f_suit, r.f_perf, r.f_ergo, r.eps_p, r.eps_r].map(|x| x.to_string()));
+        cells.push(r.termination.clone().unwrap_or_default());
+        cells.extend([r.simulated, r.belt_contact_time, r.belt_peak_force].map(|x| x.to_string()));
+        cells.push(r.error.clone().unwrap_or_default());
+        cells.extend(r.parameters.iter().map(f64::to_string));
+        w.write_record(&cells)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| OutputError::Csv(csv::Error::from(e.into_error())))?;
+    let mut file = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(|e| OutputError::io(path, e))?;
+    file.write_all(&bytes)
+        .and_then(|()| file.sync_data())
+        .map_err(|e| OutputError::io(path, e))
+}
+
+/// Cuts the log at `path` back to its header and first `n` rows (atomically); a missing
+/// file stays missing. Errors if the file holds fewer than `n` complete rows.
+pub fn truncate_evaluations(path: &Path, n: u64) -> Result<(), OutputError> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(OutputError::io(path, e)),
+    };
+    let keep = (n as usize).saturating_add(1);
+    let mut end = 0;
+    let mut lines = 0;
+    for (i, b) in text.bytes().enumerate() {
+        if lines == keep {
+            break;
+        }
+        if b == b'\n' {
+            lines += 1;
+            end = i + 1;
+        }
+    }
+    if lines < keep {
+        return Err(OutputError::Invalid(format!(
+            "{}: {} evaluations, the checkpoint has {n}",
+            path.display(),
+            lines.saturating_sub(1)
+        )));
+    }
+    if end == text.len() {
+        return Ok(());
+    }
+    write_atomic(path, &text.as_bytes()[..end])
+}
+
+/// Reads an `evaluations.csv`; a last line without its newline (a cut write) is ignored.
+pub fn read_evaluations_csv(path: &Path) -> Result<Vec<EvaluationRow>, OutputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
+    let complete = match text.rfind('\n') {
+        Some(i) => &text[..=i],
+        None => "",
+    };
+    let mut reader = csv::Reader::from_reader(complete.as_bytes());
+    let headers = reader.headers()?.clone();
+    let n_base = EVALUATION_COLUMNS.len();
+    if headers.len() < n_base || headers.iter().take(n_base).ne(EVALUATION_COLUMNS) {
+        return Err(OutputError::Invalid(format!(
+            "{}: not an evaluation log (header `{}`)",
+            path.display(),
+            headers.iter().collect::<Vec<_>>().join(",")
+        )));
+    }
+    let bad = |line: u64, what: &str, cell: &str| {
+        OutputError::Invalid(format!(
+            "{}:{line}: `{cell}` is not a valid {what}",
+            path.display()
+        ))
+    };
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let r = record?;
+        let line = r.position().map_or(0, |p| p.line());
+        let num = |k: usize| -> Result<f64, OutputError> {
+            r[k].parse::<f64>()
+                .map_err(|_| bad(line, EVALUATION_COLUMNS[k.min(n_base - 1)], &r[k]))
+        };
+        let int = |k: usize| -> Result<u64, OutputError> {
+            r[k].parse::<u64>()
+                .map_err(|_| bad(line, EVALUATION_COLUMNS[k], &r[k]))
+        };
+        let text = |k: usize| (!r[k].is_empty()).then(|| r[k].to_string());
+        let status: Status = serde_json::from_value(serde_json::Value::String(r[5].to_string()))
+            .map_err(|_| bad(line, "status", &r[5]))?;
+        rows.push(EvaluationRow {
+            evaluation: int(0)?,
+            batch: int(1)?,
+            task: int(2)? as usize,
+            height_m: num(3)?,
+            bmi: num(4)?,
+            status,
+            f_suit: num(6)?,
+            f_perf: num(7)?,
+            f_ergo: num(8)?,
+            eps_p: num(9)?,
+            eps_r: num(10)?,
+            termination: text(11),
+            simulated: num(12)?,
+            belt_contact_time: num(13)?,
+            belt_peak_force: num(14)?,
+            error: text(15),
+            parameters: (n_base..r.len()).map(num).collect::<Result<_, _>>()?,
+        });
+    }
+    Ok(rows)
+}

@@ -1,0 +1,197 @@
+//! Reference verdicts: for a panel of morphologies, the best behaviour an intensive
+//! search found for each one alone, and what it says (suitable, inaccurate, terminated).
+//!
+//! A reference verdict is *the best found with N evaluations on that morphology* (the
+//! `evaluations` column), not a proof: "terminated" or "inaccurate" means no behaviour that
+//! meets C_perf was found, "suitable" that one was (and then it is a fact: its recorded
+//! behaviour can be replayed). A campaign whose map disagrees with a "suitable" reference
+//! verdict has not converged there; a campaign that finds a behaviour a reference missed
+//! makes that reference obsolete (regenerate it with `--init-from` that campaign).
+//!
+//! `wsm reference SCENARIO --out FILE` runs the search ([`mtme::CmaRestarts`]: per
+//! morphology, the scenario's seeds, a Latin hypercube of starts, CMA-ES runs from the best
+//! starts and IPOP restarts) as a resumable campaign over the panel and writes one CSV row
+//! per morphology ([`write_reference_csv`]), with the exact genome so that the behaviour can
+//! be replayed bit for bit ([`replay`]).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::activity::evaluate::{EvalOptions, evaluate, params_from_genome};
+use crate::outputs::{OutputError, write_atomic};
+use crate::results::{CampaignResults, Status};
+use crate::scenario::Scenario;
+
+/// The panel of the search issue: heights {1.50, 1.725, 1.95} m × BMI {16, 25, 34}.
+pub const PANEL_HEIGHTS: [f64; 3] = [1.50, 1.725, 1.95];
+/// BMIs of the default panel.
+pub const PANEL_BMIS: [f64; 3] = [16.0, 25.0, 34.0];
+
+/// One morphology's reference verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceRow {
+    /// Stature [m].
+    pub height_m: f64,
+    /// BMI [kg/m²].
+    pub bmi: f64,
+    /// The verdict of the best behaviour found.
+    pub verdict: Status,
+    /// Its f_suit.
+    pub f_suit: f64,
+    /// Its f_perf (NaN when terminated).
+    pub f_perf: f64,
+    /// Its f_ergo.
+    pub f_ergo: f64,
+    /// ε_p [m] (NaN when terminated).
+    pub eps_p: f64,
+    /// ε_r [deg].
+    pub eps_r: f64,
+    /// Why it ended early, if it did.
+    pub termination: Option<String>,
+    /// Evaluations the search spent on this morphology.
+    pub evaluations: u64,
+    /// The behaviour in physical units (Table I names, in order).
+    pub parameters: Vec<f64>,
+    /// The behaviour as the normalised genome that was evaluated (replays exactly).
+    pub genome: Vec<f64>,
+}
+
+/// The column names of a reference CSV.
+pub fn columns() -> Vec<String> {
+    let mut c: Vec<String> = [
+        "height_m",
+        "bmi",
+        "verdict",
+        "f_suit",
+        "f_perf",
+        "f_ergo",
+        "eps_p",
+        "eps_r",
+        "termination",
+        "evaluations",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    c.extend(wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()));
+    c.extend((0..wbc::OPTIMISED_NAMES.len()).map(|i| format!("genome_{i}")));
+    c
+}
+
+/// The rows of a finished reference campaign: its archive (`results`), the genomes of its
+/// elites and the evaluations spent per morphology.
+pub fn reference_rows(
+    results: &CampaignResults,
+    genomes: &[Option<Vec<f64>>],
+    evaluations: &[u64],
+) -> Vec<ReferenceRow> {
+    results
+        .morphologies
+        .iter()
+        .zip(genomes)
+        .zip(evaluations)
+        .filter_map(|((m, g), &n)| {
+            Some(ReferenceRow {
+                height_m: m.height_m,
+                bmi: m.bmi,
+                verdict: m.status,
+                f_suit: m.f_suit,
+                f_perf: m.f_perf,
+                f_ergo: m.f_ergo,
+                eps_p: m.eps_p,
+                eps_r: m.eps_r,
+                termination: m.termination.clone(),
+                evaluations: n,
+                parameters: m.parameters.clone(),
+                genome: g.clone()?,
+            })
+        })
+        .collect()
+}
+
+/// Writes reference rows as CSV (floats in shortest round-trip form), atomically.
+pub fn write_reference_csv(rows: &[ReferenceRow], path: &Path) -> Result<(), OutputError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(columns())?;
+    for r in rows {
+        let mut cells: Vec<String> = [r.height_m, r.bmi].iter().map(f64::to_string).collect();
+        cells.push(r.verdict.as_str().to_string());
+        cells.extend([r.f_suit, r.f_perf, r.f_ergo, r.eps_p, r.eps_r].map(|x| x.to_string()));
+        cells.push(r.termination.clone().unwrap_or_default());
+        cells.push(r.evaluations.to_string());
+        cells.extend(r.parameters.iter().chain(&r.genome).map(f64::to_string));
+        w.write_record(&cells)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| OutputError::Csv(csv::Error::from(e.into_error())))?;
+    write_atomic(path, &bytes)
+}
+
+/// Reads a reference CSV written by [`write_reference_csv`].
+pub fn read_reference_csv(path: &Path) -> Result<Vec<ReferenceRow>, OutputError> {
+    let mut reader = csv::Reader::from_path(path)?;
+    let header: Vec<String> = reader.headers()?.iter().map(String::from).collect();
+    if header != columns() {
+        return Err(OutputError::Invalid(format!(
+            "{}: not a reference file (header `{}`)",
+            path.display(),
+            header.join(",")
+        )));
+    }
+    let n = wbc::OPTIMISED_NAMES.len();
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let r = record?;
+        let line = r.position().map_or(0, |p| p.line());
+        let bad = |k: usize| {
+            OutputError::Invalid(format!(
+                "{}:{line}: `{}` is not a valid {}",
+                path.display(),
+                &r[k],
+                header[k]
+            ))
+        };
+        let num = |k: usize| r[k].parse::<f64>().map_err(|_| bad(k));
+        let verdict: Status = serde_json::from_value(serde_json::Value::String(r[2].to_string()))
+            .map_err(|_| bad(2))?;
+        rows.push(ReferenceRow {
+            height_m: num(0)?,
+            bmi: num(1)?,
+            verdict,
+            f_suit: num(3)?,
+            f_perf: num(4)?,
+            f_ergo: num(5)?,
+            eps_p: num(6)?,
+            eps_r: num(7)?,
+            termination: (!r[8].is_empty()).then(|| r[8].to_string()),
+            evaluations: r[9].parse().map_err(|_| bad(9))?,
+            parameters: (10..10 + n).map(num).collect::<Result<_, _>>()?,
+            genome: (10 + n..10 + 2 * n).map(num).collect::<Result<_, _>>()?,
+        });
+    }
+    Ok(rows)
+}
+
+/// What a replay of a reference behaviour gave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replay {
+    /// The verdict now.
+    pub verdict: Status,
+    /// f_suit now.
+    pub f_suit: f64,
+}
+
+/// Re-evaluates the behaviour of `row` on its morphology (the scenario's sex).
+pub fn replay(scenario: &Scenario, row: &ReferenceRow) -> Result<Replay, String> {
+    let morph = dhm::Morphology::new(row.height_m, row.bmi, scenario.population.sex)
+        .map_err(|e| e.to_string())?;
+    let params = params_from_genome(scenario, &row.genome);
+    let o = evaluate(scenario, &morph, &params, EvalOptions::default())?;
+    let feasible = o.costs.c_perf && o.ended.is_none();
+    Ok(Replay {
+        verdict: Status::of(feasible, o.ended.is_some(), false),
+        f_suit: o.costs.f_suit,
+    })
+}
