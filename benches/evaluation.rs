@@ -6,15 +6,15 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use wsm::activity::evaluate::{EvalOptions, evaluate};
-use wsm::scenario::Scenario;
+use wsm_core::activity::evaluate::{EvalOptions, evaluate};
+use wsm_core::scenario::Scenario;
 
 const REFERENCE: &str = "posture_gain=250,hand_gain=6000,torque_weight=1,feet_x_root=0.25,\
     feet_y_root=0.35,com_x_ref=0.2,torso_posture_weight=1,legs_posture_weight=10";
 
 fn setup() -> (Scenario, dhm::Morphology, wbc::ControllerParams) {
     let s = Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).unwrap();
-    let phys = wsm::cli::parse_params(&s, REFERENCE).unwrap();
+    let phys = s.search.parse_params(REFERENCE).unwrap();
     let mut p = s.controller.clone();
     p.set_optimised_physical(&phys);
     (

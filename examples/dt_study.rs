@@ -10,9 +10,9 @@
 //! `cargo run --release --example dt_study [-- HEIGHT BMI [DT [N]]]`
 
 use rayon::prelude::*;
-use wsm::activity::evaluate::{EvalOptions, Outcome, evaluate};
-use wsm::activity::params_from_genome;
-use wsm::scenario::Scenario;
+use wsm_core::activity::evaluate::{EvalOptions, Outcome, evaluate};
+use wsm_core::activity::params_from_genome;
+use wsm_core::scenario::Scenario;
 
 /// The hand-tuned behaviour of `tests/activity.rs`.
 const REFERENCE: &str = "posture_gain=250,hand_gain=6000,torque_weight=1,feet_x_root=0.25,\
@@ -36,7 +36,7 @@ fn main() -> Result<(), String> {
     for dt in [dt0, 0.5 * dt0] {
         let mut s = base.clone();
         s.simulation.physics.dt = dt;
-        let phys = wsm::cli::parse_params(&s, REFERENCE)?;
+        let phys = s.search.parse_params(REFERENCE)?;
         let mut p = s.controller.clone();
         p.set_optimised_physical(&phys);
         let o = evaluate(&s, &morph, &p, EvalOptions::default())?;
@@ -69,15 +69,9 @@ fn main() -> Result<(), String> {
 
 /// `n` random (height, BMI, genome) triples, each evaluated at `dt` and `dt / 2`.
 fn random_genomes(base: &Scenario, dt: f64, n: usize) -> Result<(), String> {
-    // SplitMix64, seeded: the same draws on every run (the example needs no rand crate).
-    let mut state = 2026u64;
-    let mut unit = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    // Seeded: the same draws on every run.
+    let mut rng = dhm::sampling::SplitMix64(2026);
+    let mut unit = move || rng.uniform();
     let jobs: Vec<(f64, f64, Vec<f64>)> = (0..n)
         .map(|_| {
             let h = 1.50 + 0.45 * unit();

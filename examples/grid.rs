@@ -1,6 +1,13 @@
+//! The 96-point grid search that found the hand-tuned behaviour of the README (and of
+//! the shipped scenarios' seed): `cargo run --release --example grid -- SCENARIO H BMI`
+//! evaluates every combination of a few values of the six most influential parameters on
+//! one morphology and prints the 15 best (completed first, by foot slide; then by how long
+//! the terminated ones lasted).
+
 use rayon::prelude::*;
-use wsm::activity::evaluate::{EvalOptions, evaluate};
-use wsm::scenario::Scenario;
+use wsm_core::activity::evaluate::{EvalOptions, evaluate};
+use wsm_core::scenario::Scenario;
+
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let s = Scenario::from_file(std::path::Path::new(&a[1])).unwrap();
@@ -23,7 +30,7 @@ fn main() {
     let mut res: Vec<(f64, String)> = jobs
         .par_iter()
         .map(|j| {
-            let phys = wsm::cli::parse_params(&s, j).unwrap();
+            let phys = s.search.parse_params(j).unwrap();
             let mut p = s.controller.clone();
             p.set_optimised_physical(&phys);
             let o = evaluate(&s, &m, &p, EvalOptions::default()).unwrap();

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use dhm::{Data, Model, Morphology, Sex, build_human};
 use nalgebra::{DMatrix, DVector, Matrix6xX};
-use wsm::physics::{JointModel, PhysicsSettings, WorldBuilder};
+use wsm_core::physics::{JointModel, PhysicsSettings, WorldBuilder};
 
 /// Joint torques holding q in static equilibrium on both soles (minimum-norm sole wrenches
 /// balancing the free root's rows of g(q)).

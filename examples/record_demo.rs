@@ -1,4 +1,4 @@
-//! Writes the demo recording (a synthetic arm raise, `wsm::recording::demo`) as MCAP.
+//! Writes the demo recording (a synthetic arm raise, `wsm_core::recording::demo`) as MCAP.
 //!
 //! `cargo run --release --example record_demo -- out.mcap [duration_s] [rate_hz]`, then
 //! open `out.mcap` in Foxglove (3D panel, display frame `world`).
@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use wsm::recording::{demo, write_mcap};
+use wsm_core::recording::{demo, write_mcap};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The test command of wsm (README, CI): every Rust test of the workspace, then the Python
+# The test command of wsm (README, CI): formatting and lints (cargo fmt --check, clippy -D
+# warnings), every Rust test of the workspace, then the Python
 # package built as an abi3 wheel exactly as a user installs it (`pip install .`), then the
 # Python tests (API, argument checking, dynamics cross-checked against Pinocchio).
 #
@@ -43,6 +44,14 @@ PY=$VENV/bin/python
 step "installing the test requirements (tests/python/requirements.txt)"
 "$PY" -m pip install --quiet -r tests/python/requirements.txt
 
+# --- Habits: formatting and lints ---------------------------------------------------------
+lint_rc=0
+step "cargo fmt --all -- --check"
+cargo fmt --all -- --check 2>&1 | tail -n 20 || lint_rc=1
+step "cargo clippy --workspace --all-targets --release --locked -- -D warnings"
+cargo clippy --workspace --all-targets --release --locked -- -D warnings 2>&1 | tail -n 40 ||
+    lint_rc=1
+
 # --- Rust -------------------------------------------------------------------------------
 # --workspace covers every member; wsm-py has no Rust test target (see its Cargo.toml):
 # it is built by maturin below and tested from Python.
@@ -52,11 +61,6 @@ cargo test --workspace --release --locked 2>&1 | tee "$LOG_DIR/cargo.log" || rus
 
 # --- Python -----------------------------------------------------------------------------
 py_rc=0
-# Only build time depends on this (see crates/wsm-py/Cargo.toml), so it is a warning.
-if ! bash scripts/feature-drift.sh >"$LOG_DIR/drift.log" 2>&1; then
-    echo "warning: the wheel build will recompile shared dependencies whose features differ:"
-    sed 's/^/  /' "$LOG_DIR/drift.log"
-fi
 step "building and installing the wheel (pip install .)"
 # --locked: the wheel is built from the committed Cargo.lock, like the Rust tests.
 if MATURIN_PEP517_ARGS="--locked" "$PY" -m pip install --quiet --force-reinstall --no-deps . \
@@ -78,8 +82,9 @@ echo "  total: $n_pass passed, $n_fail failed (exit status $rust_rc)"
 echo "Python (pytest):"
 tail -n 1 "$LOG_DIR/pytest.log" | sed 's/^/  /'
 echo "  (exit status $py_rc)"
+echo "Lints (fmt, clippy): exit status $lint_rc"
 echo "elapsed: $(($(date +%s) - T0)) s"
-if [ "$rust_rc" -ne 0 ] || [ "$py_rc" -ne 0 ]; then
+if [ "$rust_rc" -ne 0 ] || [ "$py_rc" -ne 0 ] || [ "$lint_rc" -ne 0 ]; then
     echo "FAILED"
     exit 1
 fi

@@ -1,10 +1,13 @@
-//! The `wsm` command-line tool.
+//! The `wsm` command-line tool: argument parsing (clap) and logging (tracing-subscriber);
+//! every subcommand is a function of [`commands`] over the library, crates/wsm-core.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use dhm::{Morphology, Sex, build_human};
+use wsm_core::dhm::{self, Morphology, Sex, build_human};
+
+mod commands;
 
 #[derive(Parser)]
 #[command(name = "wsm", version, about = "Workstation Suitability Maps")]
@@ -77,10 +80,10 @@ enum Command {
         #[arg(long, default_value_t = 400)]
         evaluations_per_morphology: u64,
         /// Panel heights [m], comma-separated.
-        #[arg(long, value_delimiter = ',', default_values_t = wsm::reference::PANEL_HEIGHTS)]
+        #[arg(long, value_delimiter = ',', default_values_t = wsm_core::reference::PANEL_HEIGHTS)]
         heights: Vec<f64>,
         /// Panel BMIs, comma-separated.
-        #[arg(long, value_delimiter = ',', default_values_t = wsm::reference::PANEL_BMIS)]
+        #[arg(long, value_delimiter = ',', default_values_t = wsm_core::reference::PANEL_BMIS)]
         bmis: Vec<f64>,
         /// RNG seed.
         #[arg(long, default_value_t = 1)]
@@ -159,7 +162,7 @@ fn run(cli: Cli) -> Result<(), String> {
             resume,
             quiet,
             init_from,
-        } => wsm::cli::campaign(wsm::cli::CampaignArgs {
+        } => commands::campaign(commands::CampaignArgs {
             scenario,
             algorithm,
             evaluations,
@@ -182,7 +185,7 @@ fn run(cli: Cli) -> Result<(), String> {
             init_from,
             resume,
             quiet,
-        } => wsm::cli::reference(wsm::cli::ReferenceArgs {
+        } => commands::reference(commands::ReferenceArgs {
             scenario,
             out,
             run_dir,
@@ -200,8 +203,8 @@ fn run(cli: Cli) -> Result<(), String> {
             out,
             reference,
             at,
-        } => wsm::cli::curves(&runs, &out, reference.as_deref(), &at),
-        Command::Compare { run_a, run_b, out } => wsm::cli::compare(&run_a, &run_b, out.as_deref()),
+        } => commands::curves(&runs, &out, reference.as_deref(), &at),
+        Command::Compare { run_a, run_b, out } => commands::compare(&run_a, &run_b, out.as_deref()),
         Command::Simulate {
             scenario,
             height,
@@ -209,7 +212,7 @@ fn run(cli: Cli) -> Result<(), String> {
             params,
             record,
             plots,
-        } => wsm::cli::simulate(
+        } => commands::simulate(
             &scenario,
             height,
             bmi,
@@ -228,9 +231,9 @@ fn run(cli: Cli) -> Result<(), String> {
                 .map_err(|e: dhm::MorphologyError| e.to_string())?;
             let morph = Morphology::new(height, bmi, sex).map_err(|e| e.to_string())?;
             let model = build_human(&morph).map_err(|e| e.to_string())?;
-            print!("{}", wsm::human_summary::summarize(&model));
+            print!("{}", wsm_core::human_summary::summarize(&model));
             if let Some(path) = urdf {
-                wsm::outputs::write_atomic(&path, model.to_urdf().as_bytes())
+                wsm_core::outputs::write_atomic(&path, model.to_urdf().as_bytes())
                     .map_err(|e| e.to_string())?;
                 println!("URDF written to {}", path.display());
             }

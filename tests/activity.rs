@@ -5,12 +5,12 @@
 
 use nalgebra::DVector;
 use rayon::prelude::*;
-use wsm::activity::costs::Termination;
-use wsm::activity::evaluate::{EvalOptions, Outcome, evaluate, params_from_genome};
-use wsm::activity::stance::{feet_placements, standing_configuration};
-use wsm::activity::world::add_workstation;
-use wsm::physics::WorldBuilder;
-use wsm::scenario::Scenario;
+use wsm_core::activity::costs::Termination;
+use wsm_core::activity::evaluate::{EvalOptions, Outcome, evaluate, params_from_genome};
+use wsm_core::activity::stance::{feet_placements, standing_configuration};
+use wsm_core::activity::world::add_workstation;
+use wsm_core::physics::WorldBuilder;
+use wsm_core::scenario::Scenario;
 
 fn scenario_b() -> Scenario {
     Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).expect("scenario B")
@@ -28,7 +28,7 @@ const HAND_TUNED: &str = "posture_gain=250,hand_gain=6000,torque_weight=1,\
      legs_posture_weight=10";
 
 fn run(s: &Scenario, h: f64, bmi: f64, params: &str) -> Outcome {
-    let phys = wsm::cli::parse_params(s, params).unwrap();
+    let phys = s.search.parse_params(params).unwrap();
     let mut p = s.controller.clone();
     p.set_optimised_physical(&phys);
     evaluate(s, &male(h, bmi), &p, EvalOptions::default()).unwrap()
@@ -160,7 +160,7 @@ fn the_upper_body_and_the_tool_may_rest_on_the_belt() {
     // the time and force are measured.
     let mut s = scenario_b();
     s.conveyor.height = 0.92;
-    let phys = wsm::cli::parse_params(&s, HAND_TUNED).unwrap();
+    let phys = s.search.parse_params(HAND_TUNED).unwrap();
     let mut p = s.controller.clone();
     p.set_optimised_physical(&phys);
     let o = evaluate(&s, &male(1.75, 24.0), &p, EvalOptions { series: true }).unwrap();
@@ -211,23 +211,15 @@ fn zero_torque_limits_end_in_a_fall_or_a_controller_failure() {
     assert_early(&o, &s, &[Termination::Fall, Termination::ControllerFailure]);
 }
 
-/// SplitMix64: random genomes and morphologies without extra dependencies.
-fn splitmix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-}
-
+/// `n` seeded random (height, BMI, genome) triples on scenario B: no panic, finite costs.
 fn random_genomes(n: usize, seed: u64) {
     let s = scenario_b();
-    let mut st = seed;
+    let mut st = dhm::sampling::SplitMix64(seed);
     let jobs: Vec<(f64, f64, Vec<f64>)> = (0..n)
         .map(|_| {
-            let h = 1.50 + 0.45 * splitmix(&mut st);
-            let b = 16.0 + 18.0 * splitmix(&mut st);
-            (h, b, (0..10).map(|_| splitmix(&mut st)).collect())
+            let h = 1.50 + 0.45 * st.uniform();
+            let b = 16.0 + 18.0 * st.uniform();
+            (h, b, (0..10).map(|_| st.uniform()).collect())
         })
         .collect();
     let outcomes: Vec<Outcome> = jobs

@@ -3,10 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-use wsm::campaign::{CampaignConfig, results, run, write_outputs};
-use wsm::outputs;
-use wsm::results::Status;
-use wsm::scenario::Scenario;
+use wsm_core::campaign::{CampaignConfig, results, run, write_outputs};
+use wsm_core::outputs;
+use wsm_core::results::Status;
+use wsm_core::scenario::Scenario;
 
 fn small_scenario() -> Scenario {
     let text = std::fs::read_to_string("assets/scenario_b.toml").unwrap();
@@ -156,7 +156,14 @@ fn a_small_real_campaign_writes_every_output() {
     assert!(run(s, &config, &dir).is_err());
     // `wsm compare` of the run with itself: zero differences.
     let cmp = dir.join("compare");
-    wsm::cli::compare(&dir, &dir, Some(&cmp)).unwrap();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_wsm"))
+        .arg("compare")
+        .args([&dir, &dir])
+        .arg("--out")
+        .arg(&cmp)
+        .status()
+        .unwrap();
+    assert!(status.success());
     assert!(cmp.join("summary.txt").is_file());
     assert_eq!(png_size(&cmp.join("difference.png")), outputs::MAP_SIZE);
     let _ = std::fs::remove_dir_all(&dir);

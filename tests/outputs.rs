@@ -1,9 +1,9 @@
-//! Tests of `wsm::outputs` on synthetic campaign results (10 × 10 grid, every status).
+//! Tests of `wsm_core::outputs` on synthetic campaign results (10 × 10 grid, every status).
 
 use std::path::PathBuf;
 
-use wsm::outputs::{self, MapLayout, RgbImage};
-use wsm::results::{CampaignResults, CurvePoint, MorphologyResult, Status};
+use wsm_core::outputs::{self, MapLayout, RgbImage};
+use wsm_core::results::{CampaignResults, CurvePoint, MorphologyResult, Status};
 
 const N: usize = 10;
 
@@ -192,7 +192,7 @@ fn archive_json_reads_non_finite_values_as_nan() {
 
 #[test]
 fn log_csv_has_one_column_per_field() {
-    let stats = wsm::mtme::ArchiveStats {
+    let stats = wsm_core::mtme::ArchiveStats {
         filled: 40,
         fill_ratio: 0.4,
         fail_rate: 0.75,
@@ -202,7 +202,7 @@ fn log_csv_has_one_column_per_field() {
         p95_cost: Some(2000.0),
     };
     let rows = vec![
-        wsm::mtme::LogRow {
+        wsm_core::mtme::LogRow {
             batch: 0,
             evaluations: 64,
             batch_evaluations: 64,
@@ -211,7 +211,7 @@ fn log_csv_has_one_column_per_field() {
             t_size: None,
             stats,
         },
-        wsm::mtme::LogRow {
+        wsm_core::mtme::LogRow {
             batch: 1,
             evaluations: 128,
             batch_evaluations: 64,
@@ -477,7 +477,7 @@ fn other_plots_are_written() {
 fn time_series_plots_are_written() {
     let n = 300;
     let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.04).collect();
-    let series = wsm::activity::series::TimeSeries {
+    let series = wsm_core::activity::series::TimeSeries {
         back_flexion: t.iter().map(|x| 20.0 * (x * 0.8).sin()).collect(),
         com_margin: t.iter().map(|x| 0.1 - 0.01 * x).collect(),
         lumbar: t.iter().map(|x| [0.3 * x.sin(), 0.1, -0.05 * x]).collect(),

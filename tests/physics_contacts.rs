@@ -6,7 +6,7 @@ mod physics_common;
 use dhm::Data;
 use nalgebra::{DVector, Isometry3, Matrix3, Vector3};
 use physics_common::human;
-use wsm::physics::{PhysicsSettings, ToolSpec, WorldBuilder};
+use wsm_core::physics::{PhysicsSettings, ToolSpec, WorldBuilder};
 
 /// Dropped 1 cm onto the ground in the N-pose with the joints held (kinematic, zero
 /// rate): a rigid statue on its free pelvis, which must settle with m·g on its feet.

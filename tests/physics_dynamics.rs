@@ -6,7 +6,7 @@ mod physics_common;
 use dhm::{Data, forward_dynamics};
 use nalgebra::DVector;
 use physics_common::{Rng, human, random_q, random_v};
-use wsm::physics::{JointModel, PhysicsSettings, WorldBuilder};
+use wsm_core::physics::{JointModel, PhysicsSettings, WorldBuilder};
 
 /// Largest |a − b| relative to max(1, |b|∞).
 fn rel_error(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
@@ -107,8 +107,9 @@ fn tool_in_hand_gives_dhm_accelerations_with_payload() {
     let hand = model.body_id("right_hand").unwrap();
     let hand_pose = dhm::frame_placement(&model, &data, model.frame_id("right_hand").unwrap());
     let scenario =
-        wsm::scenario::Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).unwrap();
-    let mut tool = wsm::activity::world::tool_spec(&scenario);
+        wsm_core::scenario::Scenario::from_file(std::path::Path::new("assets/scenario_b.toml"))
+            .unwrap();
+    let mut tool = wsm_core::activity::world::tool_spec(&scenario);
     tool.pose = hand_pose
         * Isometry3::new(
             Vector3::new(0.02, -0.01, -0.05),

@@ -4,7 +4,7 @@ mod physics_common;
 
 use nalgebra::DVector;
 use physics_common::human;
-use wsm::physics::{PhysicsError, PhysicsSettings, WorldBuilder};
+use wsm_core::physics::{PhysicsError, PhysicsSettings, WorldBuilder};
 
 #[test]
 fn absurd_torques_give_an_error_not_a_panic() {

@@ -7,7 +7,7 @@ mod physics_common;
 use dhm::{Data, forward_kinematics};
 use nalgebra::{DVector, Isometry3, Rotation3, UnitQuaternion};
 use physics_common::{Rng, human, random_q, random_v};
-use wsm::physics::{JointModel, PhysicsSettings, WorldBuilder};
+use wsm_core::physics::{JointModel, PhysicsSettings, WorldBuilder};
 
 fn dhm_pose(data: &Data, link: usize) -> Isometry3<f64> {
     Isometry3::from_parts(

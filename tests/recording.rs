@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use foxglove::Decode;
 use foxglove::messages::{FrameTransforms, JointStates, SceneUpdate};
-use wsm::recording::{self, RecordingError, analysis::AnalysisMessage, demo};
+use wsm_core::recording::{self, RecordingError, analysis::AnalysisMessage, demo};
 
 // ------------------------------------------------------------------------------------------
 // Minimal MCAP reader (https://mcap.dev/spec).
@@ -174,7 +174,10 @@ fn out_dir(name: &str) -> PathBuf {
 
 const N: usize = 50;
 
-fn write_demo(dir: &Path, with_tool: bool) -> (dhm::Model, wsm::activity::TimeSeries, PathBuf) {
+fn write_demo(
+    dir: &Path,
+    with_tool: bool,
+) -> (dhm::Model, wsm_core::activity::TimeSeries, PathBuf) {
     let m = human();
     let s = demo::demo_series(&m, N as f64 / 50.0, 50.0);
     assert_eq!(s.t.len(), N);
@@ -335,7 +338,7 @@ fn an_inconsistent_series_is_rejected_and_writes_nothing() {
     let mut s = good.clone();
     s.body_names.retain(|n| n != "head");
     cases.push(s);
-    cases.push(wsm::activity::TimeSeries::default());
+    cases.push(wsm_core::activity::TimeSeries::default());
     for s in &cases {
         let r = recording::write_mcap(&path, &m, &[], None, s);
         assert!(matches!(r, Err(RecordingError::InvalidSeries(_))), "{r:?}");

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use wsm::scenario::{Scenario, ScenarioError};
+use wsm_core::scenario::{Scenario, ScenarioError};
 
 fn shipped(name: &str) -> (String, Scenario) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -51,6 +51,7 @@ pub mod data;
 pub mod human;
 pub mod model;
 pub mod morphology;
+pub mod sampling;
 pub mod skeleton;
 pub mod strength;
 pub mod urdf;

@@ -59,8 +59,6 @@
 //! # Ok::<(), mtme::MtmeError>(())
 //! ```
 
-#![warn(missing_docs)]
-
 pub mod any;
 pub mod archive;
 pub mod bandit;

@@ -10,26 +10,26 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use wsm::campaign::{ActivityEvaluator, Campaign, CampaignConfig, CampaignOptimizer};
-use wsm::mtme::{AlgorithmConfig, ArchiveStats, CampaignOptions, LogRow, Optimizer};
-use wsm::outputs;
-use wsm::results::CampaignResults;
-use wsm::scenario::Scenario;
+use wsm_core::campaign::{ActivityEvaluator, Campaign, CampaignConfig, CampaignOptimizer};
+use wsm_core::mtme::{AlgorithmConfig, ArchiveStats, CampaignOptions, LogRow, Optimizer};
+use wsm_core::outputs;
+use wsm_core::results::CampaignResults;
+use wsm_core::scenario::Scenario;
 
 use crate::args::{fixed_rows_out, io_error, rows_out, value_error};
 use crate::convert::py_to_toml;
 use crate::scenario::{N_PARAMS, PyScenario};
 
 /// Algorithm names (the scenario's `campaign.algorithm` values).
-pub(crate) const ALGORITHMS: [&str; 6] = wsm::mtme::ALGORITHM_NAMES;
+pub(crate) const ALGORITHMS: [&str; 6] = wsm_core::mtme::ALGORITHM_NAMES;
 
-use wsm::outputs::LOG_COLUMNS;
+use wsm_core::outputs::LOG_COLUMNS;
 
 /// An algorithm given as a name (`mtme`, `random`, `cma-single`, `cma-all`) or as a dict
 /// `{"algorithm": name, **settings}` (e.g. `{"algorithm": "mtme", "batch_size": 20}`).
 pub(crate) fn algorithm_arg(obj: &Bound<'_, PyAny>) -> PyResult<AlgorithmConfig> {
     if let Ok(name) = obj.extract::<String>() {
-        return wsm::campaign::algorithm_config(&name).map_err(value_error);
+        return wsm_core::campaign::algorithm_config(&name).map_err(value_error);
     }
     let v = py_to_toml(obj, "algorithm")?;
     if !v.is_table() {
@@ -80,15 +80,15 @@ pub(crate) fn new_campaign(
     ));
     let optimizer: CampaignOptimizer = algorithm
         .build(
-            wsm::mtme::Evaluator::genome_dim(&evaluator),
-            wsm::mtme::Evaluator::all_task_coords(&evaluator),
+            wsm_core::mtme::Evaluator::genome_dim(&evaluator),
+            wsm_core::mtme::Evaluator::all_task_coords(&evaluator),
             evaluations,
             seed,
         )
         .map_err(|e| value_error(e.to_string()))?;
     Ok(Campaign {
         evaluator,
-        state: wsm::mtme::CampaignState::new(optimizer, evaluations),
+        state: wsm_core::mtme::CampaignState::new(optimizer, evaluations),
         wall_time: 0.0,
     })
 }
@@ -120,7 +120,7 @@ pub(crate) fn run_campaign(
         // The CLI's run directory takes an algorithm name (it is stored in
         // resolved_scenario.toml, which --resume reads).
         let name = algorithm_name(&config);
-        if config != wsm::campaign::algorithm_config(name).map_err(value_error)? {
+        if config != wsm_core::campaign::algorithm_config(name).map_err(value_error)? {
             return Err(value_error(
                 "a run directory (out_dir) needs an algorithm name with its default settings; \
                  run custom settings without out_dir, then Campaign.save(dir)",
@@ -136,8 +136,8 @@ pub(crate) fn run_campaign(
             seeds_extra: false,
         };
         let run = py.detach(|| {
-            let c = wsm::campaign::run(s.clone(), &cc, &dir)?;
-            for f in wsm::campaign::write_outputs(&c, &dir).failures {
+            let c = wsm_core::campaign::run(s.clone(), &cc, &dir)?;
+            for f in wsm_core::campaign::write_outputs(&c, &dir).failures {
                 eprintln!("warning: output skipped: {f}");
             }
             Ok::<_, String>(c)
@@ -154,11 +154,11 @@ pub(crate) fn run_campaign(
         threads: threads.unwrap_or(0),
         ..CampaignOptions::default()
     };
-    let bar = wsm::campaign::progress_bar(progress, evaluations, 0);
-    let mut show = wsm::campaign::on_batch(&bar);
+    let bar = wsm_core::campaign::progress_bar(progress, evaluations, 0);
+    let mut show = wsm_core::campaign::on_batch(&bar);
     let mut interrupted: Option<PyErr> = None;
     let result = py.detach(|| {
-        wsm::mtme::run_campaign(
+        wsm_core::mtme::run_campaign(
             state.optimizer,
             &evaluator,
             evaluations,
@@ -209,7 +209,7 @@ impl CampaignData {
     pub(crate) fn from_campaign(c: &Campaign, wall_time: f64) -> Self {
         let archive = c.state.optimizer.archive();
         CampaignData {
-            results: wsm::campaign::results(c),
+            results: wsm_core::campaign::results(c),
             log: c.state.log.clone(),
             genomes: Some(
                 archive
@@ -234,7 +234,7 @@ pub(crate) fn archive_out<'py>(
     genomes: Option<&[Option<Vec<f64>>]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let m = &results.morphologies;
-    let col = |f: &dyn Fn(&wsm::results::MorphologyResult) -> f64| -> Vec<f64> {
+    let col = |f: &dyn Fn(&wsm_core::results::MorphologyResult) -> f64| -> Vec<f64> {
         m.iter().map(f).collect()
     };
     let d = PyDict::new(py);
@@ -330,7 +330,7 @@ pub(crate) fn log_out<'py>(py: Python<'py>, log: &[LogRow]) -> PyResult<Bound<'p
     Ok(d)
 }
 
-/// Parses a `log.csv` written by `wsm::outputs::write_log_csv`.
+/// Parses a `log.csv` written by `wsm_core::outputs::write_log_csv`.
 fn parse_log_csv(text: &str, path: &Path) -> PyResult<Vec<LogRow>> {
     let err = |line: usize, msg: String| value_error(format!("{}:{line}: {msg}", path.display()));
     let mut lines = text.lines().enumerate();

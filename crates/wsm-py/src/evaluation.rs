@@ -8,10 +8,10 @@ use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
-use wsm::activity::evaluate::{EvalOptions, evaluate as evaluate_activity, params_from_genome};
-use wsm::activity::world::{recording_world, tool_geometry};
-use wsm::campaign::EvalMeta;
-use wsm::mtme::{Candidate, Evaluation, evaluate_safely};
+use wsm_core::activity::evaluate::params_from_genome;
+use wsm_core::campaign::EvalMeta;
+use wsm_core::mtme::{Candidate, Evaluation, evaluate_safely};
+use wsm_core::recording::{EvaluateError, evaluate_and_record};
 
 use crate::args::{f64_rows, f64_vector, fixed_rows_out, i64_vector, rows_out, value_error};
 use crate::scenario::{N_PARAMS, PyScenario};
@@ -67,37 +67,12 @@ pub(crate) fn evaluate<'py>(
     let genome = f64_vector(genome, Some(N_PARAMS), "genome", false)?;
     let params = params_from_genome(s, &genome);
     let want_series = series || record.is_some();
-    enum Failure {
-        Value(String),
-        Io(String),
-    }
-    let outcome = py.detach(|| {
-        let o = evaluate_activity(
-            s,
-            &morph,
-            &params,
-            EvalOptions {
-                series: want_series,
-            },
-        )
-        .map_err(Failure::Value)?;
-        if let (Some(path), Some(ts)) = (&record, &o.series) {
-            let model = dhm::build_human(&morph).map_err(|e| Failure::Value(e.to_string()))?;
-            wsm::recording::write_mcap(
-                path,
-                &model,
-                &recording_world(s),
-                Some(&tool_geometry(s)),
-                ts,
-            )
-            .map_err(|e| Failure::Io(format!("{}: {e}", path.display())))?;
-        }
-        Ok(o)
-    });
-    let o = outcome.map_err(|f| match f {
-        Failure::Value(m) => value_error(m),
-        Failure::Io(m) => PyOSError::new_err(m),
-    })?;
+    let o = py
+        .detach(|| evaluate_and_record(s, &morph, &params, want_series, record.as_deref()))
+        .map_err(|e| match e {
+            EvaluateError::Invalid(m) => value_error(m),
+            e @ EvaluateError::Recording { .. } => PyOSError::new_err(e.to_string()),
+        })?;
     let c = &o.costs;
     let feasible = c.c_perf && o.ended.is_none();
     let termination = o.ended.as_ref().map(|e| e.reason.as_str());

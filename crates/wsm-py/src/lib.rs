@@ -420,7 +420,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(evaluation::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(evaluation::evaluate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::run_campaign, m)?)?;
-    m.add("PARAMETER_NAMES", wsm::wbc::OPTIMISED_NAMES.to_vec())?;
+    m.add("PARAMETER_NAMES", wsm_core::wbc::OPTIMISED_NAMES.to_vec())?;
     m.add("ALGORITHMS", campaign::ALGORITHMS.to_vec())?;
     m.add("QUATERNION_NORM_TOLERANCE", QUATERNION_NORM_TOLERANCE)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -8,8 +8,8 @@ use std::time::Instant;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use wsm::campaign::{Campaign, CampaignOptimizer, EvalMeta};
-use wsm::mtme::{CampaignState, Candidate, Evaluation, Optimizer};
+use wsm_core::campaign::{Campaign, CampaignOptimizer, EvalMeta};
+use wsm_core::mtme::{CampaignState, Candidate, Evaluation, Optimizer};
 
 use crate::args::{bool_vector, f64_vector, optional_strings, rows_out, value_error};
 use crate::campaign::{CampaignData, algorithm_arg, archive_out, log_out, new_campaign};
@@ -221,7 +221,11 @@ impl PyOptimizer {
             .iter()
             .map(|e| e.as_ref().map(|e| e.genome.clone()))
             .collect();
-        archive_out(py, &wsm::campaign::results(&self.campaign), Some(&genomes))
+        archive_out(
+            py,
+            &wsm_core::campaign::results(&self.campaign),
+            Some(&genomes),
+        )
     }
 
     /// The per-batch log so far (dict of arrays).
@@ -247,14 +251,14 @@ impl PyOptimizer {
     fn from_checkpoint(scenario: &PyScenario, checkpoint: &str) -> PyResult<Self> {
         let state: CampaignState<CampaignOptimizer> = serde_json::from_str(checkpoint)
             .map_err(|e| value_error(format!("invalid checkpoint: {e}")))?;
-        if state.format != wsm::mtme::campaign::CHECKPOINT_FORMAT {
+        if state.format != wsm_core::mtme::campaign::CHECKPOINT_FORMAT {
             return Err(value_error(format!(
                 "checkpoint format {} (expected {})",
                 state.format,
-                wsm::mtme::campaign::CHECKPOINT_FORMAT
+                wsm_core::mtme::campaign::CHECKPOINT_FORMAT
             )));
         }
-        let evaluator = wsm::campaign::ActivityEvaluator::new(scenario.scenario().clone());
+        let evaluator = wsm_core::campaign::ActivityEvaluator::new(scenario.scenario().clone());
         let n_tasks = evaluator.morphologies().len();
         if state.optimizer.archive().n_tasks() != n_tasks
             || state.optimizer.genome_dim() != N_PARAMS

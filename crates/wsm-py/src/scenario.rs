@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use wsm::campaign::ActivityEvaluator;
-use wsm::scenario::{Scenario, ScenarioError};
+use wsm_core::campaign::ActivityEvaluator;
+use wsm_core::scenario::{Scenario, ScenarioError};
 
 use crate::args::{f64_vector, fixed_rows_out, io_error, value_error};
 use crate::convert::{py_to_toml, toml_to_py};
@@ -193,7 +193,7 @@ impl PyScenario {
     /// Names of the 10 optimised parameters, in genome order.
     #[getter]
     fn parameter_names(&self) -> Vec<&'static str> {
-        wsm::wbc::OPTIMISED_NAMES.to_vec()
+        wsm_core::wbc::OPTIMISED_NAMES.to_vec()
     }
 
     /// Physical search range of each parameter, shape (10, 2) (units: see the names).
@@ -205,7 +205,7 @@ impl PyScenario {
     /// Normalised task coordinates (height, BMI on the grid's extent), shape (n, 2).
     #[getter]
     fn task_coords<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<[f64; 2]> = wsm::mtme::Evaluator::all_task_coords(&self.evaluator)
+        let rows: Vec<[f64; 2]> = wsm_core::mtme::Evaluator::all_task_coords(&self.evaluator)
             .into_iter()
             .map(|c| [c[0], c[1]])
             .collect();

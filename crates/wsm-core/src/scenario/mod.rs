@@ -352,6 +352,29 @@ impl Search {
         Ok(out)
     }
 
+    /// Parses `name=value,…` (Table I names, physical units, e.g.
+    /// `posture_gain=800,feet_x_root=0.1`) into the ten parameters, unset ones at the
+    /// centre of their range ([`Search::physical`]). Malformed items, repeated names,
+    /// unknown names and values outside the ranges are errors.
+    pub fn parse_params(&self, text: &str) -> Result<[f64; 10], String> {
+        let mut pairs: Vec<(&str, f64)> = Vec::new();
+        for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let (k, v) = item
+                .split_once('=')
+                .ok_or_else(|| format!("`{item}` is not name=value"))?;
+            let k = k.trim();
+            let x: f64 = v
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{}` is not a number for `{k}`", v.trim()))?;
+            if pairs.iter().any(|(n, _)| *n == k) {
+                return Err(format!("`{k}` is given twice"));
+            }
+            pairs.push((k, x));
+        }
+        self.physical(pairs)
+    }
+
     /// Normalised genomes of the seeds ([`Search::seeds`]), in order.
     pub fn seed_genomes(&self) -> Result<Vec<[f64; 10]>, String> {
         self.seeds

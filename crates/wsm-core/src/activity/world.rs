@@ -1,4 +1,4 @@
-//! The workstation of a scenario as physics objects and as drawable boxes.
+//! The workstation of a scenario as physics objects (and as boxes, which recordings draw).
 
 use dhm::{CollisionShape, Inertia, Shape};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -105,29 +105,4 @@ pub fn add_workstation<'a>(mut b: WorldBuilder<'a>, s: &Scenario) -> WorldBuilde
         };
     }
     b.tool(tool_spec(s))
-}
-
-/// The workstation as drawable boxes for recordings (belt grey, panel blue, holder brown).
-pub fn recording_world(s: &Scenario) -> Vec<crate::recording::StaticBox> {
-    workstation_boxes(s)
-        .into_iter()
-        .map(|(name, c, h)| crate::recording::StaticBox {
-            name: name.to_string(),
-            center: [c.x, c.y, c.z],
-            half_extents: [h.x, h.y, h.z],
-            rgba: match name {
-                "conveyor" => [0.45, 0.45, 0.5, 1.0],
-                "panel" => [0.3, 0.45, 0.75, 0.8],
-                _ => [0.55, 0.4, 0.25, 1.0],
-            },
-        })
-        .collect()
-}
-
-/// The tool as drawn in recordings.
-pub fn tool_geometry(s: &Scenario) -> crate::recording::ToolGeometry {
-    crate::recording::ToolGeometry {
-        radius: s.tool.radius,
-        tip_offset: s.tool.tip_offset,
-    }
 }

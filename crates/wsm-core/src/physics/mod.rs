@@ -14,7 +14,7 @@
 //!   the joint parametrisation ([`JointModel`]); `docs/physics.md` explains the choices.
 //!
 //! ```no_run
-//! use wsm::physics::{PhysicsHuman, PhysicsSettings, WorldBuilder};
+//! use wsm_core::physics::{PhysicsHuman, PhysicsSettings, WorldBuilder};
 //! let model = dhm::build_human(&dhm::Morphology::new(1.75, 24.0, dhm::Sex::Male).unwrap()).unwrap();
 //! let mut world = WorldBuilder::new(&model, PhysicsSettings::default()).build().unwrap();
 //! let (q, _v) = world.state();

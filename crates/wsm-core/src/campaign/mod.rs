@@ -30,8 +30,7 @@ use mtme::{
 pub use evaluator::{ActivityEvaluator, EvalMeta};
 pub use run_dir::{ARCHIVE_OUTPUTS, CHECKPOINT, EVALUATIONS, RESOLVED_SCENARIO, RunWriter};
 
-use crate::activity::evaluate::{EvalOptions, evaluate, params_from_genome};
-use crate::activity::world::{recording_world, tool_geometry};
+use crate::activity::evaluate::params_from_genome;
 use crate::outputs;
 use crate::results::{CampaignResults, CurvePoint, MorphologyResult, Status};
 use crate::scenario::Scenario;
@@ -452,15 +451,7 @@ fn record_best(
     path: &Path,
 ) -> Result<(), String> {
     let params = params_from_genome(s, genome);
-    let o = evaluate(s, morph, &params, EvalOptions { series: true })?;
-    let model = dhm::build_human(morph).map_err(|e| e.to_string())?;
-    let series = o.series.ok_or("no time series")?;
-    crate::recording::write_mcap(
-        path,
-        &model,
-        &recording_world(s),
-        Some(&tool_geometry(s)),
-        &series,
-    )
-    .map_err(|e| e.to_string())
+    crate::recording::evaluate_and_record(s, morph, &params, true, Some(path))
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }

@@ -72,7 +72,7 @@ struct StaticBox {
 /// workstation (static boxes, sensors, one tool).
 ///
 /// ```no_run
-/// # use wsm::physics::{WorldBuilder, PhysicsSettings};
+/// # use wsm_core::physics::{WorldBuilder, PhysicsSettings};
 /// # let model = dhm::build_human(&dhm::Morphology::new(1.75, 24.0, dhm::Sex::Male).unwrap()).unwrap();
 /// let mut world = WorldBuilder::new(&model, PhysicsSettings::default())
 ///     .static_box("conveyor", nalgebra::Isometry3::translation(0.7, 0.0, 0.375),

@@ -25,6 +25,7 @@ mod geometry;
 mod samples;
 mod scene;
 mod validate;
+pub mod workstation;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -33,6 +34,8 @@ use foxglove::messages::{FrameTransforms, JointStates, SceneUpdate};
 use foxglove::{Context, McapCompression, McapWriteOptions, PartialMetadata};
 
 use crate::activity::TimeSeries;
+
+pub use workstation::{EvaluateError, evaluate_and_record};
 
 /// Topic of the frame transforms.
 pub const TOPIC_TF: &str = "/tf";

@@ -6,8 +6,10 @@
 //! and the result is a suitability map.
 //!
 //! Data flows one way: scenario → model ([`dhm`]) → controller ([`wbc`]) → simulation →
-//! costs → optimiser ([`mtme`]) → outputs. This crate holds the application layer
-//! (scenarios, activity, campaign, outputs) and the `wsm` command-line tool.
+//! costs → optimiser ([`mtme`]) → outputs. This crate holds the application layer —
+//! scenarios, the activity in physics, campaigns, reference verdicts and every output —
+//! behind the `wsm` command-line tool (the repository's root package) and the Python
+//! package (`crates/wsm-py`). docs/architecture.md maps where each concern lives.
 
 pub use dhm;
 pub use mtme;
@@ -15,7 +17,6 @@ pub use wbc;
 
 pub mod activity;
 pub mod campaign;
-pub mod cli;
 pub mod convergence;
 pub mod human_summary;
 pub mod outputs;

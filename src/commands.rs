@@ -1,31 +1,10 @@
-//! The command-line tool's subcommands, as library functions (testable, reusable).
+//! The subcommands: each reads its arguments, calls the library (crates/wsm-core) and
+//! prints what a user needs to see.
 
 use std::path::{Path, PathBuf};
 
-use crate::activity::{EvalOptions, evaluate, params_from_genome};
-use crate::scenario::Scenario;
-
-/// Parses `name=value,…` into the 10 optimised parameters (physical units), starting from
-/// the centre of the scenario's ranges ([`crate::scenario::Search::physical`]). Unknown
-/// names, repeated names and values outside the scenario's ranges are errors.
-pub fn parse_params(scenario: &Scenario, text: &str) -> Result<[f64; 10], String> {
-    let mut pairs: Vec<(&str, f64)> = Vec::new();
-    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (k, v) = item
-            .split_once('=')
-            .ok_or_else(|| format!("`{item}` is not name=value"))?;
-        let k = k.trim();
-        let x: f64 = v
-            .trim()
-            .parse()
-            .map_err(|_| format!("`{}` is not a number for `{k}`", v.trim()))?;
-        if pairs.iter().any(|(n, _)| *n == k) {
-            return Err(format!("`{k}` is given twice"));
-        }
-        pairs.push((k, x));
-    }
-    scenario.search.physical(pairs)
-}
+use wsm_core::activity::params_from_genome;
+use wsm_core::scenario::Scenario;
 
 /// `wsm simulate`: one evaluation, costs printed; optional recording and plots.
 pub fn simulate(
@@ -37,23 +16,18 @@ pub fn simulate(
     plots: Option<&Path>,
 ) -> Result<(), String> {
     let scenario = Scenario::from_file(scenario).map_err(|e| e.to_string())?;
-    let morph =
-        dhm::Morphology::new(height, bmi, scenario.population.sex).map_err(|e| e.to_string())?;
-    let physical = parse_params(&scenario, params)?;
+    let morph = wsm_core::dhm::Morphology::new(height, bmi, scenario.population.sex)
+        .map_err(|e| e.to_string())?;
+    let physical = scenario.search.parse_params(params)?;
     let genome = scenario.search.to_genome(&physical);
     let p = params_from_genome(&scenario, &genome);
-    let outcome = evaluate(
-        &scenario,
-        &morph,
-        &p,
-        EvalOptions {
-            series: record.is_some() || plots.is_some(),
-        },
-    )?;
+    let outcome =
+        wsm_core::recording::evaluate_and_record(&scenario, &morph, &p, plots.is_some(), record)
+            .map_err(|e| e.to_string())?;
     let c = &outcome.costs;
     println!("scenario: {}", scenario.scenario.name);
     println!("morphology: height {height:.3} m, BMI {bmi:.1}");
-    for (n, v) in wbc::OPTIMISED_NAMES.iter().zip(physical) {
+    for (n, v) in wsm_core::wbc::OPTIMISED_NAMES.iter().zip(physical) {
         println!("  {n:<22} {v:>10.4}");
     }
     match &outcome.ended {
@@ -94,20 +68,11 @@ pub fn simulate(
     );
     if let Some(series) = &outcome.series {
         if let Some(path) = record {
-            let model = dhm::build_human(&morph).map_err(|e| e.to_string())?;
-            crate::recording::write_mcap(
-                path,
-                &model,
-                &crate::activity::world::recording_world(&scenario),
-                Some(&crate::activity::world::tool_geometry(&scenario)),
-                series,
-            )
-            .map_err(|e| format!("{}: {e}", path.display()))?;
             println!("recording: {} ({} samples)", path.display(), series.t.len());
         }
         if let Some(dir) = plots {
             let files =
-                crate::outputs::time_series_plots(series, dir).map_err(|e| e.to_string())?;
+                wsm_core::outputs::time_series_plots(series, dir).map_err(|e| e.to_string())?;
             println!("plots: {} files in {}", files.len(), dir.display());
         }
     }
@@ -141,7 +106,7 @@ pub struct CampaignArgs {
 pub fn campaign(args: CampaignArgs) -> Result<(), String> {
     let (run, dir) = match &args.resume {
         Some(dir) => (
-            crate::campaign::resume(dir, args.threads, args.progress)?,
+            wsm_core::campaign::resume(dir, args.threads, args.progress)?,
             dir.clone(),
         ),
         None => {
@@ -150,7 +115,7 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
                 .as_ref()
                 .ok_or("a scenario file is needed (or --resume DIR)")?;
             let scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
-            let mut config = crate::campaign::CampaignConfig::from_scenario(&scenario);
+            let mut config = wsm_core::campaign::CampaignConfig::from_scenario(&scenario);
             if let Some(a) = &args.algorithm {
                 config.algorithm = a.clone();
             }
@@ -167,10 +132,10 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
                 let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
                 PathBuf::from("runs").join(format!("{stem}-{}-{}", config.algorithm, config.seed))
             });
-            (crate::campaign::run(scenario, &config, &dir)?, dir)
+            (wsm_core::campaign::run(scenario, &config, &dir)?, dir)
         }
     };
-    let written = crate::campaign::write_outputs(&run, &dir);
+    let written = wsm_core::campaign::write_outputs(&run, &dir);
     for f in &written.failures {
         eprintln!("warning: output skipped: {f}");
     }
@@ -179,9 +144,9 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
 }
 
 /// Prints the summary of a finished (or stopped) campaign.
-fn report_campaign(run: &crate::campaign::Campaign, dir: &Path, n_files: usize) {
-    let r = crate::campaign::results(run);
-    let counts = crate::outputs::status_counts(&r);
+fn report_campaign(run: &wsm_core::campaign::Campaign, dir: &Path, n_files: usize) {
+    let r = wsm_core::campaign::results(run);
+    let counts = wsm_core::outputs::status_counts(&r);
     let evals = run.state.evaluations;
     println!(
         "{}: {} evaluations in {:.1} s ({:.2} evaluations/s), {}",
@@ -228,11 +193,11 @@ pub struct ReferenceArgs {
 }
 
 /// `wsm reference`: the intensive per-morphology search of a panel and its CSV
-/// ([`crate::reference`]).
+/// ([`wsm_core::reference`]).
 pub fn reference(args: ReferenceArgs) -> Result<(), String> {
     let (run, dir) = match &args.resume {
         Some(dir) => (
-            crate::campaign::resume(dir, args.threads, args.progress)?,
+            wsm_core::campaign::resume(dir, args.threads, args.progress)?,
             dir.clone(),
         ),
         None => {
@@ -249,15 +214,15 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
                     return Err(format!("{key}: a comma-separated list of numbers"));
                 }
             }
-            scenario.population.heights = crate::scenario::Axis::List(args.heights.clone());
-            scenario.population.bmis = crate::scenario::Axis::List(args.bmis.clone());
+            scenario.population.heights = wsm_core::scenario::Axis::List(args.heights.clone());
+            scenario.population.bmis = wsm_core::scenario::Axis::List(args.bmis.clone());
             scenario.campaign.checkpoint_every = 100;
             scenario.campaign.record.clear();
             scenario
                 .validate()
                 .map_err(|(k, m)| format!("panel: `{k}`: {m}"))?;
             let n = scenario.morphologies().len() as u64;
-            let config = crate::campaign::CampaignConfig {
+            let config = wsm_core::campaign::CampaignConfig {
                 algorithm: "cma-restarts".into(),
                 evaluations: args.per_morphology * n,
                 seed: args.seed,
@@ -270,10 +235,10 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
                 let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
                 PathBuf::from("runs").join(format!("reference-{stem}"))
             });
-            (crate::campaign::run(scenario, &config, &dir)?, dir)
+            (wsm_core::campaign::run(scenario, &config, &dir)?, dir)
         }
     };
-    let written = crate::campaign::write_outputs(&run, &dir);
+    let written = wsm_core::campaign::write_outputs(&run, &dir);
     for f in &written.failures {
         eprintln!("warning: output skipped: {f}");
     }
@@ -281,7 +246,7 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
     if !run.state.finished {
         return Ok(());
     }
-    let evals = crate::outputs::read_evaluations_csv(&dir.join(crate::campaign::EVALUATIONS))
+    let evals = wsm_core::outputs::read_evaluations_csv(&dir.join(wsm_core::campaign::EVALUATIONS))
         .map_err(|e| e.to_string())?;
     let n_tasks = run.evaluator.morphologies().len();
     let mut per_task = vec![0u64; n_tasks];
@@ -290,15 +255,18 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
             *c += 1;
         }
     }
-    let archive = mtme::Optimizer::archive(&run.state.optimizer);
+    let archive = wsm_core::mtme::Optimizer::archive(&run.state.optimizer);
     let genomes: Vec<Option<Vec<f64>>> = archive
         .elites()
         .iter()
         .map(|e| e.as_ref().map(|e| e.genome.clone()))
         .collect();
-    let rows =
-        crate::reference::reference_rows(&crate::campaign::results(&run), &genomes, &per_task);
-    crate::reference::write_reference_csv(&rows, &args.out).map_err(|e| e.to_string())?;
+    let rows = wsm_core::reference::reference_rows(
+        &wsm_core::campaign::results(&run),
+        &genomes,
+        &per_task,
+    );
+    wsm_core::reference::write_reference_csv(&rows, &args.out).map_err(|e| e.to_string())?;
     for r in &rows {
         println!(
             "  {:.3} m, BMI {:>4.1}: {:<11} f_suit {:.4} ({} evaluations)",
@@ -316,20 +284,20 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
 /// `wsm compare RUN_A RUN_B`: side-by-side and difference maps and a text summary.
 pub fn compare(a: &Path, b: &Path, out: Option<&Path>) -> Result<(), String> {
     let read = |d: &Path| {
-        crate::outputs::read_archive_json(&d.join("archive.json"))
+        wsm_core::outputs::read_archive_json(&d.join("archive.json"))
             .map_err(|e| format!("{}: {e}", d.display()))
     };
     let (ra, rb) = (read(a)?, read(b)?);
     let dir = out.map_or_else(|| b.join("compare"), Path::to_path_buf);
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let summary = crate::outputs::compare(&ra, &rb, &dir).map_err(|e| e.to_string())?;
+    let summary = wsm_core::outputs::compare(&ra, &rb, &dir).map_err(|e| e.to_string())?;
     print!("{summary}");
     println!("written to {}", dir.display());
     Ok(())
 }
 
 /// `wsm curves RUN… --out DIR [--reference FILE] [--at N,…]`: the convergence of several
-/// campaigns ([`crate::convergence`]): `curves.png` (fail rate and mean f_suit, median and
+/// campaigns ([`wsm_core::convergence`]): `curves.png` (fail rate and mean f_suit, median and
 /// min–max band per label), `curves.csv` (every run at every `at`), and a summary on
 /// stdout. A run is `DIR` (labelled by its algorithm) or `LABEL=DIR`.
 pub fn curves(
@@ -338,7 +306,7 @@ pub fn curves(
     reference: Option<&Path>,
     at: &[u64],
 ) -> Result<(), String> {
-    use crate::convergence::{RunCurve, by_label};
+    use wsm_core::convergence::{RunCurve, by_label};
     if runs.is_empty() {
         return Err("give at least one run directory".into());
     }
@@ -352,14 +320,14 @@ pub fn curves(
         })
         .collect::<Result<_, _>>()?;
     let refs = reference
-        .map(|p| crate::reference::read_reference_csv(p).map_err(|e| e.to_string()))
+        .map(|p| wsm_core::reference::read_reference_csv(p).map_err(|e| e.to_string()))
         .transpose()?;
     let mut at = at.to_vec();
     at.sort_unstable();
     at.dedup();
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    crate::convergence::plot(&runs, &out.join("curves.png")).map_err(|e| e.to_string())?;
-    crate::convergence::write_table(&runs, &at, refs.as_deref(), &out.join("curves.csv"))
+    wsm_core::convergence::plot(&runs, &out.join("curves.png")).map_err(|e| e.to_string())?;
+    wsm_core::convergence::write_table(&runs, &at, refs.as_deref(), &out.join("curves.csv"))
         .map_err(|e| e.to_string())?;
     let median = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);
