@@ -117,7 +117,8 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
             let scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
             let mut config = wsm_core::campaign::CampaignConfig::from_scenario(&scenario);
             if let Some(a) = &args.algorithm {
-                config.algorithm = a.clone();
+                config.algorithm =
+                    wsm_core::mtme::AlgorithmConfig::named(a).map_err(|e| e.to_string())?;
             }
             if let Some(n) = args.evaluations {
                 config.evaluations = n;
@@ -130,7 +131,11 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
             config.init_from = args.init_from.clone();
             let dir = args.out.clone().unwrap_or_else(|| {
                 let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
-                PathBuf::from("runs").join(format!("{stem}-{}-{}", config.algorithm, config.seed))
+                PathBuf::from("runs").join(format!(
+                    "{stem}-{}-{}",
+                    config.algorithm.name(),
+                    config.seed
+                ))
             });
             (wsm_core::campaign::run(scenario, &config, &dir)?, dir)
         }
@@ -223,7 +228,8 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
                 .map_err(|(k, m)| format!("panel: `{k}`: {m}"))?;
             let n = scenario.morphologies().len() as u64;
             let config = wsm_core::campaign::CampaignConfig {
-                algorithm: "cma-restarts".into(),
+                algorithm: wsm_core::mtme::AlgorithmConfig::named("cma-restarts")
+                    .map_err(|e| e.to_string())?,
                 evaluations: args.per_morphology * n,
                 seed: args.seed,
                 threads: args.threads,

@@ -41,7 +41,7 @@ fn png_size(path: &Path) -> (u32, u32) {
 fn a_small_real_campaign_writes_every_output() {
     let s = small_scenario();
     let config = CampaignConfig {
-        algorithm: "mtme".into(),
+        algorithm: mtme::AlgorithmConfig::named("mtme").unwrap(),
         evaluations: 24,
         seed: 5,
         threads: 0,
@@ -149,6 +149,22 @@ fn a_small_real_campaign_writes_every_output() {
         assert_eq!(best.status, m.status);
         assert_eq!((best.height_m, best.bmi), (m.height_m, m.bmi));
     }
+    // The run directory reads back: archive, log, scenario, and from the checkpoint the
+    // elites' exact genomes.
+    let record = wsm_core::campaign::read_run_dir(&dir).unwrap();
+    assert_eq!(record.log, campaign.state.log);
+    let ckpt = record.checkpoint.expect("a checkpoint");
+    assert_eq!((ckpt.evaluations, ckpt.budget, ckpt.finished), (24, 24, true));
+    let archive = mtme::Optimizer::archive(&campaign.state.optimizer);
+    for (t, g) in ckpt.genomes.iter().enumerate() {
+        assert_eq!(g.as_ref(), archive.get(t).map(|e| &e.genome));
+    }
+    assert_eq!(
+        Scenario::from_toml_str(record.scenario_toml.as_deref().unwrap(), "resolved")
+            .unwrap()
+            .population,
+        s.population
+    );
     // The JSON archive reads back.
     let back = outputs::read_archive_json(&dir.join("archive.json")).unwrap();
     assert_eq!(back.morphologies.len(), 4);
@@ -173,10 +189,15 @@ fn a_small_real_campaign_writes_every_output() {
 fn unknown_algorithms_and_empty_budgets_are_errors() {
     let s = small_scenario();
     let mut config = CampaignConfig::from_scenario(&s);
-    config.algorithm = "simulated-annealing".into();
-    let e = run(s.clone(), &config, &tmp("bad-alg")).err().unwrap();
-    assert!(e.contains("unknown algorithm"), "{e}");
-    config.algorithm = "random".into();
+    let e = mtme::AlgorithmConfig::named("simulated-annealing")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("unknown algorithm") && e.contains("mt-cma-me"),
+        "{e}"
+    );
+    config.algorithm = mtme::AlgorithmConfig::named("random").unwrap();
     config.evaluations = 0;
     assert!(run(s, &config, &tmp("zero")).is_err());
 }

@@ -251,6 +251,8 @@ fn log_csv_has_one_column_per_field() {
         ]
     );
     assert_eq!(&recs[0][5], "");
+    // ... and reads back to the same rows.
+    assert_eq!(outputs::read_log_csv(&path).unwrap(), rows);
 }
 
 #[derive(Debug, PartialEq, Eq, Clone, Copy)]

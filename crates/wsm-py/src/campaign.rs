@@ -29,7 +29,7 @@ use wsm_core::outputs::LOG_COLUMNS;
 /// `{"algorithm": name, **settings}` (e.g. `{"algorithm": "mtme", "batch_size": 20}`).
 pub(crate) fn algorithm_arg(obj: &Bound<'_, PyAny>) -> PyResult<AlgorithmConfig> {
     if let Ok(name) = obj.extract::<String>() {
-        return wsm_core::campaign::algorithm_config(&name).map_err(value_error);
+        return AlgorithmConfig::named(&name).map_err(|e| value_error(e.to_string()));
     }
     let v = py_to_toml(obj, "algorithm")?;
     if !v.is_table() {
@@ -120,7 +120,7 @@ pub(crate) fn run_campaign(
         // The CLI's run directory takes an algorithm name (it is stored in
         // resolved_scenario.toml, which --resume reads).
         let name = algorithm_name(&config);
-        if config != wsm_core::campaign::algorithm_config(name).map_err(value_error)? {
+        if config != AlgorithmConfig::named(name).map_err(|e| value_error(e.to_string()))? {
             return Err(value_error(
                 "a run directory (out_dir) needs an algorithm name with its default settings; \
                  run custom settings without out_dir, then Campaign.save(dir)",

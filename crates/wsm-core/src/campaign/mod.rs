@@ -28,7 +28,10 @@ use mtme::{
 };
 
 pub use evaluator::{ActivityEvaluator, EvalMeta};
-pub use run_dir::{ARCHIVE_OUTPUTS, CHECKPOINT, EVALUATIONS, RESOLVED_SCENARIO, RunWriter};
+pub use run_dir::{
+    ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, RESOLVED_SCENARIO, RunRecord,
+    RunWriter, read_run_dir, write_run_outputs,
+};
 
 use crate::activity::evaluate::params_from_genome;
 use crate::outputs;
@@ -42,8 +45,9 @@ pub type CampaignOptimizer = AnyOptimizer<EvalMeta>;
 /// What to run.
 #[derive(Debug, Clone)]
 pub struct CampaignConfig {
-    /// `mtme`, `random`, `cma-single` or `cma-all`.
-    pub algorithm: String,
+    /// The algorithm and its settings (a run directory needs the default settings of a
+    /// named algorithm: `resolved_scenario.toml` stores the name only).
+    pub algorithm: AlgorithmConfig,
     /// Evaluation budget.
     pub evaluations: u64,
     /// RNG seed.
@@ -62,10 +66,11 @@ pub struct CampaignConfig {
 }
 
 impl CampaignConfig {
-    /// The scenario's `[campaign]` defaults.
+    /// The scenario's `[campaign]` defaults (its algorithm name was validated with the
+    /// scenario; an unknown one falls back to the default algorithm).
     pub fn from_scenario(s: &Scenario) -> Self {
         CampaignConfig {
-            algorithm: s.campaign.algorithm.clone(),
+            algorithm: AlgorithmConfig::named(&s.campaign.algorithm).unwrap_or_default(),
             evaluations: s.campaign.evaluations as u64,
             seed: s.campaign.seed,
             threads: 0,
@@ -171,11 +176,6 @@ pub struct Campaign {
     pub wall_time: f64,
 }
 
-/// The optimiser configuration of an algorithm name, with its default settings.
-pub fn algorithm_config(name: &str) -> Result<AlgorithmConfig, String> {
-    AlgorithmConfig::named(name).map_err(|e| e.to_string())
-}
-
 fn checkpoint_path(dir: &Path) -> PathBuf {
     dir.join(CHECKPOINT)
 }
@@ -218,36 +218,20 @@ pub fn on_batch(bar: &ProgressBar) -> impl FnMut(&LogRow) -> ControlFlow<()> + '
     }
 }
 
-/// Runs a new campaign of `scenario` into `dir` (created; an existing checkpoint there is
-/// an error: use [`resume`]).
-pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Campaign, String> {
-    let start = Instant::now();
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    if checkpoint_path(dir).exists() {
-        return Err(format!(
-            "{} already holds a campaign; use --resume {} or another --out",
-            dir.display(),
-            dir.display()
-        ));
-    }
+/// A campaign that has not started: the evaluator of the scenario as run
+/// ([`Scenario::resolved`]), the optimiser built from `config.algorithm`, and its seeds
+/// (the scenario's, then the warm start's) evaluated first.
+pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Campaign, String> {
     if config.evaluations == 0 {
-        return Err("--evaluations must be at least 1".into());
+        return Err("the evaluation budget must be at least 1".into());
     }
-    let algorithm = algorithm_config(&config.algorithm)?;
-    let mut resolved = scenario.clone();
-    resolved.campaign.algorithm = config.algorithm.clone();
-    resolved.campaign.evaluations = config.evaluations as usize;
-    resolved.campaign.seed = config.seed;
-    outputs::write_atomic(
-        &dir.join(RESOLVED_SCENARIO),
-        resolved.to_toml_string().as_bytes(),
-    )
-    .map_err(|e| e.to_string())?;
+    let resolved = scenario.resolved(config.algorithm.name(), config.evaluations, config.seed);
     let evaluator = ActivityEvaluator::new(resolved);
     if mtme::Evaluator::n_tasks(&evaluator) == 0 {
         return Err("the population grid has no morphology".into());
     }
-    let optimizer: CampaignOptimizer = algorithm
+    let optimizer: CampaignOptimizer = config
+        .algorithm
         .build(
             mtme::Evaluator::genome_dim(&evaluator),
             mtme::Evaluator::all_task_coords(&evaluator),
@@ -265,10 +249,37 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
         } else {
             0
         };
-    let bar = progress_bar(config.progress, budget, 0);
-    let writer = RunWriter::new(dir, &evaluator, optimizer.name(), bar.clone());
+    Ok(Campaign {
+        evaluator,
+        state: CampaignState::with_seeds(optimizer, budget, seeds),
+        wall_time: 0.0,
+    })
+}
+
+/// Runs a new campaign of `scenario` into `dir` (created; an existing checkpoint there is
+/// an error: use [`resume`]).
+pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Campaign, String> {
+    let start = Instant::now();
+    let Campaign {
+        evaluator, state, ..
+    } = new_campaign(&scenario, config)?;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    if checkpoint_path(dir).exists() {
+        return Err(format!(
+            "{} already holds a campaign; use --resume {} or another --out",
+            dir.display(),
+            dir.display()
+        ));
+    }
+    outputs::write_atomic(
+        &dir.join(RESOLVED_SCENARIO),
+        evaluator.scenario().to_toml_string().as_bytes(),
+    )
+    .map_err(|e| e.to_string())?;
+    let bar = progress_bar(config.progress, state.budget, 0);
+    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone());
     let state = mtme::continue_campaign(
-        CampaignState::with_seeds(optimizer, budget, seeds),
+        state,
         &evaluator,
         &options(evaluator.scenario(), dir, config.threads),
         writer,

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use indicatif::ProgressBar;
 use mtme::{BatchReport, CampaignObserver, LogRow};
 
-use super::{ActivityEvaluator, EvalMeta, results_of};
+use super::{ActivityEvaluator, CampaignOptimizer, EvalMeta, results_of};
 use crate::outputs::{self, EvaluationRow};
 use crate::results::{CampaignResults, Status};
 
@@ -77,6 +77,109 @@ pub fn write_archive_outputs(
         }
     }
     (files, failures)
+}
+
+/// Writes `resolved_scenario.toml` (when given) and [`ARCHIVE_OUTPUTS`]: what a campaign
+/// saved from memory needs to be a run directory that [`read_run_dir`] reads back.
+pub fn write_run_outputs(
+    results: &CampaignResults,
+    log: &[LogRow],
+    scenario_toml: Option<&str>,
+    dir: &Path,
+) -> (Vec<PathBuf>, Vec<String>) {
+    let mut files = Vec::new();
+    let mut failures = Vec::new();
+    if let Some(t) = scenario_toml {
+        let path = dir.join(RESOLVED_SCENARIO);
+        match outputs::write_atomic(&path, t.as_bytes()) {
+            Ok(()) => files.push(path),
+            Err(e) => failures.push(e.to_string()),
+        }
+    }
+    let (f, e) = write_archive_outputs(results, log, dir);
+    files.extend(f);
+    failures.extend(e);
+    (files, failures)
+}
+
+/// What a checkpoint adds to a run directory read back.
+#[derive(Debug, Clone)]
+pub struct CheckpointSummary {
+    /// Every morphology's elite genome (`None`: not evaluated yet), exactly as evaluated.
+    pub genomes: Vec<Option<Vec<f64>>>,
+    /// Evaluations done.
+    pub evaluations: u64,
+    /// The budget.
+    pub budget: u64,
+    /// Whether the budget was spent.
+    pub finished: bool,
+}
+
+/// A run directory read back ([`read_run_dir`]).
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    /// The archive (`archive.json`).
+    pub results: CampaignResults,
+    /// The per-batch log (`log.csv`; empty when missing).
+    pub log: Vec<LogRow>,
+    /// `resolved_scenario.toml`, when present.
+    pub scenario_toml: Option<String>,
+    /// From `checkpoint.json`, when present.
+    pub checkpoint: Option<CheckpointSummary>,
+}
+
+fn optional<T>(r: Result<T, outputs::OutputError>) -> Result<Option<T>, outputs::OutputError> {
+    match r {
+        Ok(v) => Ok(Some(v)),
+        Err(outputs::OutputError::Io { source, .. })
+            if source.kind() == std::io::ErrorKind::NotFound =>
+        {
+            Ok(None)
+        }
+        Err(outputs::OutputError::Csv(e)) if matches!(e.kind(), csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::NotFound) => {
+            Ok(None)
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Reads a run directory: `archive.json` (required), `log.csv`, `resolved_scenario.toml`
+/// and `checkpoint.json` when present.
+pub fn read_run_dir(dir: &Path) -> Result<RunRecord, outputs::OutputError> {
+    let results = outputs::read_archive_json(&dir.join("archive.json"))?;
+    let log = optional(outputs::read_log_csv(&dir.join("log.csv")))?.unwrap_or_default();
+    let scenario_path = dir.join(RESOLVED_SCENARIO);
+    let scenario_toml = match std::fs::read_to_string(&scenario_path) {
+        Ok(t) => Some(t),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(outputs::OutputError::io(&scenario_path, e)),
+    };
+    let checkpoint_path = dir.join(CHECKPOINT);
+    let checkpoint = if checkpoint_path.exists() {
+        let state: mtme::CampaignState<CampaignOptimizer> = mtme::load_checkpoint(&checkpoint_path)
+            .map_err(|e| {
+                outputs::OutputError::Invalid(format!("{}: {e}", checkpoint_path.display()))
+            })?;
+        let archive = mtme::Optimizer::archive(&state.optimizer);
+        Some(CheckpointSummary {
+            genomes: archive
+                .elites()
+                .iter()
+                .map(|e| e.as_ref().map(|e| e.genome.clone()))
+                .collect(),
+            evaluations: state.evaluations,
+            budget: state.budget,
+            finished: state.finished,
+        })
+    } else {
+        None
+    };
+    Ok(RunRecord {
+        results,
+        log,
+        scenario_toml,
+        checkpoint,
+    })
 }
 
 /// The rows of `evaluations.csv` for one batch.

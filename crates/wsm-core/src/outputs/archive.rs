@@ -138,6 +138,63 @@ pub fn write_log_csv(rows: &[mtme::LogRow], path: &Path) -> Result<(), OutputErr
     write_atomic(path, &finish(w)?)
 }
 
+/// Reads a `log.csv` written by [`write_log_csv`] (empty cells are `None`).
+pub fn read_log_csv(path: &Path) -> Result<Vec<mtme::LogRow>, OutputError> {
+    let mut reader = csv::Reader::from_path(path)?;
+    let header: Vec<String> = reader.headers()?.iter().map(String::from).collect();
+    if header != LOG_COLUMNS {
+        return Err(OutputError::Invalid(format!(
+            "{}: unexpected header `{}` (expected {})",
+            path.display(),
+            header.join(","),
+            LOG_COLUMNS.join(",")
+        )));
+    }
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let r = record?;
+        let line = r.position().map_or(0, |p| p.line());
+        let bad = |k: usize, what: &str| {
+            OutputError::Invalid(format!(
+                "{}:{line}: `{}` is not {what} ({})",
+                path.display(),
+                &r[k],
+                LOG_COLUMNS[k]
+            ))
+        };
+        let int = |k: usize| r[k].parse::<u64>().map_err(|_| bad(k, "an integer"));
+        let opt = |k: usize| -> Result<Option<f64>, OutputError> {
+            if r[k].is_empty() {
+                return Ok(None);
+            }
+            r[k].parse().map(Some).map_err(|_| bad(k, "a number"))
+        };
+        let num = |k: usize| Ok::<f64, OutputError>(opt(k)?.unwrap_or(f64::NAN));
+        rows.push(mtme::LogRow {
+            batch: int(0)?,
+            evaluations: int(1)?,
+            batch_evaluations: int(2)? as usize,
+            improvements: int(3)? as usize,
+            errors: int(4)? as usize,
+            t_size: if r[5].is_empty() {
+                None
+            } else {
+                Some(int(5)? as usize)
+            },
+            stats: mtme::ArchiveStats {
+                filled: int(6)? as usize,
+                fill_ratio: num(7)?,
+                fail_rate: num(8)?,
+                mean_cost: opt(9)?,
+                median_cost: opt(10)?,
+                p5_cost: opt(11)?,
+                p95_cost: opt(12)?,
+            },
+        });
+    }
+    Ok(rows)
+}
+
 fn finish(w: csv::Writer<Vec<u8>>) -> Result<Vec<u8>, OutputError> {
     w.into_inner()
         .map_err(|e| OutputError::Csv(csv::Error::from(e.into_error())))

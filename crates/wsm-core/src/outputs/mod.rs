@@ -26,7 +26,8 @@ mod series_plots;
 mod stats;
 
 pub use archive::{
-    LOG_COLUMNS, read_archive_json, write_archive_csv, write_archive_json, write_log_csv,
+    LOG_COLUMNS, read_archive_json, read_log_csv, write_archive_csv, write_archive_json,
+    write_log_csv,
 };
 pub use atomic::write_atomic;
 pub use color::{green_scale, red_scale, viridis};

@@ -470,6 +470,16 @@ impl Scenario {
         out
     }
 
+    /// The scenario as a campaign runs it: `[campaign]`'s algorithm, budget and seed set
+    /// to the run's (what `resolved_scenario.toml` holds).
+    pub fn resolved(&self, algorithm: &str, evaluations: u64, seed: u64) -> Scenario {
+        let mut r = self.clone();
+        r.campaign.algorithm = algorithm.to_string();
+        r.campaign.evaluations = evaluations as usize;
+        r.campaign.seed = seed;
+        r
+    }
+
     /// Total duration of the activity [s].
     pub fn duration(&self) -> f64 {
         let t = &self.timeline;
