@@ -104,11 +104,18 @@ pub struct CampaignArgs {
 
 /// `wsm campaign`: runs (or resumes) a campaign and writes its outputs.
 pub fn campaign(args: CampaignArgs) -> Result<(), String> {
-    let (run, dir) = match &args.resume {
-        Some(dir) => (
-            wsm_core::campaign::resume(dir, args.threads, args.progress)?,
-            dir.clone(),
-        ),
+    if let (_, Some(w)) = wsm_core::campaign::thread_count(args.threads) {
+        eprintln!("warning: {w}");
+    }
+    let (run, dir, done_before) = match &args.resume {
+        Some(dir) => {
+            let before = evaluations_in_checkpoint(dir);
+            (
+                wsm_core::campaign::resume(dir, args.threads, args.progress)?,
+                dir.clone(),
+                before,
+            )
+        }
         None => {
             let path = args
                 .scenario
@@ -137,28 +144,59 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
                     config.seed
                 ))
             });
-            (wsm_core::campaign::run(scenario, &config, &dir)?, dir)
+            (wsm_core::campaign::run(scenario, &config, &dir)?, dir, 0)
         }
     };
     let written = wsm_core::campaign::write_outputs(&run, &dir);
     for f in &written.failures {
         eprintln!("warning: output skipped: {f}");
     }
-    report_campaign(&run, &dir, written.files.len());
-    Ok(())
+    report_campaign(&run, &dir, written.files.len(), done_before);
+    unsaved(&run)
 }
 
-/// Prints the summary of a finished (or stopped) campaign.
-fn report_campaign(run: &wsm_core::campaign::Campaign, dir: &Path, n_files: usize) {
+/// Evaluations in the checkpoint of run directory `dir` (0 when it cannot be read: the
+/// resume will say why).
+fn evaluations_in_checkpoint(dir: &Path) -> u64 {
+    wsm_core::mtme::load_checkpoint::<wsm_core::campaign::CampaignOptimizer>(
+        &dir.join(wsm_core::campaign::CHECKPOINT),
+    )
+    .map_or(0, |s| s.evaluations)
+}
+
+/// An error when the campaign's last checkpoint could not be written to its run directory
+/// (its state was rescued elsewhere: the message says where).
+fn unsaved(run: &wsm_core::campaign::Campaign) -> Result<(), String> {
+    match &run.state.checkpoint_error {
+        Some(e) => Err(format!(
+            "the campaign ran, but its checkpoint could not be written: {e}"
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Prints the summary of a campaign; `done_before` evaluations were in its checkpoint
+/// when this call started (a resume), so that the rate counts this call's work only.
+fn report_campaign(
+    run: &wsm_core::campaign::Campaign,
+    dir: &Path,
+    n_files: usize,
+    done_before: u64,
+) {
     let r = wsm_core::campaign::results(run);
     let counts = wsm_core::outputs::status_counts(&r);
     let evals = run.state.evaluations;
+    let this_call = evals.saturating_sub(done_before);
+    let resumed = if done_before > 0 {
+        format!(" ({this_call} in this call)")
+    } else {
+        String::new()
+    };
     println!(
-        "{}: {} evaluations in {:.1} s ({:.2} evaluations/s), {}",
+        "{}: {evals} evaluations{resumed} in {:.1} s ({:.2} evaluations/s), {}",
         r.algorithm,
-        evals,
         run.wall_time,
-        evals as f64 / run.wall_time.max(1e-9),
+        this_call as f64 / run.wall_time.max(1e-9),
         counts.fail_text()
     );
     if !run.state.finished {
@@ -248,7 +286,8 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
     for f in &written.failures {
         eprintln!("warning: output skipped: {f}");
     }
-    report_campaign(&run, &dir, written.files.len());
+    report_campaign(&run, &dir, written.files.len(), 0);
+    unsaved(&run)?;
     if !run.state.finished {
         return Ok(());
     }

@@ -16,9 +16,12 @@ struct Cli {
     command: Command,
 }
 
+// Every subcommand allows negative numbers: `--height -1` is a (wrong) height, not an
+// unknown flag, and gets the domain error.
 #[derive(Subcommand)]
 enum Command {
     /// Build the scaled human of one morphology, print its summary, optionally export URDF.
+    #[command(allow_negative_numbers = true)]
     Human {
         /// Stature [m].
         #[arg(long, default_value_t = 1.75)]
@@ -35,14 +38,16 @@ enum Command {
     },
     /// Optimise the behaviour of every morphology of a scenario's population (MTME or a
     /// baseline) and write the run directory: archive, log, suitability map, recordings.
+    #[command(allow_negative_numbers = true)]
     Campaign {
         /// Scenario TOML (a bare name is looked up in assets/). Not needed with --resume.
         scenario: Option<PathBuf>,
-        /// `mtme`, `random`, `cma-single` or `cma-all` (default: the scenario's).
+        /// mt-cma-me, mtme, random, cma-single, cma-all or cma-restarts (default: the
+        /// scenario's).
         #[arg(long)]
         algorithm: Option<String>,
-        /// Evaluation budget (default: the scenario's).
-        #[arg(long)]
+        /// Evaluation budget (default: the scenario's), at least 1.
+        #[arg(long, value_parser = at_least_one)]
         evaluations: Option<u64>,
         /// RNG seed (default: the scenario's).
         #[arg(long)]
@@ -67,6 +72,7 @@ enum Command {
     },
     /// Reference verdicts: an intensive search (CMA-ES restarts) on each morphology of a
     /// panel alone; writes one CSV row per morphology with its best behaviour.
+    #[command(allow_negative_numbers = true)]
     Reference {
         /// Scenario TOML (a bare name is looked up in assets/). Not needed with --resume.
         scenario: Option<PathBuf>,
@@ -76,8 +82,8 @@ enum Command {
         /// Run directory of the search (default runs/reference-<scenario file stem>).
         #[arg(long)]
         run_dir: Option<PathBuf>,
-        /// Evaluations per morphology.
-        #[arg(long, default_value_t = 400)]
+        /// Evaluations per morphology (besides the scenario's seeds), at least 1.
+        #[arg(long, default_value_t = 400, value_parser = at_least_one)]
         evaluations_per_morphology: u64,
         /// Panel heights [m], comma-separated.
         #[arg(long, value_delimiter = ',', default_values_t = wsm_core::reference::PANEL_HEIGHTS)]
@@ -128,6 +134,7 @@ enum Command {
         out: Option<PathBuf>,
     },
     /// Simulate one behaviour of one morphology on a scenario and print its costs.
+    #[command(allow_negative_numbers = true)]
     Simulate {
         /// Scenario TOML (a bare name is looked up in assets/).
         scenario: PathBuf,
@@ -148,6 +155,15 @@ enum Command {
         #[arg(long)]
         plots: Option<PathBuf>,
     },
+}
+
+/// A count of at least 1 (`-5` and `0` get that message, not a parser's).
+fn at_least_one(text: &str) -> Result<u64, String> {
+    match text.trim().parse::<i128>() {
+        Ok(n) if n >= 1 && n <= u64::MAX as i128 => Ok(n as u64),
+        Ok(n) => Err(format!("{n}: must be at least 1")),
+        Err(_) => Err(format!("`{text}` is not a whole number")),
+    }
 }
 
 fn run(cli: Cli) -> Result<(), String> {

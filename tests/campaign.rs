@@ -154,7 +154,10 @@ fn a_small_real_campaign_writes_every_output() {
     let record = wsm_core::campaign::read_run_dir(&dir).unwrap();
     assert_eq!(record.log, campaign.state.log);
     let ckpt = record.checkpoint.expect("a checkpoint");
-    assert_eq!((ckpt.evaluations, ckpt.budget, ckpt.finished), (24, 24, true));
+    assert_eq!(
+        (ckpt.evaluations, ckpt.budget, ckpt.finished),
+        (24, 24, true)
+    );
     let archive = mtme::Optimizer::archive(&campaign.state.optimizer);
     for (t, g) in ckpt.genomes.iter().enumerate() {
         assert_eq!(g.as_ref(), archive.get(t).map(|e| &e.genome));

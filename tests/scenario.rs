@@ -100,7 +100,7 @@ fn semantic_errors_name_key_and_line() {
         (
             "bmis = { min = 16.0, max = 34.0, count = 10 }",
             "bmis = { min = 16.0, max = 34.0, count = 0 }",
-            "population.bmis",
+            "population.bmis.count",
         ),
         (
             "holder_position = [-0.15, -0.40, 0.95]",

@@ -15,7 +15,11 @@
 //! * A checkpoint ([`CampaignState`] as JSON: optimiser state with its generator, bandit or
 //!   CMA-ES states and archive, the budget, the log) is written atomically at the first batch
 //!   boundary at or past every multiple of `checkpoint_every` evaluations, when the campaign
-//!   stops early, and at the end. [`resume`] continues exactly as if never stopped.
+//!   stops early, and at the end. [`resume`] continues exactly as if never stopped. A
+//!   checkpoint that cannot be written (full disk, read-only directory) is reported to the
+//!   observer and tried again after the next batch; the campaign goes on, and the state it
+//!   returns says when its last checkpoint failed ([`CampaignState::checkpoint_error`]), so
+//!   that the caller can save it elsewhere: no evaluation is lost.
 //! * An evaluation that panics is caught and recorded with [`crate::WORST_COST`], infeasible,
 //!   default metadata and `error = "panic: ..."` (see [`crate::evaluate_safely`]).
 
@@ -100,6 +104,15 @@ pub trait CampaignObserver<M> {
     fn evaluation_done(&self) -> Option<Arc<dyn Fn() + Send + Sync>> {
         None
     }
+
+    /// A checkpoint could not be written. The campaign goes on and tries again at the next
+    /// batch boundary; when the last one fails too, [`CampaignState::checkpoint_error`] is
+    /// set on the returned state, which holds everything (default: nothing).
+    fn checkpoint_failed(&mut self, _error: &MtmeError) {}
+
+    /// The campaign is over (budget spent, stopped, or nothing left to propose), its last
+    /// checkpoint attempted (default: nothing).
+    fn finished(&mut self) {}
 }
 
 impl<M, F: FnMut(&LogRow) -> ControlFlow<()>> CampaignObserver<M> for F {
@@ -131,6 +144,15 @@ pub struct CampaignState<O> {
     /// How many of `seeds` have been evaluated.
     #[serde(default)]
     pub seeds_done: usize,
+    /// What the caller stored to recognise its problem (`wsm` stores the resolved
+    /// scenario): a resume compares it with the problem it is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fingerprint: Option<String>,
+    /// Why the last checkpoint of this run could not be written, if it could not (not
+    /// saved: it concerns this process only). The state returned is then the only copy of
+    /// the work since the last good checkpoint.
+    #[serde(skip)]
+    pub checkpoint_error: Option<String>,
 }
 
 /// Seeds per batch.
@@ -178,6 +200,8 @@ impl<O> CampaignState<O> {
             finished: false,
             seeds,
             seeds_done: 0,
+            fingerprint: None,
+            checkpoint_error: None,
         }
     }
 }
@@ -233,10 +257,13 @@ where
 pub fn load_checkpoint<O: DeserializeOwned>(path: &Path) -> Result<CampaignState<O>, MtmeError> {
     let state: CampaignState<O> = load_json(path)?;
     if state.format != CHECKPOINT_FORMAT {
-        return Err(MtmeError::InvalidConfig(format!(
-            "checkpoint format {} (expected {CHECKPOINT_FORMAT})",
-            state.format
-        )));
+        return Err(MtmeError::BadCheckpoint {
+            path: path.to_path_buf(),
+            message: format!(
+                "checkpoint format {} (this version reads {CHECKPOINT_FORMAT})",
+                state.format
+            ),
+        });
     }
     Ok(state)
 }
@@ -341,13 +368,20 @@ where
             && row.evaluations < state.budget
             && !stop
         {
-            checkpoint(&state)?;
-            next_checkpoint = Some((row.evaluations / n + 1) * n);
+            // A failed checkpoint is reported and tried again after the next batch.
+            match checkpoint(&state) {
+                Ok(()) => next_checkpoint = Some((row.evaluations / n + 1) * n),
+                Err(e) => progress.checkpoint_failed(&e),
+            }
         }
         if stop {
             break;
         }
     }
-    checkpoint(&state)?;
+    if let Err(e) = checkpoint(&state) {
+        progress.checkpoint_failed(&e);
+        state.checkpoint_error = Some(e.to_string());
+    }
+    progress.finished();
     Ok(state)
 }

@@ -26,6 +26,14 @@ pub enum MtmeError {
     /// A checkpoint could not be (de)serialised.
     #[error("checkpoint (de)serialisation: {0}")]
     Serde(#[from] serde_json::Error),
+    /// A checkpoint file could not be read back (truncated, edited, another format).
+    #[error("{path}: not a readable checkpoint: {message}")]
+    BadCheckpoint {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// The rayon thread pool could not be built.
     #[error("thread pool: {0}")]
     ThreadPool(#[from] rayon::ThreadPoolBuildError),

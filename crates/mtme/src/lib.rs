@@ -61,6 +61,7 @@
 
 pub mod any;
 pub mod archive;
+pub mod atomic;
 pub mod bandit;
 pub mod campaign;
 pub mod checkpoint;

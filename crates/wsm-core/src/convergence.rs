@@ -48,7 +48,7 @@ impl RunCurve {
     /// Reads `dir` (its resolved scenario and evaluation log); `label` overrides the
     /// algorithm name.
     pub fn read(dir: &Path, label: Option<&str>) -> Result<RunCurve, String> {
-        let scenario = Scenario::from_file(&dir.join(RESOLVED_SCENARIO))
+        let scenario = Scenario::from_resolved_file(&dir.join(RESOLVED_SCENARIO))
             .map_err(|e| format!("{}: {e}", dir.display()))?;
         let evaluations = outputs::read_evaluations_csv(&dir.join(EVALUATIONS))
             .map_err(|e: OutputError| e.to_string())?;

@@ -106,7 +106,7 @@ pub fn warm_start_candidates(
     ev: &ActivityEvaluator,
     source: &Path,
 ) -> Result<Vec<Candidate>, String> {
-    let scenario = Scenario::from_file(&source.join(RESOLVED_SCENARIO))
+    let scenario = Scenario::from_resolved_file(&source.join(RESOLVED_SCENARIO))
         .map_err(|e| format!("--init-from: {e}"))?;
     let state: CampaignState<CampaignOptimizer> =
         mtme::load_checkpoint(&checkpoint_path(source))
@@ -180,9 +180,28 @@ fn checkpoint_path(dir: &Path) -> PathBuf {
     dir.join(CHECKPOINT)
 }
 
+/// The number of evaluation threads to use for `requested` (0: one per core), capped at
+/// the machine's cores: more threads than cores only add contention (and creating
+/// thousands of them takes minutes). Returns the count and, when capped, a warning.
+pub fn thread_count(requested: usize) -> (usize, Option<String>) {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if requested == 0 {
+        (cores, None)
+    } else if requested > cores {
+        (
+            cores,
+            Some(format!(
+                "{requested} threads requested: capped at the {cores} cores of this machine"
+            )),
+        )
+    } else {
+        (requested, None)
+    }
+}
+
 fn options(s: &Scenario, dir: &Path, threads: usize) -> CampaignOptions {
     CampaignOptions {
-        threads,
+        threads: thread_count(threads).0,
         checkpoint_every: Some(s.campaign.checkpoint_every.max(1) as u64),
         checkpoint_path: Some(checkpoint_path(dir)),
         stop_after: None,
@@ -249,11 +268,100 @@ pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Camp
         } else {
             0
         };
+    let mut state = CampaignState::with_seeds(optimizer, budget, seeds);
+    state.fingerprint = Some(evaluator.scenario().to_toml_string());
     Ok(Campaign {
         evaluator,
-        state: CampaignState::with_seeds(optimizer, budget, seeds),
+        state,
         wall_time: 0.0,
     })
+}
+
+/// Refuses to resume a campaign whose `resolved_scenario.toml` no longer says what the
+/// checkpoint was run with (its fingerprint): one archive must not mix two rules. Names
+/// the keys that changed.
+fn check_fingerprint(
+    state: &CampaignState<CampaignOptimizer>,
+    now: &Scenario,
+    dir: &Path,
+) -> Result<(), String> {
+    let Some(stored) = &state.fingerprint else {
+        return Ok(()); // a checkpoint from before fingerprints: nothing to compare
+    };
+    let then = Scenario::from_toml_str(stored, "the checkpoint's scenario")
+        .map_err(|e| format!("{}: {e}", checkpoint_path(dir).display()))?;
+    if &then == now {
+        return Ok(());
+    }
+    let mut changed = Vec::new();
+    let a = toml::Value::try_from(&then).expect("a scenario serialises");
+    let b = toml::Value::try_from(now).expect("a scenario serialises");
+    diff_keys(&a, &b, "", &mut changed);
+    Err(format!(
+        "{} was edited since the campaign started ({}): resuming would mix two rules in one \
+         archive; restore it, or start a new campaign with --out",
+        dir.join(RESOLVED_SCENARIO).display(),
+        if changed.is_empty() {
+            "a value changed".to_string()
+        } else {
+            format!("changed: {}", changed.join(", "))
+        }
+    ))
+}
+
+/// The dotted keys whose values differ between two TOML values.
+fn diff_keys(a: &toml::Value, b: &toml::Value, prefix: &str, out: &mut Vec<String>) {
+    let key = |k: &str| {
+        if prefix.is_empty() {
+            k.to_string()
+        } else {
+            format!("{prefix}.{k}")
+        }
+    };
+    match (a, b) {
+        (toml::Value::Table(ta), toml::Value::Table(tb)) => {
+            let keys: std::collections::BTreeSet<&String> = ta.keys().chain(tb.keys()).collect();
+            for k in keys {
+                match (ta.get(k), tb.get(k)) {
+                    (Some(x), Some(y)) => diff_keys(x, y, &key(k), out),
+                    _ => out.push(key(k)),
+                }
+            }
+        }
+        (toml::Value::Array(xa), toml::Value::Array(xb)) if xa.len() == xb.len() => {
+            for (i, (x, y)) in xa.iter().zip(xb).enumerate() {
+                diff_keys(x, y, &format!("{prefix}[{i}]"), out);
+            }
+        }
+        _ if a != b => out.push(prefix.to_string()),
+        _ => {}
+    }
+}
+
+/// When the last checkpoint of `state` could not be written into the run directory, saves
+/// the state to a rescue file in the temporary directory and records where in
+/// `state.checkpoint_error`; nothing of the work is lost.
+fn rescue(state: &mut CampaignState<CampaignOptimizer>, dir: &Path) {
+    let Some(error) = state.checkpoint_error.take() else {
+        return;
+    };
+    let rescue = std::env::temp_dir().join(format!(
+        "wsm-rescue-{}-{}.json",
+        std::process::id(),
+        dir.file_name()
+            .map_or("run".into(), |n| n.to_string_lossy().to_string())
+    ));
+    let saved = mtme::checkpoint::save_json(&*state, &rescue);
+    state.checkpoint_error = Some(match saved {
+        Ok(()) => format!(
+            "{error}; the campaign's state ({} evaluations) was saved to {} instead: copy it to \
+             {} to --resume",
+            state.evaluations,
+            rescue.display(),
+            checkpoint_path(dir).display()
+        ),
+        Err(e) => format!("{error}; saving it to {} failed too: {e}", rescue.display()),
+    });
 }
 
 /// Runs a new campaign of `scenario` into `dir` (created; an existing checkpoint there is
@@ -278,13 +386,14 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     .map_err(|e| e.to_string())?;
     let bar = progress_bar(config.progress, state.budget, 0);
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone());
-    let state = mtme::continue_campaign(
+    let mut state = mtme::continue_campaign(
         state,
         &evaluator,
         &options(evaluator.scenario(), dir, config.threads),
         writer,
     )
     .map_err(|e| e.to_string())?;
+    rescue(&mut state, dir);
     bar.finish_and_clear();
     Ok(Campaign {
         evaluator,
@@ -297,22 +406,25 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
 /// had never stopped.
 pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, String> {
     let start = Instant::now();
-    let scenario = Scenario::from_file(&dir.join(RESOLVED_SCENARIO)).map_err(|e| e.to_string())?;
-    let evaluator = ActivityEvaluator::new(scenario);
+    let scenario =
+        Scenario::from_resolved_file(&dir.join(RESOLVED_SCENARIO)).map_err(|e| e.to_string())?;
     let state: CampaignState<CampaignOptimizer> =
         mtme::load_checkpoint(&checkpoint_path(dir)).map_err(|e| e.to_string())?;
+    check_fingerprint(&state, &scenario, dir)?;
+    let evaluator = ActivityEvaluator::new(scenario);
     // The evaluations past the checkpoint are regenerated exactly: drop their rows.
     outputs::truncate_evaluations(&dir.join(EVALUATIONS), state.evaluations)
         .map_err(|e| e.to_string())?;
     let bar = progress_bar(progress, state.budget, state.evaluations);
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone());
-    let state = mtme::continue_campaign(
+    let mut state = mtme::continue_campaign(
         state,
         &evaluator,
         &options(evaluator.scenario(), dir, threads),
         writer,
     )
     .map_err(|e| e.to_string())?;
+    rescue(&mut state, dir);
     bar.finish_and_clear();
     Ok(Campaign {
         evaluator,

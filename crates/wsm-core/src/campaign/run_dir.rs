@@ -286,6 +286,45 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
         let bar = self.bar.clone();
         Some(Arc::new(move || bar.inc(1)))
     }
+
+    fn checkpoint_failed(&mut self, error: &mtme::MtmeError) {
+        self.report(format!(
+            "checkpoint not written ({error}); the campaign goes on and tries again after the \
+             next batch"
+        ));
+    }
+
+    /// Evaluation rows still not appended are tried once more, then saved to a rescue
+    /// file in the temporary directory.
+    fn finished(&mut self) {
+        if self.pending.is_empty() {
+            return;
+        }
+        let path = self.dir.join(EVALUATIONS);
+        if outputs::append_evaluations(&path, &self.parameter_names, &self.pending).is_ok() {
+            self.pending.clear();
+            return;
+        }
+        let rescue =
+            std::env::temp_dir().join(format!("wsm-rescue-{}-{EVALUATIONS}", std::process::id()));
+        let n = self.pending.len();
+        let _ = std::fs::remove_file(&rescue);
+        let message =
+            match outputs::append_evaluations(&rescue, &self.parameter_names, &self.pending) {
+                Ok(()) => format!(
+                    "{n} evaluation rows could not be appended to {}; they were saved to {}",
+                    path.display(),
+                    rescue.display()
+                ),
+                Err(e) => format!(
+                    "{n} evaluation rows could not be appended to {} nor saved to {} ({e})",
+                    path.display(),
+                    rescue.display()
+                ),
+            };
+        self.pending.clear();
+        self.report(message);
+    }
 }
 
 /// Moves `bar` to the row's evaluation count and shows its fail rate and mean f_suit.

@@ -7,7 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::atomic::{commit, temp_path, write_atomic};
+use super::atomic::{from_atomic, write_atomic};
 use super::color::Normaliser;
 use super::error::{OutputError, plot_err};
 use super::font::{FONT_FAMILY, ensure_fonts};
@@ -43,26 +43,20 @@ impl RgbImage {
 }
 
 /// Draws a PNG of `size` with `draw` and writes it atomically to `path`
-/// (temporary `.NAME.tmp.png`, synced, renamed).
+/// ([`mtme::atomic::replace_with`]).
 pub(crate) fn save_png<F>(path: &Path, size: (u32, u32), draw: F) -> Result<(), OutputError>
 where
     F: for<'a> FnOnce(&Area<BitMapBackend<'a>>) -> Result<(), OutputError>,
 {
     ensure_fonts()?;
-    let tmp = temp_path(path, ".tmp.png")?;
-    let result = (|| {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+    // The encoder picks the format by the extension: the temporary file ends in `.png`.
+    mtme::atomic::replace_with(path, ".tmp.png", |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
         draw(&root)?;
         root.present().map_err(plot_err)
-    })();
-    match result {
-        Ok(()) => commit(&tmp, path),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    })
+    .map_err(|e| from_atomic(path, e))
 }
 
 /// Draws into an in-memory RGB image of `size`.

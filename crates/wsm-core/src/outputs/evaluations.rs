@@ -89,6 +89,7 @@ pub fn append_evaluations(
     parameter_names: &[String],
     rows: &[EvaluationRow],
 ) -> Result<(), OutputError> {
+    mtme::atomic::check_destination(path).map_err(|e| OutputError::Invalid(e.to_string()))?;
     let exists = path.exists();
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)

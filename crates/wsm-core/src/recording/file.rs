@@ -1,12 +1,14 @@
-//! Atomic file output: a temporary file in the destination's directory, fsync, rename.
+//! Atomic file output ([`mtme::atomic`]): a temporary file in the destination's
+//! directory, fsync, rename; only regular files or new paths are replaced.
 //!
 //! The MCAP writer logs messages through a sink that cannot report I/O errors per message,
 //! so [`Sink`] remembers the first write error and [`write_atomically`] fails with it.
 
 use std::fs::File;
 use std::io::{self, BufWriter, Seek, SeekFrom, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
+
+use mtme::atomic::AtomicWriteError;
 
 use super::RecordingError;
 
@@ -44,9 +46,6 @@ impl Seek for Sink {
     }
 }
 
-/// Distinguishes concurrent writes from one process.
-static COUNTER: AtomicU64 = AtomicU64::new(0);
-
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> RecordingError + '_ {
     move |source| RecordingError::Io {
         path: path.to_path_buf(),
@@ -54,68 +53,44 @@ fn io_err(path: &Path) -> impl FnOnce(io::Error) -> RecordingError + '_ {
     }
 }
 
-/// A temporary path next to `path`.
-fn temp_path(path: &Path) -> Result<PathBuf, RecordingError> {
-    let name = path.file_name().ok_or_else(|| RecordingError::Io {
-        path: path.to_path_buf(),
-        source: io::Error::new(io::ErrorKind::InvalidInput, "not a file path"),
-    })?;
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let tmp = format!(".{}.{}-{n}.tmp", name.to_string_lossy(), std::process::id());
-    Ok(path.with_file_name(tmp))
-}
-
-/// Creates a temporary file next to `path`, lets `fill` write it (returning the sink), then
-/// flushes, fsyncs and renames it to `path`. The temporary file is removed on failure.
+/// Replaces `path` atomically ([`mtme::atomic::replace_with`]) with what `fill` writes to
+/// the sink it is given (returning the sink). The temporary file is removed on failure; a
+/// destination that is not a regular file (a device, a pipe, a link) is refused.
 pub(super) fn write_atomically(
     path: &Path,
     fill: impl FnOnce(Sink) -> Result<Sink, RecordingError>,
 ) -> Result<(), RecordingError> {
-    let tmp = temp_path(path)?;
-    let result = (|| {
-        let file = File::create_new(&tmp).map_err(io_err(&tmp))?;
+    mtme::atomic::replace_with(path, ".tmp", |tmp| {
+        let file = File::create_new(tmp).map_err(io_err(tmp))?;
         let sink = fill(Sink {
             file: BufWriter::new(file),
             error: None,
         })?;
         if let Some(e) = sink.error {
-            return Err(io_err(&tmp)(e));
+            return Err(io_err(tmp)(e));
         }
-        let file = sink
-            .file
+        sink.file
             .into_inner()
-            .map_err(|e| io_err(&tmp)(e.into_error()))?;
-        file.sync_all().map_err(io_err(&tmp))?;
-        drop(file);
-        std::fs::rename(&tmp, path).map_err(io_err(path))?;
-        sync_dir(path);
+            .map_err(|e| io_err(tmp)(e.into_error()))?;
         Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
-/// Makes the rename durable (best effort: directories cannot be opened everywhere).
-fn sync_dir(path: &Path) {
-    #[cfg(unix)]
-    if let Some(dir) = path.parent() {
-        let dir = if dir.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            dir
-        };
-        if let Ok(d) = File::open(dir) {
-            let _ = d.sync_all();
-        }
-    }
-    #[cfg(not(unix))]
-    let _ = path;
+    })
+    .map_err(|e| match e {
+        AtomicWriteError::Fill(e) => e,
+        AtomicWriteError::Io { path, source } => RecordingError::Io { path, source },
+        AtomicWriteError::NotARegularFile(e) => RecordingError::Io {
+            path: path.to_path_buf(),
+            source: io::Error::other(format!(
+                "not a regular file ({}); refusing to replace it",
+                e.kind
+            )),
+        },
+    })
 }
 
 #[cfg(test)]
 mod tests {
+    use std::path::PathBuf;
+
     use super::*;
 
     fn dir() -> PathBuf {
@@ -152,9 +127,11 @@ mod tests {
     }
 
     #[test]
-    fn a_missing_directory_is_an_io_error() {
+    fn missing_directories_are_created_and_a_device_is_refused() {
         let p = dir().join("no/such/dir/out.bin");
-        let r = write_atomically(&p, Ok);
-        assert!(matches!(r, Err(RecordingError::Io { .. })));
+        write_atomically(&p, Ok).unwrap();
+        assert!(p.is_file());
+        let r = write_atomically(Path::new("/dev/null"), Ok);
+        assert!(matches!(r, Err(RecordingError::Io { .. })), "{r:?}");
     }
 }

@@ -41,8 +41,8 @@ pub enum EvaluateError {
     /// The morphology or the scenario cannot be evaluated.
     #[error("{0}")]
     Invalid(String),
-    /// The recording could not be written.
-    #[error("{path}: {source}")]
+    /// The recording could not be written (the source names the file).
+    #[error("{source}")]
     Recording {
         /// The recording's path.
         path: PathBuf,
@@ -61,6 +61,19 @@ pub fn evaluate_and_record(
     series: bool,
     record: Option<&Path>,
 ) -> Result<Outcome, EvaluateError> {
+    if let Some(path) = record {
+        // Refuse a device, a pipe or a link before spending an evaluation on it.
+        mtme::atomic::check_destination(path).map_err(|e| EvaluateError::Recording {
+            path: path.to_path_buf(),
+            source: RecordingError::Io {
+                path: path.to_path_buf(),
+                source: std::io::Error::other(format!(
+                    "not a regular file ({}); refusing to replace it",
+                    e.kind
+                )),
+            },
+        })?;
+    }
     let opts = EvalOptions {
         series: series || record.is_some(),
     };

@@ -45,15 +45,44 @@ impl Scenario {
             path: origin.to_string(),
             message: e.to_string().trim_end().replace('\n', " | "),
         })?;
+        let keys = super::KeyLines::parse(text);
         scenario
-            .validate()
+            .validate_with(Some(&keys))
             .map_err(|(key, message)| ScenarioError::Invalid {
                 path: origin.to_string(),
-                line: super::validate::line_of_key(text, &key),
+                line: keys.line(&key),
                 key,
                 message,
             })?;
         Ok(scenario)
+    }
+
+    /// Reads the `resolved_scenario.toml` of a run directory. Files written before the
+    /// optimised parameters were left out of `[controller]` still load (those values are
+    /// dropped: every genome sets them).
+    pub fn from_resolved_file(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let origin = path.display().to_string();
+        let mut value: toml::Value = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
+            path: origin.clone(),
+            message: e.to_string().trim_end().replace('\n', " | "),
+        })?;
+        let stale = value
+            .get_mut("controller")
+            .and_then(toml::Value::as_table_mut)
+            .is_some_and(|c| {
+                let n = c.len();
+                c.retain(|k, _| !wbc::OPTIMISED_NAMES.contains(&k));
+                c.len() != n
+            });
+        if !stale {
+            return Scenario::from_toml_str(&text, &origin);
+        }
+        let cleaned = toml::to_string_pretty(&value).expect("a TOML value serialises");
+        Scenario::from_toml_str(&cleaned, &origin)
     }
 
     /// Reads a scenario file (see [`find_scenario_file`] for bare names).
@@ -66,9 +95,20 @@ impl Scenario {
         Scenario::from_toml_str(&text, &resolved.display().to_string())
     }
 
-    /// The scenario as TOML text (the `resolved_scenario.toml` of a run).
+    /// The scenario as TOML text (the `resolved_scenario.toml` of a run). The optimised
+    /// parameters are left out of `[controller]` (every genome sets them; their ranges are
+    /// in `[search]`), so that the text loads back.
     pub fn to_toml_string(&self) -> String {
-        toml::to_string_pretty(self).expect("a scenario serialises to TOML")
+        let mut value = toml::Value::try_from(self).expect("a scenario serialises to TOML");
+        if let Some(c) = value
+            .get_mut("controller")
+            .and_then(toml::Value::as_table_mut)
+        {
+            for name in wbc::OPTIMISED_NAMES {
+                c.remove(name);
+            }
+        }
+        toml::to_string_pretty(&value).expect("a scenario serialises to TOML")
     }
 }
 

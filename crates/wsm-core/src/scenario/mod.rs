@@ -5,12 +5,17 @@
 //! plane x = `conveyor.front_x`. Every struct rejects unknown keys; semantic errors
 //! (a negative width, holes out of reach, an empty grid) name the key and its line.
 
+mod bounds;
 mod load;
+mod spans;
 mod validate;
 
 use serde::{Deserialize, Serialize};
 
+pub use bounds::{BOUNDS, Bound, MAX_DURATION, MAX_MORPHOLOGIES, SEARCH_LIMITS};
 pub use load::{ScenarioError, find_scenario_file};
+pub use spans::KeyLines;
+pub use validate::RECORDABLE;
 
 /// A complete scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -193,7 +198,10 @@ fn default_foot_lift() -> f64 {
 
 /// A set of values: an equally spaced range or an explicit list.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "a list of values such as [1.50, 1.75] or a range { min = 1.50, max = 1.95, count = 10 }"
+)]
 pub enum Axis {
     /// `count` values from `min` to `max` inclusive.
     Range {

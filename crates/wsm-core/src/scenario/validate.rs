@@ -1,164 +1,318 @@
-//! Semantic checks of a parsed scenario, each naming the offending key.
+//! Semantic checks of a parsed scenario, each naming the offending dotted key: every
+//! scalar within its plausible range ([`super::bounds::BOUNDS`]), the workstation's
+//! geometry consistent, the population grid well formed, the search ranges and seeds
+//! usable, every name known, the activity short enough to simulate. The first failure is
+//! reported; the file's line of the key is looked up by the loader.
 
-use super::Scenario;
+use super::bounds::{BOUNDS, MAX_DURATION, MAX_MORPHOLOGIES, SEARCH_LIMIT_OPEN, SEARCH_LIMITS};
+use super::{Axis, KeyLines, Scenario};
 
-type Check = Result<(), (String, String)>;
+/// `Err((dotted key, message))`.
+pub(crate) type Check = Result<(), (String, String)>;
 
 fn fail(key: &str, msg: impl Into<String>) -> Check {
     Err((key.to_string(), msg.into()))
-}
-
-fn positive(key: &str, v: f64) -> Check {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        fail(key, format!("must be a positive number, got {v}"))
-    }
-}
-
-fn non_negative(key: &str, v: f64) -> Check {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        fail(key, format!("must be ≥ 0, got {v}"))
-    }
 }
 
 fn finite(key: &str, v: &[f64]) -> Check {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        fail(key, "must be finite")
+        fail(key, format!("must be finite, got {v:?}"))
     }
 }
 
-/// Longest reach considered physically possible from the stance area: the tallest
-/// population member's arm span plus trunk lean, generous (used to reject holes and tool
-/// holders out of any reach) [m, from the nearest point of the stance area].
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// Longest reach considered physically possible from the stance area, as a fraction of the
+/// tallest worker's stature (arm span plus trunk lean, generous): holes and tool holders
+/// farther than this from the nearest feet position are out of any worker's reach.
 const MAX_REACH_FRACTION_OF_HEIGHT: f64 = 1.0;
+
+/// Largest angle between a hole's normal and the panel's outward normal (−x) [deg].
+const MAX_HOLE_TILT_DEG: f64 = 60.0;
+
+/// Morphology names a campaign can record.
+pub const RECORDABLE: [&str; 3] = ["smallest", "largest", "middle"];
 
 impl Scenario {
     /// All semantic checks; `Err((dotted key, message))` on the first failure.
     pub fn validate(&self) -> Result<(), (String, String)> {
+        self.validate_with(None)
+    }
+
+    /// [`Scenario::validate`], plus the checks that need the file's keys (`keys`): a
+    /// value set in the file where the search sets it.
+    pub(crate) fn validate_with(&self, keys: Option<&KeyLines>) -> Check {
+        for b in BOUNDS {
+            b.check((b.get)(self)).or_else(|m| fail(b.key, m))?;
+        }
+        if let Some(t) = self.controller.solver.time_limit
+            && !(t.is_finite() && t > 0.0 && t <= 3600.0)
+        {
+            return fail(
+                "controller.solver.time_limit",
+                format!("{t} is outside (0, 3600] s: a wall-clock limit per QP solve"),
+            );
+        }
+        if let Some(keys) = keys {
+            for name in wbc::OPTIMISED_NAMES {
+                let key = format!("controller.{name}");
+                if keys.contains(&key) {
+                    return fail(
+                        &key,
+                        format!(
+                            "is one of the optimised parameters, which every genome sets: give \
+                             its range as search.{name} (or a behaviour in [[search.seeds]])"
+                        ),
+                    );
+                }
+            }
+        }
+        self.check_population()?;
+        self.check_search()?;
+        self.check_workstation()?;
+        self.check_names()?;
+        let total = self.duration() + self.simulation.contact_settle;
+        if total > MAX_DURATION {
+            return fail(
+                "timeline",
+                format!(
+                    "the activity lasts {total:.1} s (settle included), more than the {MAX_DURATION} s \
+                     a campaign can afford per evaluation"
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    fn check_workstation(&self) -> Check {
         let c = &self.conveyor;
-        finite("conveyor.front_x", &[c.front_x, c.center_y])?;
-        positive("conveyor.depth", c.depth)?;
-        positive("conveyor.height", c.height)?;
-        positive("conveyor.length", c.length)?;
-        positive("panel.thickness", self.panel.thickness)?;
-        positive("panel.width", self.panel.width)?;
-        if self.panel.top.is_nan() || self.panel.top <= c.height {
+        let p = &self.panel;
+        if p.top <= c.height {
             return fail(
                 "panel.top",
-                format!("must be above the belt top ({} m)", c.height),
+                format!(
+                    "{} m is not above the belt top ({} m): the panel stands on the belt",
+                    p.top, c.height
+                ),
             );
         }
         if self.holes.is_empty() {
             return fail("holes", "at least one hole is needed");
         }
-        let heights = self.population.heights.values();
-        let bmis = self.population.bmis.values();
-        if heights.is_empty() {
-            return fail("population.heights", "the morphology grid has zero heights");
-        }
-        if bmis.is_empty() {
-            return fail("population.bmis", "the morphology grid has zero BMIs");
-        }
-        for h in &heights {
-            dhm::Morphology {
-                height_m: *h,
-                bmi: 22.0,
-                sex: self.population.sex,
-            }
-            .validate()
-            .or_else(|e| fail("population.heights", e.to_string()))?;
-        }
-        for b in &bmis {
-            dhm::Morphology {
-                height_m: 1.75,
-                bmi: *b,
-                sex: self.population.sex,
-            }
-            .validate()
-            .or_else(|e| fail("population.bmis", e.to_string()))?;
-        }
-        let tallest = heights.iter().cloned().fold(f64::MIN, f64::max);
-        let stance = self.stance.origin;
-        let s = &self.search;
-        let reach_from_stance = |p: [f64; 3]| {
-            // Distance from the nearest point of the feet-midpoint box to the target, in xy.
-            let cx = p[0].clamp(stance[0] + s.feet_x_root[0], stance[0] + s.feet_x_root[1]);
-            let cy = p[1].clamp(stance[1] + s.feet_y_root[0], stance[1] + s.feet_y_root[1]);
-            ((p[0] - cx).powi(2) + (p[1] - cy).powi(2)).sqrt()
-        };
-        let max_reach = MAX_REACH_FRACTION_OF_HEIGHT * tallest;
+        let far = c.front_x + c.depth;
+        let reach = self.reach_check();
         for (i, h) in self.holes.iter().enumerate() {
             let key = format!("holes[{i}].position");
             finite(&key, &h.position)?;
-            let n = h.normal;
-            let norm = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-            if !(norm.is_finite() && (norm - 1.0).abs() < 1e-6) {
-                return fail(
-                    &format!("holes[{i}].normal"),
-                    format!("must be a unit vector, has norm {norm}"),
-                );
-            }
-            if h.position[2] < 0.0
-                || h.position[2] > 1.3 * tallest
-                || reach_from_stance(h.position) > max_reach
-            {
+            let [x, y, z] = h.position;
+            if (x - far).abs() > 1e-3 {
                 return fail(
                     &key,
-                    format!("hole `{}` is out of any worker's reach", h.name),
+                    format!(
+                        "hole `{}` at x = {x} m is not on the panel's face, which stands at the \
+                         belt's far edge x = front_x + depth = {far} m",
+                        h.name
+                    ),
                 );
+            }
+            if (y - c.center_y).abs() > 0.5 * p.width {
+                return fail(
+                    &key,
+                    format!(
+                        "hole `{}` at y = {y} m is off the panel, which spans y = {} ± {} m",
+                        h.name,
+                        c.center_y,
+                        0.5 * p.width
+                    ),
+                );
+            }
+            if z <= c.height || z >= p.top {
+                return fail(
+                    &key,
+                    format!(
+                        "hole `{}` at z = {z} m is not on the panel, which spans z = {} to {} m \
+                         above the belt",
+                        h.name, c.height, p.top
+                    ),
+                );
+            }
+            let nkey = format!("holes[{i}].normal");
+            finite(&nkey, &h.normal)?;
+            let n = norm(h.normal);
+            if (n - 1.0).abs() > 1e-6 {
+                return fail(&nkey, format!("must be a unit vector, has norm {n}"));
+            }
+            let tilt = (-h.normal[0]).clamp(-1.0, 1.0).acos().to_degrees();
+            if tilt > MAX_HOLE_TILT_DEG {
+                return fail(
+                    &nkey,
+                    format!(
+                        "points {tilt:.0}° away from the panel's outward normal (−x, towards the \
+                         worker); at most {MAX_HOLE_TILT_DEG}°: the tool enters the panel from \
+                         the worker's side"
+                    ),
+                );
+            }
+            if let Some(msg) = reach(h.position) {
+                return fail(&key, format!("hole `{}` {msg}", h.name));
             }
         }
         let t = &self.tool;
-        positive("tool.mass", t.mass)?;
-        positive("tool.radius", t.radius)?;
         finite("tool.tip_offset", &t.tip_offset)?;
         finite("tool.com_offset", &t.com_offset)?;
         finite("tool.holder_position", &t.holder_position)?;
-        let tip = t.tip_offset;
-        if (tip[0] * tip[0] + tip[1] * tip[1] + tip[2] * tip[2]).sqrt() < 1e-3 {
-            return fail("tool.tip_offset", "the tip must be away from the handle");
-        }
-        if reach_from_stance(t.holder_position) > max_reach || t.holder_position[2] < 0.0 {
+        let tip = norm(t.tip_offset);
+        if !(0.05..=0.6).contains(&tip) {
             return fail(
-                "tool.holder_position",
-                "the tool holder is out of any worker's reach",
+                "tool.tip_offset",
+                format!("the tip is {tip:.3} m from the handle; a hand tool's is 0.05–0.6 m"),
             );
         }
-        let tl = &self.timeline;
-        for (k, v) in [
-            ("timeline.reach", tl.reach),
-            ("timeline.approach", tl.approach),
-            ("timeline.insert", tl.insert),
-            ("timeline.hold", tl.hold),
-            ("timeline.transfer", tl.transfer),
-        ] {
-            positive(k, v)?;
+        if norm(t.com_offset) > tip + 0.1 {
+            return fail(
+                "tool.com_offset",
+                "the centre of mass lies beyond the tool (more than 0.1 m past its tip's distance)",
+            );
         }
-        non_negative("timeline.settle", tl.settle)?;
-        non_negative("timeline.grasp", tl.grasp)?;
-        non_negative("timeline.approach_distance", tl.approach_distance)?;
-        let th = &self.thresholds;
-        positive("thresholds.eps_p", th.eps_p)?;
-        positive("thresholds.eps_r_deg", th.eps_r_deg)?;
-        positive("thresholds.p1", th.p1)?;
-        positive("thresholds.p2", th.p2)?;
-        positive("thresholds.grasp_tolerance", th.grasp_tolerance)?;
-        positive("thresholds.fall_pelvis_drop", th.fall_pelvis_drop)?;
-        positive("thresholds.foot_tilt_deg", th.foot_tilt_deg)?;
-        positive("thresholds.foot_lift", th.foot_lift)?;
-        for (name, r) in wbc::params::OPTIMISED_NAMES
-            .iter()
-            .zip(self.search.ranges())
-        {
-            if !(r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
+        let [hx, hy, hz] = t.holder_position;
+        let r = t.radius;
+        if hz < r + 0.05 {
+            return fail(
+                "tool.holder_position",
+                format!("z = {hz} m: the holder must hold the tool above the ground"),
+            );
+        }
+        let inside_belt = hx > c.front_x - r
+            && hx < far + p.thickness + r
+            && (hy - c.center_y).abs() < 0.5 * c.length + r
+            && hz < c.height + r;
+        if inside_belt {
+            return fail(
+                "tool.holder_position",
+                format!(
+                    "({hx}, {hy}, {hz}) puts the tool inside the belt or the panel: the holder \
+                     must stand beside the workstation"
+                ),
+            );
+        }
+        if let Some(msg) = reach(t.holder_position) {
+            return fail("tool.holder_position", format!("the tool holder {msg}"));
+        }
+        finite("stance.origin", &self.stance.origin)?;
+        Ok(())
+    }
+
+    /// A closure saying why a point is out of every worker's reach, if it is.
+    fn reach_check(&self) -> impl Fn([f64; 3]) -> Option<String> + '_ {
+        let tallest = self
+            .population
+            .heights
+            .values()
+            .into_iter()
+            .fold(f64::MIN, f64::max);
+        let o = self.stance.origin;
+        let s = &self.search;
+        move |p: [f64; 3]| {
+            // min/max rather than clamp: no panic on a range that is not ordered.
+            let cx = p[0]
+                .max(o[0] + s.feet_x_root[0])
+                .min(o[0] + s.feet_x_root[1]);
+            let cy = p[1]
+                .max(o[1] + s.feet_y_root[0])
+                .min(o[1] + s.feet_y_root[1]);
+            let d = ((p[0] - cx).powi(2) + (p[1] - cy).powi(2)).sqrt();
+            let max = MAX_REACH_FRACTION_OF_HEIGHT * tallest;
+            (d > max || p[2] > 1.3 * tallest).then(|| {
+                format!(
+                    "is out of any worker's reach: {d:.2} m from the nearest feet position, \
+                     z = {} m (the tallest worker is {tallest} m)",
+                    p[2]
+                )
+            })
+        }
+    }
+
+    fn check_population(&self) -> Check {
+        let pop = &self.population;
+        for (key, axis, probe) in [
+            ("population.heights", &pop.heights, true),
+            ("population.bmis", &pop.bmis, false),
+        ] {
+            match axis {
+                Axis::Range { min, max, count } => {
+                    if *count == 0 || *count > 1000 {
+                        return fail(
+                            &format!("{key}.count"),
+                            format!("{count} values: 1 to 1000 are allowed"),
+                        );
+                    }
+                    finite(key, &[*min, *max])?;
+                    if *count > 1 && min >= max {
+                        return fail(
+                            &format!("{key}.max"),
+                            format!("max = {max} is not above min = {min}"),
+                        );
+                    }
+                }
+                Axis::List(v) => {
+                    if v.is_empty() {
+                        return fail(key, "the list is empty");
+                    }
+                    finite(key, v)?;
+                    if v.windows(2).any(|w| w[0] >= w[1]) {
+                        return fail(
+                            key,
+                            "values must increase strictly (the map draws them in this order)",
+                        );
+                    }
+                }
+            }
+            for v in axis.values() {
+                let (h, b) = if probe { (v, 22.0) } else { (1.75, v) };
+                dhm::Morphology {
+                    height_m: h,
+                    bmi: b,
+                    sex: pop.sex,
+                }
+                .validate()
+                .or_else(|e| fail(key, e.to_string()))?;
+            }
+        }
+        let n = pop.heights.values().len() * pop.bmis.values().len();
+        if n > MAX_MORPHOLOGIES {
+            return fail(
+                "population",
+                format!("{n} morphologies: at most {MAX_MORPHOLOGIES} (100 × 100) are allowed"),
+            );
+        }
+        Ok(())
+    }
+
+    fn check_search(&self) -> Check {
+        let ranges = self.search.ranges();
+        for (i, name) in wbc::params::OPTIMISED_NAMES.iter().enumerate() {
+            let key = format!("search.{name}");
+            let [lo, hi] = ranges[i];
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
                 return fail(
-                    &format!("search.{name}"),
-                    format!("must be [low, high] with low < high, got {r:?}"),
+                    &key,
+                    format!("must be [low, high] with low < high, got [{lo}, {hi}]"),
+                );
+            }
+            let (min, max, why) = SEARCH_LIMITS[i];
+            let low_ok = if SEARCH_LIMIT_OPEN[i] {
+                lo > min
+            } else {
+                lo >= min
+            };
+            if !low_ok || hi > max {
+                return fail(
+                    &key,
+                    format!("[{lo}, {hi}] is outside [{min}, {max}]: {why}"),
                 );
             }
         }
@@ -169,75 +323,52 @@ impl Scenario {
                 }
             }
         }
-        self.simulation
-            .physics
-            .validate()
-            .or_else(|e| fail("simulation.physics", e))?;
-        if self.simulation.physics.dt > 0.02 {
-            return fail(
-                "simulation.physics.dt",
-                "time steps above 20 ms are not accurate for this model",
-            );
-        }
-        non_negative("simulation.contact_settle", self.simulation.contact_settle)?;
-        if self.simulation.record_every == 0 {
-            return fail("simulation.record_every", "must be ≥ 1");
+        Ok(())
+    }
+
+    fn check_names(&self) -> Check {
+        let locked = &self.simulation.locked_dofs;
+        if !locked.is_empty() {
+            let model = dhm::build_human(&dhm::Morphology {
+                height_m: 1.75,
+                bmi: 22.0,
+                sex: self.population.sex,
+            })
+            .map_err(|e| ("population.sex".to_string(), e.to_string()))?;
+            for (i, name) in locked.iter().enumerate() {
+                if !model.dofs.iter().any(|d| &d.name == name) {
+                    return fail(
+                        &format!("simulation.locked_dofs[{i}]"),
+                        format!(
+                            "no DoF is named `{name}` (e.g. left_toe_extension; `wsm human` lists them)"
+                        ),
+                    );
+                }
+                if locked[..i].contains(name) {
+                    return fail(
+                        &format!("simulation.locked_dofs[{i}]"),
+                        format!("`{name}` is listed twice"),
+                    );
+                }
+            }
         }
         if let Err(e) = mtme::AlgorithmConfig::named(&self.campaign.algorithm) {
             return fail("campaign.algorithm", e.to_string());
         }
+        for (i, which) in self.campaign.record.iter().enumerate() {
+            if !RECORDABLE.contains(&which.as_str()) {
+                return fail(
+                    &format!("campaign.record[{i}]"),
+                    format!("unknown `{which}`; known: {}", RECORDABLE.join(", ")),
+                );
+            }
+            if self.campaign.record[..i].contains(which) {
+                return fail(
+                    &format!("campaign.record[{i}]"),
+                    format!("`{which}` is listed twice"),
+                );
+            }
+        }
         Ok(())
     }
-}
-
-/// 1-based line of a dotted key (`conveyor.depth`, `holes[1].position`) in TOML text, or
-/// the line of its table when the key itself is absent (a default), 0 when neither is found.
-pub fn line_of_key(text: &str, key: &str) -> usize {
-    let (table, leaf) = match key.rsplit_once('.') {
-        Some((t, l)) => (t.to_string(), l.to_string()),
-        None => (String::new(), key.to_string()),
-    };
-    // `holes[1]` → the second `[[holes]]` header.
-    let (table_name, index) = match table.split_once('[') {
-        Some((name, rest)) => (
-            name.to_string(),
-            rest.trim_end_matches(']').parse::<usize>().ok(),
-        ),
-        None => (table.clone(), None),
-    };
-    let mut seen = 0usize;
-    let mut in_target = table.is_empty();
-    let mut table_line = 0;
-    for (i, raw) in text.lines().enumerate() {
-        let line = raw.trim();
-        if let Some(h) = line.strip_prefix("[[").and_then(|l| l.split(']').next()) {
-            if h.trim() == table_name {
-                in_target = index.is_none_or(|k| k == seen);
-                seen += 1;
-                if in_target {
-                    table_line = i + 1;
-                }
-            } else {
-                in_target = false;
-            }
-            continue;
-        }
-        if let Some(h) = line.strip_prefix('[').and_then(|l| l.split(']').next()) {
-            in_target = h.trim() == table_name && index.is_none();
-            if in_target {
-                table_line = i + 1;
-            }
-            continue;
-        }
-        if in_target
-            && let Some((k, _)) = line.split_once('=')
-            && k.trim() == leaf
-        {
-            return i + 1;
-        }
-        if table.is_empty() && line.starts_with(&format!("[{leaf}")) {
-            return i + 1;
-        }
-    }
-    table_line
 }

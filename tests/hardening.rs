@@ -1,0 +1,270 @@
+//! No lost work, no clobbered file: resuming refuses an edited scenario; a run directory
+//! that stops accepting writes in the middle of a campaign loses no evaluation (the state
+//! and the rows are rescued, and a resume from them gives the same archive as a clean
+//! run); `--record` onto a device or a named pipe is refused before simulating; the
+//! thread count is capped at the machine's cores.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use wsm_core::campaign::{CampaignConfig, run};
+use wsm_core::scenario::Scenario;
+
+fn small_scenario_text() -> String {
+    std::fs::read_to_string("assets/scenario_b.toml")
+        .unwrap()
+        .replace(
+            "heights = { min = 1.50, max = 1.95, count = 10 }",
+            "heights = { min = 1.60, max = 1.85, count = 2 }",
+        )
+        .replace(
+            "bmis = { min = 16.0, max = 34.0, count = 10 }",
+            "bmis = { min = 20.0, max = 28.0, count = 2 }",
+        )
+        .replace(
+            "record = [\"smallest\", \"largest\", \"middle\"]",
+            "record = []",
+        )
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("wsm-hardening-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn wsm() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_wsm"))
+}
+
+#[test]
+fn resuming_a_run_whose_scenario_was_edited_is_refused_naming_the_key() {
+    let s = Scenario::from_toml_str(&small_scenario_text(), "small").unwrap();
+    let mut config = CampaignConfig::from_scenario(&s);
+    config.evaluations = 1;
+    config.progress = false;
+    let dir = tmp("edited");
+    run(s, &config, &dir).unwrap();
+    // Unchanged: the resume is accepted (and has nothing left to do).
+    assert!(wsm_core::campaign::resume(&dir, 1, false).is_ok());
+    let path = dir.join("resolved_scenario.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("eps_p = 0.05"));
+    std::fs::write(&path, text.replace("eps_p = 0.05", "eps_p = 0.6")).unwrap();
+    let e = wsm_core::campaign::resume(&dir, 1, false).err().unwrap();
+    assert!(
+        e.contains("thresholds.eps_p") && e.contains("edited"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Runs `wsm campaign` on the small scenario (4 morphologies: one seed batch of 4, then
+/// the optimiser's batch) with `budget` evaluations into `dir`; `during` is called once the
+/// first batch is in `evaluations.csv`.
+fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, String) {
+    let scenario = dir.with_extension("toml");
+    std::fs::write(&scenario, small_scenario_text()).unwrap();
+    let mut child = wsm()
+        .args([
+            "campaign",
+            "--algorithm",
+            "mtme",
+            "--seed",
+            "5",
+            "--threads",
+            "2",
+            "--quiet",
+        ])
+        .arg("--evaluations")
+        .arg(budget.to_string())
+        .arg("--out")
+        .arg(dir)
+        .arg(&scenario)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let rows = dir.join("evaluations.csv");
+    let start = Instant::now();
+    let mut during = Some(during);
+    while child.try_wait().unwrap().is_none() {
+        let n = std::fs::read_to_string(&rows).map_or(0, |t| t.lines().count());
+        if n >= 5
+            && let Some(f) = during.take()
+        {
+            f();
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(600),
+            "the campaign hangs"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (out.status.success(), text)
+}
+
+#[test]
+fn a_run_directory_that_fails_mid_campaign_loses_nothing() {
+    let budget = 10;
+    // The reference: the same campaign in a healthy directory.
+    let clean = tmp("clean");
+    let (ok, text) = campaign_with(&clean, budget, || {});
+    assert!(ok, "{text}");
+    // The same campaign whose directory stops taking writes after the first batch: every
+    // output, the evaluation log and the checkpoint are then obstructed (a directory where
+    // a file should be: the writes fail whoever runs the test, root included).
+    let dir = tmp("failing");
+    let kept = std::sync::Mutex::new(String::new());
+    let (ok, text) = campaign_with(&dir, budget, || {
+        let rows = dir.join("evaluations.csv");
+        *kept.lock().unwrap() = std::fs::read_to_string(&rows).unwrap();
+        for name in [
+            "evaluations.csv",
+            "checkpoint.json",
+            "archive.csv",
+            "archive.json",
+            "log.csv",
+            "suitability_map.png",
+        ] {
+            let p = dir.join(name);
+            let _ = std::fs::remove_file(&p);
+            std::fs::create_dir_all(p.join("obstacle")).unwrap();
+        }
+    });
+    assert!(
+        !ok,
+        "a campaign whose checkpoint could not be written must fail: {text}"
+    );
+    assert!(text.contains("warning"), "{text}");
+    // Where the state and the rows went.
+    let after = |marker: &str| -> PathBuf {
+        let i = text
+            .find(marker)
+            .unwrap_or_else(|| panic!("`{marker}` in {text}"));
+        let rest = &text[i + marker.len()..];
+        PathBuf::from(
+            rest.split_whitespace()
+                .next()
+                .unwrap()
+                .trim_end_matches([':', ';']),
+        )
+    };
+    let rescued_state = after("was saved to ");
+    let rescued_rows = after("they were saved to ");
+    // Restore the directory from the rescue files and resume: the campaign is complete
+    // and its archive is the clean run's, byte for byte.
+    for name in [
+        "evaluations.csv",
+        "checkpoint.json",
+        "archive.csv",
+        "archive.json",
+        "log.csv",
+        "suitability_map.png",
+    ] {
+        std::fs::remove_dir_all(dir.join(name)).unwrap();
+    }
+    let rows = std::fs::read_to_string(&rescued_rows).unwrap();
+    let kept = kept.into_inner().unwrap();
+    let tail: String = rows.lines().skip(1).map(|l| format!("{l}\n")).collect();
+    std::fs::write(dir.join("evaluations.csv"), kept + &tail).unwrap();
+    std::fs::copy(&rescued_state, dir.join("checkpoint.json")).unwrap();
+    let out = wsm()
+        .args(["campaign", "--quiet", "--resume"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    assert_eq!(read(&dir, "archive.json"), read(&clean, "archive.json"));
+    assert_eq!(
+        read(&dir, "evaluations.csv"),
+        read(&clean, "evaluations.csv")
+    );
+    for d in [clean, dir] {
+        let _ = std::fs::remove_dir_all(&d);
+        let _ = std::fs::remove_file(d.with_extension("toml"));
+    }
+    let _ = std::fs::remove_file(rescued_state);
+    let _ = std::fs::remove_file(rescued_rows);
+}
+
+#[test]
+fn recording_onto_a_device_or_a_pipe_is_refused_before_simulating() {
+    let dir = tmp("record");
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("pipe.mcap");
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success());
+    let mut targets = vec![(PathBuf::from("/dev/null"), "character device")];
+    if made {
+        targets.push((fifo.clone(), "named pipe"));
+    }
+    for (target, kind) in targets {
+        let start = Instant::now();
+        let out = wsm()
+            .args([
+                "simulate",
+                "assets/scenario_b.toml",
+                "--height",
+                "1.75",
+                "--bmi",
+                "24",
+            ])
+            .arg("--record")
+            .arg(&target)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{}: accepted", target.display());
+        assert!(
+            err.contains(kind) && err.contains(&target.display().to_string()),
+            "{err}"
+        );
+        // Refused before the 4 s evaluation, not after it.
+        assert!(
+            start.elapsed() < Duration::from_secs(2),
+            "{:?}",
+            start.elapsed()
+        );
+    }
+    use std::os::unix::fs::FileTypeExt;
+    assert!(
+        std::fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+    if made {
+        assert!(
+            std::fs::symlink_metadata(&fifo)
+                .unwrap()
+                .file_type()
+                .is_fifo()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn thread_counts_are_capped_at_the_cores() {
+    let cores = std::thread::available_parallelism().unwrap().get();
+    assert_eq!(wsm_core::campaign::thread_count(0), (cores, None));
+    assert_eq!(wsm_core::campaign::thread_count(1), (1, None));
+    let (n, warning) = wsm_core::campaign::thread_count(10_000);
+    assert_eq!(n, cores);
+    assert!(warning.unwrap().contains("capped"));
+}
