@@ -49,7 +49,7 @@ pub const TOES_LENGTH_SHARE: f64 = 0.22;
 /// Toes share of the foot mass.
 pub const TOES_MASS_SHARE: f64 = 0.10;
 /// Gap between the toes' collision box and the ground when the sole is flat [m]. The
-/// controller's contact model is the foot sole alone (SPEC §3.2: CoP inside each sole);
+/// controller's contact model is the foot sole alone ([method §5.3](../../../docs/method.md#53-constraints): CoP inside each sole);
 /// toes resting on the ground would carry load the QP does not know about (measured in
 /// Rapier: 30–40 rad/s² of toe acceleration the QP cannot explain), so they touch it
 /// only when the foot rolls forward by more than ≈ 1°.

@@ -3,7 +3,7 @@
 //!
 //! τ_max = τ_ref · (H / H_ref) · (1 + β·(BMI − BMI_ref)) · s(sex, region)
 //!
-//! * **Height**, linear at a given BMI (SPEC §2: the fat-free-mass proportion is constant at
+//! * **Height**, linear at a given BMI ([method §2.6](../../../docs/method.md#26-joint-torque-capacities): the fat-free-mass proportion is constant at
 //!   a given BMI, and torque is taken proportional to stature).
 //! * **BMI**, linear with slope β = [`BMI_SLOPE`] = 0.015 /(kg/m²): +16.5 % absolute torque
 //!   from BMI 22 to 33, within the +0–30 % reported for obese vs lean adults (Hulens et al.

@@ -79,7 +79,7 @@ struct Structure {
     hand_link: usize,
 }
 
-/// The TSID-style QP whole-body controller (SPEC §3.2).
+/// The TSID-style QP whole-body controller ([method §5](../../../docs/method.md#5-the-qp-whole-body-controller)).
 ///
 /// ```no_run
 /// use wbc::{Controller, ControllerParams, HandReference, MinJerk};

@@ -1,6 +1,6 @@
 //! State estimation for a rigid-contact controller running on a compliant simulator.
 //!
-//! The QP (SPEC §3.2) models the feet as rigid 6D contacts: J_c ν̇ + J̇_c ν = 0. A physics
+//! The QP ([method §5.3](../../../docs/method.md#53-constraints)) models the feet as rigid 6D contacts: J_c ν̇ + J̇_c ν = 0. A physics
 //! engine with soft contacts (Rapier's contacts are spring–damper-like constraints solved
 //! by a few Gauss–Seidel sweeps) lets a loaded foot rock by fractions of a millimetre; the
 //! light foot then shows angular rates of ~0.5 rad/s that the rigid model cannot explain.

@@ -1,7 +1,7 @@
 //! # wbc — TSID-style QP whole-body controller on Clarabel
 //!
 //! Every control step turns the activity's references into joint torques by solving
-//! (SPEC §3.2, Table I)
+//! ([method §5.1](../../../docs/method.md#51-the-quadratic-program), [Table I](../../../docs/method.md#54-table-i-controller-parameters))
 //!
 //! ```text
 //! min_χ Σ_i w_i ‖A_i χ − a_i‖²  s.t.  M ν̇ + h = S τ + Σ_k J_ckᵀ f_k, contacts, bounds

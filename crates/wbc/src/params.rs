@@ -1,4 +1,4 @@
-//! [`ControllerParams`]: every entry of SPEC Table I (the 10 optimised ones and the fixed
+//! [`ControllerParams`]: every entry of Table I ([method §5.4](../../../docs/method.md#54-table-i-controller-parameters)) (the 10 optimised ones and the fixed
 //! ones) plus the controller's technical settings, as one serde struct that a scenario file
 //! or the optimiser can set. Every field documents its default; `#[serde(default)]` lets a
 //! file give only the fields it changes.
@@ -22,7 +22,7 @@ pub const OPTIMISED_NAMES: [&str; N_OPTIMISED] = [
     "feet_y_root",
 ];
 
-/// Search bounds `[lo, hi]` of the optimised parameters (SPEC Table I), same order.
+/// Search bounds `[lo, hi]` of the optimised parameters (Table I), same order.
 pub const OPTIMISED_BOUNDS: [[f64; 2]; N_OPTIMISED] = [
     [250.0, 2500.0],
     [1.0, 100.0],
@@ -36,7 +36,7 @@ pub const OPTIMISED_BOUNDS: [[f64; 2]; N_OPTIMISED] = [
     [0.1, 0.6],
 ];
 
-/// All parameters of the whole-body controller (SPEC §3.2, Table I).
+/// All parameters of the whole-body controller ([method §5.4](../../../docs/method.md#54-table-i-controller-parameters)).
 ///
 /// Defaults of the ten optimised parameters are the centre of their search box
 /// ([`OPTIMISED_BOUNDS`]), i.e. the normalised genome 0.5 everywhere, except where noted.

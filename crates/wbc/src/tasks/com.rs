@@ -1,6 +1,6 @@
 //! Horizontal centre-of-mass task. The x reference is normalised on the support polygon's
 //! anterior–posterior extent (−1 heel edge, 0 centre, +1 toe edge), y is the feet
-//! midpoint (SPEC §3.2).
+//! midpoint ([method §5.2](../../../../docs/method.md#52-tasks)).
 
 use dhm::Data;
 use nalgebra::{Isometry3, Point3, Vector2};

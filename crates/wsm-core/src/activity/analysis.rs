@@ -1,4 +1,4 @@
-//! Analysis series of SPEC §6: back flexion (REBA trunk flexion), CoM stability margin,
+//! Analysis series ([method §8.5](../../../../docs/method.md#85-time-series-of-one-behaviour)): back flexion (REBA trunk flexion), CoM stability margin,
 //! normalised joint torques.
 
 use dhm::{Data, Model};

@@ -1,4 +1,4 @@
-//! Costs of SPEC §4: ε_p, ε_r, C_perf, f_perf, f_ergo, f_suit.
+//! Costs ([method §6](../../../../docs/method.md#6-costs)): ε_p, ε_r, C_perf, f_perf, f_ergo, f_suit.
 
 use serde::{Deserialize, Serialize};
 

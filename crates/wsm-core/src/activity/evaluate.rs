@@ -489,7 +489,7 @@ impl Run<'_> {
     /// The feet as the physics moves them: records the largest slide and tilt, and ends
     /// the activity as a fall when a sole has rolled over (tilt beyond
     /// `thresholds.foot_tilt_deg`) or lifted (beyond `thresholds.foot_lift`): the flat
-    /// foot contacts the controller relies on are lost (SPEC §4, "feet lose contact").
+    /// foot contacts the controller relies on are lost ([method §4.7](../../../../docs/method.md#47-early-terminations): "feet lose contact").
     fn check_feet(&mut self, physics: &PhysicsHuman, soles: &Soles, t: f64) -> Result<(), Ended> {
         let th = &self.scenario.thresholds;
         for (k, side) in ["left", "right"].into_iter().enumerate() {
@@ -527,7 +527,7 @@ impl Run<'_> {
         Ok(())
     }
 
-    /// Ends the activity when a lower-body segment touches the conveyor (SPEC §3.1: the
+    /// Ends the activity when a lower-body segment touches the conveyor ([method §3.5](../../../../docs/method.md#35-contact-with-the-conveyor-belt): the
     /// worker may not lean on the belt with the legs or hips) or the worker falls; the
     /// upper body's and the tool's contacts with the belt are allowed and accumulated over
     /// `dt` (0 during the contact settle).

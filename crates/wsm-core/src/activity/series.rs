@@ -1,4 +1,4 @@
-//! Time series of one evaluation (SPEC §6), sampled every `simulation.record_every` steps.
+//! Time series of one evaluation ([method §8.5](../../../../docs/method.md#85-time-series-of-one-behaviour)), sampled every `simulation.record_every` steps.
 
 use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};

@@ -1,4 +1,4 @@
-//! `wsm campaign`: a population-wide optimisation of the activity (SPEC §5–6) and its
+//! `wsm campaign`: a population-wide optimisation of the activity ([method §7](../../../docs/method.md#7-behaviour-adaptation), [§8](../../../docs/method.md#8-outputs)) and its
 //! run directory.
 //!
 //! Data flow: scenario → [`ActivityEvaluator`] (crates/mtme's `Evaluator`) → optimiser
@@ -12,7 +12,7 @@
 //! | `checkpoint.json` | optimiser, RNG, archive, log (atomic, every `campaign.checkpoint_every` evaluations and at the end) |
 //! | `archive.csv`, `archive.json` | per morphology: status, f_suit, f_perf, f_ergo, ε_p, ε_r, termination, parameters (physical units) |
 //! | `log.csv` | per batch: evaluations, fill, fail rate, cost statistics, t_size |
-//! | `suitability_map.png`, `.svg`, `fail_rate.png`, `parameter_maps.png` | SPEC §6 figures |
+//! | `suitability_map.png`, `.svg`, `fail_rate.png`, `parameter_maps.png` | the figures of [method §8](../../../docs/method.md#8-outputs) |
 //! | `best_<which>.mcap` | recordings of the best behaviour of the smallest / largest / middle morphology |
 
 mod evaluator;

@@ -1,4 +1,4 @@
-//! Campaign outputs (SPEC §6): machine-readable archives and logs, the suitability map,
+//! Campaign outputs ([method §8](../../../../docs/method.md#8-outputs)): machine-readable archives and logs, the suitability map,
 //! progress curves, parameter maps, time-series plots and the comparison of two runs.
 //!
 //! * Every file is written atomically ([`write_atomic`]): a temporary file in the same

@@ -38,7 +38,7 @@ pub struct Xyz {
     pub z: f64,
 }
 
-/// One `/analysis` message (SPEC §6 series at one sample).
+/// One `/analysis` message (the series of [method §8.5](../../../../docs/method.md#85-time-series-of-one-behaviour) at one sample).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AnalysisMessage {
     /// Time [s].

@@ -65,7 +65,7 @@ fn demo_q(model: &Model, s: f64) -> DVector<f64> {
 }
 
 /// The demo behaviour sampled at `rate_hz` for `duration_s` (at least one sample), with
-/// gravity torques as the applied torques and the analysis series of SPEC §6 computed as
+/// gravity torques as the applied torques and the analysis series ([method §8.5](../../../../docs/method.md#85-time-series-of-one-behaviour)) computed as
 /// the activity computes them. The tool is held at the `right_grip` frame.
 pub fn demo_series(model: &Model, duration_s: f64, rate_hz: f64) -> TimeSeries {
     let n = ((duration_s * rate_hz).round() as usize).max(1);

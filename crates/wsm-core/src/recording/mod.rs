@@ -1,4 +1,4 @@
-//! MCAP recordings of behaviours, openable in Foxglove (SPEC §6).
+//! MCAP recordings of behaviours, openable in Foxglove ([method §8.6](../../../../docs/method.md#86-recordings)).
 //!
 //! [`write_mcap`] turns the [`TimeSeries`] of one evaluation into an MCAP file that a person
 //! replays in 3D in Foxglove (open the file, add a 3D panel with display frame `world`, and

@@ -162,7 +162,7 @@ fn default_gaze_shift() -> f64 {
     0.8
 }
 
-/// Thresholds and penalties of SPEC §4.
+/// Thresholds and penalties ([method §6](../../../../docs/method.md#6-costs), [§4.7](../../../../docs/method.md#47-early-terminations)).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Thresholds {
@@ -249,7 +249,7 @@ pub struct Population {
 pub type Range = [f64; 2];
 
 /// Search space of the 10 optimised parameters of Table I (physical units); genomes in
-/// [0, 1]^10 map linearly onto these ranges. Defaults: SPEC Table I.
+/// [0, 1]^10 map linearly onto these ranges. Defaults: Table I ([method §5.4](../../../../docs/method.md#54-table-i-controller-parameters)).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Search {
