@@ -56,11 +56,16 @@ cargo clippy --workspace --all-targets --release --locked -- -D warnings 2>&1 | 
 # --workspace covers every member; wsm-py has no Rust test target (see its Cargo.toml):
 # it is built by maturin below and tested from Python.
 rust_rc=0
-step "cargo test --workspace --release --locked"
-cargo test --workspace --release --locked 2>&1 | tee "$LOG_DIR/cargo.log" || rust_rc=$?
+step "cargo test --workspace --release --locked --no-fail-fast"
+cargo test --workspace --release --locked --no-fail-fast 2>&1 | tee "$LOG_DIR/cargo.log" || rust_rc=$?
 
 # --- Python -----------------------------------------------------------------------------
 py_rc=0
+# Lints of the package sources (settings: [tool.ruff] and [tool.mypy] in pyproject.toml).
+step "python -m ruff check python/"
+"$PY" -m ruff check python/ 2>&1 | tail -n 40 || py_rc=1
+step "python -m mypy python/wsm"
+"$PY" -m mypy python/wsm 2>&1 | tail -n 40 || py_rc=1
 step "building and installing the wheel (pip install .)"
 # --locked: the wheel is built from the committed Cargo.lock, like the Rust tests.
 if MATURIN_PEP517_ARGS="--locked" "$PY" -m pip install --quiet --force-reinstall --no-deps . \

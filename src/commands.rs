@@ -261,6 +261,8 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
             scenario.population.bmis = wsm_core::scenario::Axis::List(args.bmis.clone());
             scenario.campaign.checkpoint_every = 100;
             scenario.campaign.record.clear();
+            // A reference is intensive and exact: every evaluation runs to its end.
+            scenario.simulation.stop_when_infeasible = false;
             scenario
                 .validate()
                 .map_err(|(k, m)| format!("panel: `{k}`: {m}"))?;

@@ -373,7 +373,10 @@ fn rewriting_replaces_the_file_atomically() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert_eq!(names, ["demo.mcap"], "no temporary file left");
-    let r = recording::write_mcap(&dir.join("missing/x.mcap"), &m, &[], None, &short);
+    // A missing directory is created; a device is refused (not replaced by a file).
+    recording::write_mcap(&dir.join("missing/x.mcap"), &m, &[], None, &short).unwrap();
+    assert!(dir.join("missing/x.mcap").is_file());
+    let r = recording::write_mcap(std::path::Path::new("/dev/null"), &m, &[], None, &short);
     assert!(matches!(r, Err(RecordingError::Io { .. })));
 }
 

@@ -5,15 +5,18 @@ without copying; wrong types become :class:`ValueError`."""
 from __future__ import annotations
 
 import os
-from typing import Any, Union
+from typing import Any, Mapping, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
 
+from . import _native
+
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
-BoolArray = npt.NDArray[np.bool_]
 PathLike = Union[str, "os.PathLike[str]"]
+#: What every function taking a scenario accepts: a scenario, a file path or a dict.
+ScenarioLike = Union["_native.Scenario", PathLike, Mapping[str, Any]]
 
 
 def f64(x: Any, what: str = "array") -> FloatArray:
@@ -43,15 +46,7 @@ def i64(x: Any, what: str = "array") -> IntArray:
     return np.require(a, np.int64, ["C", "A"])
 
 
-def boolean(x: Any, what: str = "array") -> BoolArray:
-    """``x`` as a C-contiguous bool array."""
-    try:
-        return np.require(x, np.bool_, ["C", "A"])
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"{what} must be an array of booleans: {e}") from None
-
-
-def optional_threads(threads: Any) -> Union[int, None]:
+def optional_threads(threads: Any) -> Optional[int]:
     """``threads`` as None (all cores) or a positive int."""
     if threads is None:
         return None
@@ -60,16 +55,12 @@ def optional_threads(threads: Any) -> Union[int, None]:
     return int(threads)
 
 
-def non_negative_int(x: Any, what: str) -> int:
-    """``x`` as a non-negative Python int."""
-    if isinstance(x, bool) or not isinstance(x, (int, np.integer)) or x < 0:
-        raise ValueError(f"{what} must be a non-negative integer, got {x!r}")
-    return int(x)
-
-
 def fspath(p: Any, what: str = "path") -> str:
     """``p`` (str or path-like) as a str."""
     try:
-        return os.fspath(p)
+        s = os.fspath(p)
     except TypeError:
-        raise ValueError(f"{what} must be a str or path-like, got {p!r}") from None
+        s = None
+    if not isinstance(s, str):
+        raise ValueError(f"{what} must be a str or path-like, got {p!r}")
+    return s

@@ -16,46 +16,42 @@ from __future__ import annotations
 import functools
 import math
 import sys
-from typing import Any, List, Optional, Union
+from typing import Any, List, Optional
 
-import numpy as np
-
-from ._campaign import Algorithm, Campaign
-from ._evaluate import BatchResult, evaluate_batch
-from ._scenario import Scenario, as_scenario
-from ._util import PathLike, optional_threads
+from . import _native
+from ._campaign import Algorithm
+from ._evaluate import evaluate_batch
+from ._util import ScenarioLike, optional_threads
 from .optimizers import Optimizer
 
 __all__ = ["run_campaign", "evaluate_chunk"]
 
 
 @functools.lru_cache(maxsize=8)
-def _scenario(text: str) -> Scenario:
+def _scenario(text: str) -> _native.Scenario:
     """The scenario of ``text``, parsed once per worker process."""
-    return Scenario.from_toml_str(text, "<distributed>")
+    return _native.Scenario.from_toml_str(text, "<distributed>")
 
 
 def evaluate_chunk(
     scenario_toml: str, genomes: Any, tasks: Any, threads: Optional[int] = 1
-) -> BatchResult:
+) -> _native.BatchResult:
     """Evaluates a chunk of candidates on a worker: ``genomes`` (n, 10) on morphologies
     ``tasks`` (n,) of the scenario given as TOML text, on ``threads`` threads (default 1:
     one Dask worker thread, one evaluation thread). See :func:`wsm.evaluate_batch`."""
-    g = np.require(genomes, np.float64, ["C", "A"])
-    t = np.require(tasks, np.int64, ["C", "A"])
-    return evaluate_batch(_scenario(scenario_toml), g, t, threads=threads)
+    return evaluate_batch(_scenario(scenario_toml), genomes, tasks, threads=threads)
 
 
 def _worker_threads(client: Any) -> int:
     """Total number of worker threads of the cluster (at least 1)."""
     try:
-        return max(1, sum(client.nthreads().values()))
+        return max(1, int(sum(client.nthreads().values())))
     except Exception:  # noqa: BLE001 - any client-like object without nthreads()
         return 1
 
 
 def run_campaign(
-    scenario: Union[Scenario, PathLike],
+    scenario: ScenarioLike,
     client: Any,
     algorithm: Optional[Algorithm] = None,
     evaluations: Optional[int] = None,
@@ -63,7 +59,7 @@ def run_campaign(
     chunk_size: Optional[int] = None,
     threads_per_chunk: Optional[int] = 1,
     progress: bool = False,
-) -> Campaign:
+) -> _native.Campaign:
     """Runs a campaign with the evaluations on a Dask cluster.
 
     ``client`` is a ``distributed.Client``; ``algorithm``, ``evaluations`` and ``seed``
@@ -74,7 +70,7 @@ def run_campaign(
     prints one line per batch on stderr. Returns the :class:`~wsm.Campaign`, identical to
     a local run with the same seed.
     """
-    s = as_scenario(scenario)
+    s = _native.as_scenario(scenario)
     opt = Optimizer(s, algorithm, seed, evaluations)
     text = s.to_toml()
     threads = optional_threads(threads_per_chunk)
@@ -97,13 +93,12 @@ def run_campaign(
             [threads] * len(starts),
             pure=False,
         )
-        parts: List[BatchResult] = client.gather(futures)
-        report = opt.tell(BatchResult.concatenate(parts))
+        parts: List[_native.BatchResult] = client.gather(futures)
+        report = opt.tell(_native.BatchResult.concatenate(parts))
         if progress:
-            log = opt.log
             print(
                 f"{opt.evaluations}/{opt.budget} evaluations, {report.improvements} "
-                f"improvements, fail rate {100 * log['fail_rate'][-1]:.0f} %",
+                f"improvements, fail rate {100 * opt.log['fail_rate'][-1]:.0f} %",
                 file=sys.stderr,
             )
     return opt.campaign()

@@ -16,30 +16,35 @@ from __future__ import annotations
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
+import numpy.typing as npt
 
-from ._campaign import Archive, Campaign
-from ._evaluate import EvaluationResult
+from . import _native
+from ._native import Archive, Campaign, EvaluationResult
 
 __all__ = ["suitability_map", "fail_rate", "parameter_maps", "time_series"]
 
-# Colour ramps of src/outputs/color.rs.
-_RED = [(254, 204, 187), (246, 120, 94), (203, 24, 29)]
-_GREEN = [(199, 233, 192), (116, 196, 118), (0, 100, 40)]
-_TERMINATED = (95, 12, 12)
-_TERMINATED_HATCH = (150, 45, 45)
-_TERMINATED_MARK = (240, 140, 140)
-_NOT_EVALUATED = (175, 175, 175)
-_CONTOUR = (20, 20, 70)
+_RGB = Tuple[float, float, float]
+
+# Fixed colours of the map cells. The Rust figures' own (crates/wsm-core/src/outputs/
+# color.rs) are crate-private there; the colour *scales* come from the extension.
+_TERMINATED: _RGB = (95 / 255, 12 / 255, 12 / 255)
+_TERMINATED_HATCH: _RGB = (150 / 255, 45 / 255, 45 / 255)
+_TERMINATED_MARK: _RGB = (240 / 255, 140 / 255, 140 / 255)
+_NOT_EVALUATED: _RGB = (175 / 255, 175 / 255, 175 / 255)
+_CONTOUR: _RGB = (20 / 255, 20 / 255, 70 / 255)
 
 
-def _rgb(c: Tuple[int, int, int]) -> Tuple[float, float, float]:
-    return (c[0] / 255.0, c[1] / 255.0, c[2] / 255.0)
+def _cmap(name: str) -> Any:
+    """The Rust figures' colour scale ``name`` (green, red, viridis) as a colormap."""
+    from matplotlib.colors import ListedColormap
+
+    return ListedColormap(_native.colour_scale(name, 256) / 255.0, name=f"wsm_{name}")
 
 
-def _cmap(name: str, ramp: Sequence[Tuple[int, int, int]]) -> Any:
-    from matplotlib.colors import LinearSegmentedColormap
-
-    return LinearSegmentedColormap.from_list(name, [_rgb(c) for c in ramp])
+def _colour(name: str, t: float) -> _RGB:
+    """The colour at ``t`` in [0, 1] of the scale ``name``."""
+    c = _native.colour_scale(name, 101)[int(round(100 * t))] / 255.0
+    return (float(c[0]), float(c[1]), float(c[2]))
 
 
 def _new_axes(ax: Any, figsize: Tuple[float, float]) -> Any:
@@ -59,7 +64,7 @@ def _archive(x: Union[Campaign, Archive]) -> Archive:
     raise ValueError(f"expected a wsm.Campaign or a wsm.Archive, got {type(x).__name__}")
 
 
-def _norm(values: np.ndarray) -> Any:
+def _norm(values: npt.NDArray[np.float64]) -> Any:
     """A Normalize over the finite ``values`` (a unit range when there are none)."""
     from matplotlib.colors import Normalize
 
@@ -75,7 +80,10 @@ def _norm(values: np.ndarray) -> Any:
 def _grid_axes(ax: Any, a: Archive) -> None:
     """BMI columns left to right, height rows bottom to top; ticks at cell centres."""
     nh, nb = len(a.heights), len(a.bmis)
-    every = lambda n: max(1, -(-n // 15))  # noqa: E731
+
+    def every(n: int) -> int:
+        return max(1, -(-n // 15))
+
     ax.set_xticks(range(0, nb, every(nb)))
     ax.set_xticklabels([f"{b:g}" for b in a.bmis[:: every(nb)]])
     ax.set_yticks(range(0, nh, every(nh)))
@@ -110,12 +118,12 @@ def suitability_map(
     status = a.grid("status")
     ergo = np.where(status == "suitable", a.grid("f_ergo"), np.nan)
     perf = np.where(status == "inaccurate", a.grid("f_perf"), np.nan)
-    greens, reds = _cmap("wsm_green", _GREEN), _cmap("wsm_red", _RED)
+    greens, reds = _cmap("green"), _cmap("red")
     ergo_norm, perf_norm = _norm(ergo), _norm(perf)
     x = np.arange(nb + 1) - 0.5
     y = np.arange(nh + 1) - 0.5
-    base = np.full((nh, nb, 3), _rgb(_NOT_EVALUATED))
-    base[status == "terminated"] = _rgb(_TERMINATED)
+    base = np.full((nh, nb, 3), _NOT_EVALUATED)
+    base[status == "terminated"] = _TERMINATED
     ax.pcolormesh(x, y, base, shading="flat")
     m_ergo = ax.pcolormesh(x, y, np.ma.masked_invalid(ergo), cmap=greens, norm=ergo_norm,
                            shading="flat", edgecolors="white", linewidth=0.5)
@@ -123,8 +131,8 @@ def suitability_map(
                            shading="flat", edgecolors="white", linewidth=0.5)
     for i, j in zip(*np.nonzero(status == "terminated")):
         ax.add_patch(mpatches.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, hatch="///",
-                                        edgecolor=_rgb(_TERMINATED_HATCH), linewidth=0))
-        ax.plot([j], [i], marker="x", color=_rgb(_TERMINATED_MARK), markersize=8, mew=2)
+                                        edgecolor=_TERMINATED_HATCH, linewidth=0))
+        ax.plot([j], [i], marker="x", color=_TERMINATED_MARK, markersize=8, mew=2)
     levels: List[float] = []
     suitable = ergo[np.isfinite(ergo)]
     if contours and suitable.size >= 2 and nh >= 2 and nb >= 2:
@@ -134,7 +142,7 @@ def suitability_map(
                 levels.append(v)
         if levels:
             cs = ax.contour(np.arange(nb), np.arange(nh), np.ma.masked_invalid(ergo),
-                            levels=levels, colors=[_rgb(_CONTOUR)], linewidths=1.5)
+                            levels=levels, colors=[_CONTOUR], linewidths=1.5)
             labels = {lv: f"p{p:g}" for lv, p in zip(levels, percentiles)}
             ax.clabel(cs, fmt=lambda v: labels.get(v, f"{v:.3g}"), fontsize=8)
     _grid_axes(ax, a)
@@ -151,15 +159,15 @@ def suitability_map(
         cb = fig.colorbar(m_ergo, ax=ax, fraction=0.05, pad=0.02)
         cb.set_label("f_ergo (M_p+)")
         for lv in levels:
-            cb.ax.axhline(lv, color=_rgb(_CONTOUR), linewidth=1.5)
+            cb.ax.axhline(lv, color=_CONTOUR, linewidth=1.5)
         cb2 = fig.colorbar(m_perf, ax=ax, fraction=0.05, pad=0.08)
         cb2.set_label("f_perf (M_p−, inaccurate)")
     handles = [
-        mpatches.Patch(color=_rgb(_GREEN[1]), label="suitable (M_p+)"),
-        mpatches.Patch(color=_rgb(_RED[1]), label="inaccurate (M_p−)"),
-        mpatches.Patch(facecolor=_rgb(_TERMINATED), hatch="///",
-                       edgecolor=_rgb(_TERMINATED_HATCH), label="terminated"),
-        mpatches.Patch(color=_rgb(_NOT_EVALUATED), label="not evaluated"),
+        mpatches.Patch(color=_colour("green", 0.5), label="suitable (M_p+)"),
+        mpatches.Patch(color=_colour("red", 0.5), label="inaccurate (M_p−)"),
+        mpatches.Patch(facecolor=_TERMINATED, hatch="///",
+                       edgecolor=_TERMINATED_HATCH, label="terminated"),
+        mpatches.Patch(color=_NOT_EVALUATED, label="not evaluated"),
     ]
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4,
               fontsize=8, frameon=False)
@@ -242,9 +250,8 @@ def parameter_maps(campaign: Union[Campaign, Archive], fig: Any = None,
     ncols = 5
     nrows = -(-len(names) // ncols)
     axes = fig.subplots(nrows, ncols, squeeze=False)
-    import matplotlib as mpl
 
-    cmap = mpl.colormaps["viridis"].with_extremes(bad=_rgb(_NOT_EVALUATED))
+    cmap = _cmap("viridis").with_extremes(bad=_NOT_EVALUATED)
     status = a.grid("status")
     hide = status == "not_evaluated"
     if suitable_only:

@@ -51,11 +51,14 @@ def scenario_b():
 @pytest.fixture(scope="module")
 def small_scenario(scenario_b):
     """Scenario B on a 2 × 2 grid (heights 1.60, 1.85 m; BMIs 20, 28), without the MCAP
-    recordings of the best behaviours at the end of a campaign."""
+    recordings of the best behaviours at the end of a campaign, and without the seed
+    behaviours that every campaign evaluates first (so that the batches are the
+    optimiser's; see test_seeds_are_asked_first)."""
     d = scenario_b.to_dict()
     d["population"]["heights"] = {"min": 1.60, "max": 1.85, "count": 2}
     d["population"]["bmis"] = {"min": 20.0, "max": 28.0, "count": 2}
     d["campaign"]["record"] = []
+    d["search"]["seeds"] = []
     return wsm.Scenario.from_dict(d)
 
 
@@ -149,12 +152,12 @@ def test_scenario_round_trips(scenario_b):
     assert pickle.loads(pickle.dumps(scenario_b)) == scenario_b
     # Integers where the file has floats, tuples for lists, numpy scalars and arrays.
     d = scenario_b.to_dict()
-    d["conveyor"]["depth"] = 1
+    d["conveyor"]["length"] = 2
     d["holes"][0]["position"] = np.array([0.8, 0.1, 1.0])
     d["thresholds"]["eps_p"] = np.float64(0.04)
     d["population"]["heights"] = (1.6, 1.7)
     s = wsm.Scenario.from_dict(d)
-    assert s.to_dict()["conveyor"]["depth"] == 1.0
+    assert s.to_dict()["conveyor"]["length"] == 2.0
     assert s.to_dict()["thresholds"]["eps_p"] == 0.04
     assert s.heights.tolist() == [1.6, 1.7]
     small = scenario_b.with_population((1.6, 1.8, 3), [20.0, 30.0])
@@ -213,6 +216,8 @@ def test_evaluate_known_good_meets_c_perf(known_good, scenario_b):
     for k, v in KNOWN_GOOD.items():
         assert r.parameters[k] == pytest.approx(v, rel=1e-12, abs=1e-12)
     assert r.parameters["feet_dx"] == pytest.approx(0.0, abs=1e-12), "unset: centre"
+    assert r.belt_contact_time >= 0.0 and r.belt_peak_force >= 0.0
+    assert r.belt_force.shape == r.t.shape and r.belt_force.max() <= r.belt_peak_force
 
 
 def test_evaluate_time_series(known_good):
@@ -234,6 +239,10 @@ def test_evaluate_time_series(known_good):
     assert np.all((r.com[:, 2] > 0.7) & (r.com[:, 2] < 1.3))
     # The hold phases track the holes to within the tolerance.
     assert np.median(r.tracking_error) < 0.05
+    # Results pickle exactly (to and from worker processes).
+    again = pickle.loads(pickle.dumps(r))
+    assert again.f_suit == r.f_suit and again.eps_p == r.eps_p and again.status == r.status
+    assert np.array_equal(again.q, r.q) and again.parameters == r.parameters
 
 
 def test_evaluate_recording(known_good):
@@ -276,6 +285,9 @@ def test_evaluate_batch_releases_the_gil_and_matches_evaluate(scenario_b, known_
     assert r.eps_p[0] == known_good.eps_p and r.eps_r[0] == known_good.eps_r
     assert r.termination.tolist() == [None] and r.error.tolist() == [None]
     assert r.simulated[0] == known_good.simulated
+    assert r.belt_contact_time[0] == known_good.belt_contact_time
+    assert r.belt_peak_force[0] == known_good.belt_peak_force
+    assert r.secondary[0] == -known_good.simulated
 
 
 def test_bad_input_raises_value_error(small_scenario, tmp_path):
@@ -287,9 +299,9 @@ def test_bad_input_raises_value_error(small_scenario, tmp_path):
         wsm.evaluate(s, 1.75, float("nan"))
     with pytest.raises(ValueError, match="numbers"):
         wsm.evaluate(s, "tall", 24.0)
-    with pytest.raises(ValueError, match="unknown parameter 'posture'"):
+    with pytest.raises(ValueError, match="unknown parameter .posture."):
         wsm.evaluate(s, 1.75, 24.0, {"posture": 300})
-    with pytest.raises(ValueError, match="outside its search range"):
+    with pytest.raises(ValueError, match="outside its range"):
         wsm.evaluate(s, 1.75, 24.0, {"posture_gain": 100})
     with pytest.raises(ValueError, match=r"shape \(10,\)"):
         wsm.evaluate(s, 1.75, 24.0, np.full(9, 0.5))
@@ -388,6 +400,26 @@ def test_tell_with_custom_costs(small_scenario):
     assert a.fail_rate() == np.mean(a.status != "suitable") == opt.log["fail_rate"][-1]
 
 
+def test_seeds_are_asked_first(scenario_b):
+    """As in a campaign, the scenario's seed behaviours come first, on every morphology,
+    then the optimiser's batches (custom costs: no simulation)."""
+    s = scenario_b.with_population([1.6, 1.85], [20.0, 28.0])
+    opt = wsm.optimizers.Random(s, seed=2, budget=6, batch_size=2)
+    genomes, tasks = opt.ask()
+    assert tasks.tolist() == [0, 1, 2, 3]
+    assert np.array_equal(genomes, np.tile(s.genome_of(KNOWN_GOOD), (4, 1)))
+    assert opt.tell(np.ones(4), np.ones(4, bool)).improvements == 4
+    genomes, tasks = opt.ask()
+    assert len(tasks) == 2
+    opt.tell(np.zeros(2), np.ones(2, bool))
+    assert opt.finished and opt.log["batch_evaluations"].tolist() == [4, 2]
+
+
+def test_namespace_exports_what_all_lists():
+    assert {n for n in dir(wsm) if not n.startswith("_")} == set(wsm.__all__) - {"__version__"}
+    assert wsm.ALGORITHMS == sorted(wsm.optimizers.CLASSES, key=wsm.ALGORITHMS.index)
+
+
 def test_tell_checks_its_input(small_scenario):
     opt = wsm.optimizers.MTME(small_scenario, seed=1, budget=10, init_batch_size=4)
     genomes, tasks = opt.ask()
@@ -472,6 +504,7 @@ def test_run_campaign_arrays(reference):
     for f in ("height", "bmi", "f_suit", "f_perf", "f_ergo", "eps_p", "eps_r"):
         assert getattr(a, f).shape == (n,) and getattr(a, f).dtype == np.float64, f
     assert a.parameters.shape == (n, 10) and a.parameters.dtype == np.float64
+    assert a.belt_contact_time.shape == a.belt_peak_force.shape == (n,)
     assert a.genomes.shape == (n, 10)
     assert a.found_at.dtype == np.int64 and np.all((a.found_at >= 1) & (a.found_at <= BUDGET))
     assert a.status.dtype.kind == "U" and a.termination.dtype == object

@@ -22,7 +22,9 @@ BUDGET, SEED, CHUNK = 12, 7, 3
 
 @pytest.fixture(scope="module")
 def small_scenario():
-    s = wsm.Scenario.from_toml(ROOT / "assets" / "scenario_b.toml")
+    d = wsm.Scenario.from_toml(ROOT / "assets" / "scenario_b.toml").to_dict()
+    d["search"]["seeds"] = []  # the optimiser's batches only (as test_api's small_scenario)
+    s = wsm.Scenario.from_dict(d)
     return s.with_population(heights=(1.60, 1.85, 2), bmis=(20.0, 28.0, 2))
 
 

@@ -221,7 +221,7 @@ def calls(model, q, v, a):
 def test_wrong_lengths_raise_value_error(model, state, facade) -> None:
     q, v, a = state
     m = model if facade else model._m
-    for name, f in calls(m, q, v, a):
+    for _name, f in calls(m, q, v, a):
         with pytest.raises(ValueError, match="shape"):
             f(q[:-1], v, a)
         with pytest.raises(ValueError, match="shape"):
@@ -241,7 +241,7 @@ def test_non_finite_values_raise_value_error(model, state, facade) -> None:
     q, v, a = state
     m = model if facade else model._m
     for bad in (np.nan, np.inf, -np.inf):
-        for name, f in calls(m, q, v, a):
+        for _name, f in calls(m, q, v, a):
             qb = q.copy()
             qb[20] = bad
             with pytest.raises(ValueError, match="finite"):
@@ -263,7 +263,7 @@ def test_non_unit_quaternion_raises_value_error(model, state, facade) -> None:
     for scale in (0.0, 0.5, 1.0 + 1e-3):
         qb = q.copy()
         qb[3:7] *= scale
-        for name, f in calls(m, q, v, a):
+        for _name, f in calls(m, q, v, a):
             with pytest.raises(ValueError, match="quaternion"):
                 f(qb, v, a)
 

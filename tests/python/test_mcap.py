@@ -38,10 +38,16 @@ def recording(tmp_path_factory):
     cmd = [cargo, "run", "--release", "--locked", "--quiet", "--example", "record_demo",
            "--", str(out), str(DURATION_S), str(RATE_HZ)]
     subprocess.run(cmd, cwd=ROOT, check=True, timeout=3600)
+    return decode(out)
+
+
+def decode(path):
+    """Every message of the MCAP file `path`, decoded (CRCs validated): `messages` (topic ->
+    [(log_time, message)]), `channels` (topic -> encodings and schema) and `summary`."""
     protobuf = DecoderFactory()
     messages = defaultdict(list)
     channels = {}
-    with open(out, "rb") as f:
+    with open(path, "rb") as f:
         reader = make_reader(f, validate_crcs=True)
         summary = reader.get_summary()
         for schema, channel, message in reader.iter_messages(log_time_order=False):
@@ -140,19 +146,7 @@ def simulated(tmp_path_factory):
            "scenario_b.toml", "--height", "1.75", "--bmi", "24", "--params", SIMULATED,
            "--record", str(out)]
     subprocess.run(cmd, cwd=ROOT, check=True, timeout=3600)
-    protobuf = DecoderFactory()
-    messages = defaultdict(list)
-    channels = {}
-    with open(out, "rb") as f:
-        reader = make_reader(f, validate_crcs=True)
-        for schema, channel, message in reader.iter_messages(log_time_order=False):
-            channels[channel.topic] = (channel.message_encoding, schema.name, schema.encoding)
-            if channel.message_encoding == "json":
-                decoded = json.loads(message.data)
-            else:
-                decoded = protobuf.decoder_for(channel.message_encoding, schema)(message.data)
-            messages[channel.topic].append((message.log_time, decoded))
-    return {"messages": messages, "channels": channels}
+    return decode(out)
 
 
 def test_simulated_recording_has_every_channel_and_the_tool_reaches_the_holes(simulated):

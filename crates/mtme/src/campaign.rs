@@ -182,7 +182,78 @@ impl<O> CampaignState<O> {
     }
 }
 
+/// A batch of a campaign ([`CampaignState::next_batch`]): candidates to evaluate, and
+/// whether they are seeds (injected when recorded) or the optimiser's (told).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignBatch {
+    /// The candidates, in order.
+    pub candidates: Vec<Candidate>,
+    /// Whether they are seeds.
+    pub seeds: bool,
+}
+
 impl<O> CampaignState<O> {
+    /// The next batch: the next [`SEED_BATCH`] seeds while some are left, else the
+    /// optimiser's `ask`, truncated to the remaining budget. `None` when the campaign is
+    /// over (budget spent, or the optimiser has nothing left to propose; `finished` is then
+    /// set). Asking again before recording returns the same batch. What
+    /// [`continue_campaign`] does at every step, for drivers that evaluate batches
+    /// themselves (the Python bindings, a cluster).
+    pub fn next_batch<M: Meta>(&mut self) -> Option<CampaignBatch>
+    where
+        O: Optimizer<M>,
+    {
+        let done = self.optimizer.evaluations();
+        if done >= self.budget {
+            self.finished = true;
+            return None;
+        }
+        let seeds = self.seeds_done < self.seeds.len();
+        let mut candidates = if seeds {
+            let end = (self.seeds_done + SEED_BATCH).min(self.seeds.len());
+            self.seeds[self.seeds_done..end].to_vec()
+        } else {
+            self.optimizer.ask()
+        };
+        if candidates.is_empty() {
+            self.finished = true;
+            return None;
+        }
+        candidates.truncate(usize::try_from(self.budget - done).unwrap_or(usize::MAX));
+        Some(CampaignBatch { candidates, seeds })
+    }
+
+    /// Records the results of `batch` (from [`Self::next_batch`]), in order: a seed batch
+    /// is injected into the optimiser's archive, the optimiser's batch told to it; then
+    /// the batch is logged ([`Self::record_batch`]) and `finished` set when the budget is
+    /// spent. Returns the log row and the tell report.
+    ///
+    /// # Errors
+    /// As [`Optimizer::tell`] / [`Optimizer::inject`] (a mismatched batch).
+    pub fn record_results<M: Meta>(
+        &mut self,
+        batch: &CampaignBatch,
+        results: Vec<Evaluation<M>>,
+    ) -> Result<(LogRow, TellReport), MtmeError>
+    where
+        O: Optimizer<M>,
+    {
+        let n = results.len().min(batch.candidates.len());
+        let report = if batch.seeds {
+            let report = self.optimizer.inject(&batch.candidates[..n], results)?;
+            self.seeds_done += n;
+            report
+        } else {
+            self.optimizer
+                .tell(batch.candidates[..n].to_vec(), results)?
+        };
+        let row = self.record_batch(&report);
+        if self.evaluations >= self.budget {
+            self.finished = true;
+        }
+        Ok((row, report))
+    }
+
     /// A campaign that has not started.
     pub fn new(optimizer: O, budget: u64) -> Self {
         Self::with_seeds(optimizer, budget, Vec::new())
@@ -314,28 +385,16 @@ where
     let mut next_checkpoint = every.map(|n| (state.optimizer.evaluations() / n + 1) * n);
     loop {
         let done = state.optimizer.evaluations();
-        if done >= state.budget {
-            state.finished = true;
+        if done < state.budget && options.stop_after.is_some_and(|s| done >= s) {
             break;
         }
-        if options.stop_after.is_some_and(|s| done >= s) {
+        let Some(batch) = state.next_batch() else {
             break;
-        }
-        let seeding = state.seeds_done < state.seeds.len();
-        let mut batch = if seeding {
-            let end = (state.seeds_done + SEED_BATCH).min(state.seeds.len());
-            state.seeds[state.seeds_done..end].to_vec()
-        } else {
-            state.optimizer.ask()
         };
-        if batch.is_empty() {
-            state.finished = true;
-            break;
-        }
-        batch.truncate(usize::try_from(state.budget - done).unwrap_or(usize::MAX));
         let tick = progress.evaluation_done();
         let results = pool.install(|| {
             batch
+                .candidates
                 .par_iter()
                 .map(|c| {
                     let r = evaluate_safely(evaluator, c);
@@ -346,19 +405,13 @@ where
                 })
                 .collect::<Vec<_>>()
         });
-        let told = (batch.clone(), results.clone());
-        let report = if seeding {
-            state.seeds_done += batch.len();
-            state.optimizer.inject(&batch, results)?
-        } else {
-            state.optimizer.tell(batch, results)?
-        };
-        let row = state.record_batch(&report);
+        let told = results.clone();
+        let (row, _) = state.record_results(&batch, results)?;
         let stop = progress
             .on_batch(&BatchReport {
                 row: &row,
-                candidates: &told.0,
-                results: &told.1,
+                candidates: &batch.candidates,
+                results: &told,
                 archive: state.optimizer.archive(),
                 log: &state.log,
             })

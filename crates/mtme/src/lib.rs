@@ -83,8 +83,8 @@ pub use any::{ALGORITHM_NAMES, AlgorithmConfig, AnyOptimizer};
 pub use archive::{Archive, ArchiveStats, Elite};
 pub use bandit::Ucb1;
 pub use campaign::{
-    BatchReport, CampaignObserver, CampaignOptions, CampaignState, LogRow, SEED_BATCH,
-    continue_campaign, load_checkpoint, resume, run_campaign,
+    BatchReport, CampaignBatch, CampaignObserver, CampaignOptions, CampaignState, LogRow,
+    SEED_BATCH, continue_campaign, load_checkpoint, resume, run_campaign,
 };
 pub use cma_all::CmaAll;
 pub use cma_restarts::{CmaRestarts, CmaRestartsConfig};

@@ -8,6 +8,7 @@
 use numpy::{Element, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PySlice};
 
 /// A `ValueError` with a message.
 pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
@@ -36,15 +37,16 @@ fn describe(obj: &Bound<'_, PyAny>) -> String {
 }
 
 /// The shape and a row-major copy of a C-contiguous numpy array of element type `T`
-/// (`dtype` names it in messages).
+/// (`dtype` names it in messages, `shape` the expected shape, e.g. ` of shape (53,)`).
 fn array_of<T: Element + Copy>(
     obj: &Bound<'_, PyAny>,
     what: &str,
     dtype: &str,
+    shape: &str,
 ) -> PyResult<(Vec<usize>, Vec<T>)> {
     let arr = obj.cast::<PyArrayDyn<T>>().map_err(|_| {
         value_error(format!(
-            "{what} must be a numpy {dtype} array (native byte order), got {}",
+            "{what} must be a numpy {dtype} array (native byte order){shape}, got {}",
             describe(obj)
         ))
     })?;
@@ -87,10 +89,10 @@ pub(crate) fn f64_vector(
     what: &str,
     allow_non_finite: bool,
 ) -> PyResult<Vec<f64>> {
-    let (shape, v) = array_of::<f64>(obj, what, "float64")?;
+    let want = len.map_or("(n,)".to_string(), |n| format!("({n},)"));
+    let (shape, v) = array_of::<f64>(obj, what, "float64", &format!(" of shape {want}"))?;
     let ok = shape.len() == 1 && len.is_none_or(|n| shape[0] == n);
     if !ok {
-        let want = len.map_or("(n,)".to_string(), |n| format!("({n},)"));
         return Err(value_error(format!(
             "{what} must have shape {want}, got shape {shape:?}"
         )));
@@ -103,7 +105,7 @@ pub(crate) fn f64_vector(
 
 /// A 2-D `float64` array of shape (n, `cols`) with finite values, as rows.
 pub(crate) fn f64_rows(obj: &Bound<'_, PyAny>, cols: usize, what: &str) -> PyResult<Vec<Vec<f64>>> {
-    let (shape, v) = array_of::<f64>(obj, what, "float64")?;
+    let (shape, v) = array_of::<f64>(obj, what, "float64", &format!(" of shape (n, {cols})"))?;
     if shape.len() != 2 || shape[1] != cols {
         return Err(value_error(format!(
             "{what} must have shape (n, {cols}), got shape {shape:?}"
@@ -115,7 +117,7 @@ pub(crate) fn f64_rows(obj: &Bound<'_, PyAny>, cols: usize, what: &str) -> PyRes
 
 /// A 1-D `int64` array.
 pub(crate) fn i64_vector(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<i64>> {
-    let (shape, v) = array_of::<i64>(obj, what, "int64")?;
+    let (shape, v) = array_of::<i64>(obj, what, "int64", "")?;
     if shape.len() != 1 {
         return Err(value_error(format!(
             "{what} must be 1-D, got shape {shape:?}"
@@ -126,7 +128,7 @@ pub(crate) fn i64_vector(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<i64
 
 /// A 1-D `bool` array of length `len`.
 pub(crate) fn bool_vector(obj: &Bound<'_, PyAny>, len: usize, what: &str) -> PyResult<Vec<bool>> {
-    let (shape, v) = array_of::<bool>(obj, what, "bool")?;
+    let (shape, v) = array_of::<bool>(obj, what, "bool", "")?;
     if shape != [len] {
         return Err(value_error(format!(
             "{what} must have shape ({len},), got shape {shape:?}"
@@ -188,4 +190,64 @@ pub(crate) fn fixed_rows_out<'py, const N: usize>(
     numpy::ndarray::Array2::from_shape_vec((rows.len(), N), data)
         .expect("rows × N values")
         .into_pyarray(py)
+}
+
+/// `obj` through `numpy.require(obj, dtype, ["C", "A"])`: a C-contiguous, aligned array of
+/// `dtype`, copied only when needed (what lets the checks above take any array-like).
+pub(crate) fn require<'py>(
+    obj: &Bound<'py, PyAny>,
+    dtype: &str,
+    what: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let py = obj.py();
+    py.import("numpy")?
+        .call_method1("require", (obj, dtype, ["C", "A"]))
+        .map_err(|e| value_error(format!("{what} must be an array of numbers: {e}")))
+}
+
+/// An optional non-negative integer argument (`None` stays `None`); booleans, negative
+/// numbers and non-integers are a `ValueError` naming `what`.
+pub(crate) fn count(obj: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Option<u64>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let bad = || {
+        let repr = obj.repr().map_or_else(|_| "?".into(), |r| r.to_string());
+        value_error(format!("{what} must be a non-negative integer, got {repr}"))
+    };
+    if obj.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(bad());
+    }
+    let index = obj.call_method0("__index__").map_err(|_| bad())?;
+    index.extract::<u64>().map(Some).map_err(|_| bad())
+}
+
+/// A 1-D numpy array of str (dtype `<U…`).
+pub(crate) fn str_array<'py>(py: Python<'py>, items: &[&str]) -> PyResult<Bound<'py, PyAny>> {
+    let np = py.import("numpy")?;
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", np.getattr("str_")?)?;
+    np.call_method("array", (PyList::new(py, items)?,), Some(&kwargs))
+}
+
+/// A 1-D numpy object array of str or None.
+pub(crate) fn object_array<'py>(
+    py: Python<'py>,
+    items: &[Option<&str>],
+) -> PyResult<Bound<'py, PyAny>> {
+    let np = py.import("numpy")?;
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", "object")?;
+    let a = np.call_method("empty", (items.len(),), Some(&kwargs))?;
+    a.set_item(PySlice::full(py), PyList::new(py, items)?)?;
+    Ok(a)
+}
+
+/// A new 1-D numpy array of the values of `items`.
+pub(crate) fn column<'py, T, E: Element>(
+    py: Python<'py>,
+    items: &[T],
+    f: impl Fn(&T) -> E,
+) -> Bound<'py, numpy::PyArray1<E>> {
+    numpy::PyArray1::from_vec(py, items.iter().map(f).collect())
 }

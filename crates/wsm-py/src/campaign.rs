@@ -1,179 +1,164 @@
-//! `run_campaign` (the `wsm campaign` driver, with or without a run directory) and
-//! `CampaignData` (a finished campaign: archive, log, progress curve; saved and loaded as
-//! a run directory).
+//! `run_campaign` (the `wsm campaign` driver, with or without a run directory), the
+//! [`PyCampaign`] it returns (archive, log, progress curve; saved and loaded as a run
+//! directory by wsm-core) and its [`Archive`]. The algorithm of a campaign is resolved
+//! here once for `run_campaign` and the ask/tell `Optimizer`.
 
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use numpy::{PyArray1, PyArray2};
-use pyo3::exceptions::PyOSError;
+use pyo3::exceptions::{PyAttributeError, PyFileNotFoundError, PyOSError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
-use wsm_core::campaign::{ActivityEvaluator, Campaign, CampaignConfig, CampaignOptimizer};
-use wsm_core::mtme::{AlgorithmConfig, ArchiveStats, CampaignOptions, LogRow, Optimizer};
-use wsm_core::outputs;
-use wsm_core::results::CampaignResults;
-use wsm_core::scenario::Scenario;
+use pyo3::types::{PyDict, PyMapping, PyString};
+use wsm_core::campaign::{Campaign, CampaignConfig, RunRecord};
+use wsm_core::mtme::{AlgorithmConfig, CampaignOptions, LogRow};
+use wsm_core::outputs::{LOG_COLUMNS, OutputError, status_counts};
+use wsm_core::results::{CampaignResults, MorphologyResult, Status};
+use wsm_core::scenario::{Scenario, Search};
 
-use crate::args::{fixed_rows_out, io_error, rows_out, value_error};
+use crate::args::{column, count, fixed_rows_out, object_array, rows_out, str_array, value_error};
 use crate::convert::py_to_toml;
 use crate::scenario::{N_PARAMS, PyScenario};
 
-/// Algorithm names (the scenario's `campaign.algorithm` values).
-pub(crate) const ALGORITHMS: [&str; 6] = wsm_core::mtme::ALGORITHM_NAMES;
-
-use wsm_core::outputs::LOG_COLUMNS;
-
-/// An algorithm given as a name (`mtme`, `random`, `cma-single`, `cma-all`) or as a dict
-/// `{"algorithm": name, **settings}` (e.g. `{"algorithm": "mtme", "batch_size": 20}`).
-pub(crate) fn algorithm_arg(obj: &Bound<'_, PyAny>) -> PyResult<AlgorithmConfig> {
-    if let Ok(name) = obj.extract::<String>() {
-        return AlgorithmConfig::named(&name).map_err(|e| value_error(e.to_string()));
-    }
-    let v = py_to_toml(obj, "algorithm")?;
-    if !v.is_table() {
-        return Err(value_error(format!(
-            "algorithm must be a name ({}) or a dict with an `algorithm` key and the \
-                 algorithm's settings",
-            ALGORITHMS.join(", ")
-        )));
-    }
-    v.try_into().map_err(|e: toml::de::Error| {
-        value_error(format!(
-            "invalid algorithm settings: {} (algorithms: {})",
-            e.message(),
-            ALGORITHMS.join(", ")
-        ))
-    })
-}
-
-/// The scenario as a campaign runs it: `[campaign]` overridden by the run's settings.
-pub(crate) fn resolved(s: &Scenario, algorithm: &str, evaluations: u64, seed: u64) -> Scenario {
-    let mut r = s.clone();
-    r.campaign.algorithm = algorithm.to_string();
-    r.campaign.evaluations = evaluations as usize;
-    r.campaign.seed = seed;
-    r
-}
-
-/// Name of an algorithm configuration (`mtme`, `random`, `cma-single`, `cma-all`).
-pub(crate) fn algorithm_name(c: &AlgorithmConfig) -> &'static str {
-    c.name()
-}
-
-/// A new campaign (not started) of `scenario` with `algorithm`.
-pub(crate) fn new_campaign(
+/// The algorithm of a campaign of `scenario`: `algorithm` is a name, a mapping of settings
+/// with an `"algorithm"` key, or `None` for the scenario's `[campaign]` algorithm;
+/// `settings` are added to it.
+pub(crate) fn algorithm_config(
     scenario: &Scenario,
-    algorithm: &AlgorithmConfig,
-    evaluations: u64,
-    seed: u64,
-) -> PyResult<Campaign> {
-    if evaluations == 0 {
+    algorithm: Option<&Bound<'_, PyAny>>,
+    settings: Option<&Bound<'_, PyDict>>,
+) -> PyResult<AlgorithmConfig> {
+    let names = wsm_core::mtme::ALGORITHM_NAMES.join(", ");
+    let mut table = toml::Table::new();
+    match algorithm.filter(|a| !a.is_none()) {
+        None => {
+            table.insert(
+                "algorithm".into(),
+                scenario.campaign.algorithm.clone().into(),
+            );
+        }
+        Some(a) if a.is_instance_of::<PyString>() => {
+            table.insert("algorithm".into(), a.extract::<String>()?.into());
+        }
+        Some(a) if a.cast::<PyMapping>().is_ok() => {
+            if let toml::Value::Table(t) = py_to_toml(a, "algorithm")? {
+                table = t;
+            }
+        }
+        Some(a) => {
+            return Err(value_error(format!(
+                "algorithm must be a name ({names}) or a dict of settings, got {a}"
+            )));
+        }
+    }
+    if let Some(s) = settings
+        && let toml::Value::Table(t) = py_to_toml(s, "")?
+    {
+        table.extend(t);
+    }
+    if table.len() == 1
+        && let Some(toml::Value::String(name)) = table.get("algorithm")
+    {
+        return AlgorithmConfig::named(name).map_err(|e| value_error(e.to_string()));
+    }
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| {
+            value_error(format!(
+                "invalid algorithm settings: {} (algorithms: {names})",
+                e.message()
+            ))
+        })
+}
+
+/// What a campaign runs: the scenario's `[campaign]` defaults overridden by the
+/// arguments given (`evaluations` must be at least 1, `threads` None or at least 1).
+pub(crate) fn campaign_config(
+    scenario: &Scenario,
+    algorithm: Option<&Bound<'_, PyAny>>,
+    settings: Option<&Bound<'_, PyDict>>,
+    evaluations: Option<&Bound<'_, PyAny>>,
+    seed: Option<&Bound<'_, PyAny>>,
+) -> PyResult<CampaignConfig> {
+    let mut c = CampaignConfig::from_scenario(scenario);
+    c.algorithm = algorithm_config(scenario, algorithm, settings)?;
+    c.evaluations = count(evaluations, "evaluations")?.unwrap_or(c.evaluations);
+    c.seed = count(seed, "seed")?.unwrap_or(c.seed);
+    if c.evaluations == 0 {
         return Err(value_error("evaluations must be at least 1"));
     }
-    let evaluator = ActivityEvaluator::new(resolved(
-        scenario,
-        algorithm_name(algorithm),
-        evaluations,
-        seed,
-    ));
-    let optimizer: CampaignOptimizer = algorithm
-        .build(
-            wsm_core::mtme::Evaluator::genome_dim(&evaluator),
-            wsm_core::mtme::Evaluator::all_task_coords(&evaluator),
-            evaluations,
-            seed,
-        )
-        .map_err(|e| value_error(e.to_string()))?;
-    Ok(Campaign {
-        evaluator,
-        state: wsm_core::mtme::CampaignState::new(optimizer, evaluations),
-        wall_time: 0.0,
-    })
+    Ok(c)
 }
 
 /// Runs a campaign (see `wsm.run_campaign`). With `out_dir`, exactly `wsm campaign`:
 /// the run directory with its checkpoint, archive, log, figures and recordings. Without,
 /// the same campaign in memory (no file written); Ctrl-C stops it at the next batch.
 #[pyfunction]
-#[pyo3(signature = (scenario, algorithm, evaluations, seed, out_dir = None, threads = None, progress = true))]
+#[pyo3(signature = (scenario, algorithm = None, evaluations = None, seed = None, out_dir = None, threads = None, progress = true))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run_campaign(
     py: Python<'_>,
     scenario: &PyScenario,
-    algorithm: &Bound<'_, PyAny>,
-    evaluations: u64,
-    seed: u64,
+    algorithm: Option<&Bound<'_, PyAny>>,
+    evaluations: Option<&Bound<'_, PyAny>>,
+    seed: Option<&Bound<'_, PyAny>>,
     out_dir: Option<PathBuf>,
     threads: Option<usize>,
     progress: bool,
-) -> PyResult<CampaignData> {
+) -> PyResult<PyCampaign> {
     if threads == Some(0) {
         return Err(value_error(
             "threads must be at least 1 (or None for all cores)",
         ));
     }
-    let config = algorithm_arg(algorithm)?;
     let s = scenario.scenario();
+    let mut config = campaign_config(s, algorithm, None, evaluations, seed)?;
+    config.threads = threads.unwrap_or(0);
+    config.progress = progress;
     if let Some(dir) = out_dir {
-        // The CLI's run directory takes an algorithm name (it is stored in
-        // resolved_scenario.toml, which --resume reads).
-        let name = algorithm_name(&config);
-        if config != AlgorithmConfig::named(name).map_err(|e| value_error(e.to_string()))? {
+        // resolved_scenario.toml (which --resume reads) stores the algorithm's name only.
+        let name = config.algorithm.name();
+        if config.algorithm
+            != AlgorithmConfig::named(name).map_err(|e| value_error(e.to_string()))?
+        {
             return Err(value_error(
                 "a run directory (out_dir) needs an algorithm name with its default settings; \
                  run custom settings without out_dir, then Campaign.save(dir)",
             ));
         }
-        let cc = CampaignConfig {
-            algorithm: name.to_string(),
-            evaluations,
-            seed,
-            threads: threads.unwrap_or(0),
-            progress,
-            init_from: None,
-            seeds_extra: false,
-        };
-        let run = py.detach(|| {
-            let c = wsm_core::campaign::run(s.clone(), &cc, &dir)?;
+        let c = py.detach(|| {
+            let c = wsm_core::campaign::run(s.clone(), &config, &dir)?;
             for f in wsm_core::campaign::write_outputs(&c, &dir).failures {
                 eprintln!("warning: output skipped: {f}");
             }
             Ok::<_, String>(c)
         });
-        let c = run.map_err(value_error)?;
-        return Ok(CampaignData::from_campaign(&c, c.wall_time));
+        let c = c.map_err(value_error)?;
+        return Ok(PyCampaign::of(&c, c.wall_time));
     }
     let start = Instant::now();
-    let campaign = new_campaign(s, &config, evaluations, seed)?;
     let Campaign {
         evaluator, state, ..
-    } = campaign;
+    } = wsm_core::campaign::new_campaign(s, &config).map_err(value_error)?;
     let options = CampaignOptions {
-        threads: threads.unwrap_or(0),
+        threads: config.threads,
         ..CampaignOptions::default()
     };
-    let bar = wsm_core::campaign::progress_bar(progress, evaluations, 0);
+    let bar = wsm_core::campaign::progress_bar(progress, state.budget, 0);
     let mut show = wsm_core::campaign::on_batch(&bar);
     let mut interrupted: Option<PyErr> = None;
     let result = py.detach(|| {
-        wsm_core::mtme::run_campaign(
-            state.optimizer,
-            &evaluator,
-            evaluations,
-            &options,
-            |row: &LogRow| {
-                let _ = show(row);
-                match Python::attach(|py| py.check_signals()) {
-                    Ok(()) => ControlFlow::Continue(()),
-                    Err(e) => {
-                        interrupted = Some(e);
-                        ControlFlow::Break(())
-                    }
+        wsm_core::mtme::continue_campaign(state, &evaluator, &options, |row: &LogRow| {
+            let _ = show(row);
+            match Python::attach(|py| py.check_signals()) {
+                Ok(()) => ControlFlow::Continue(()),
+                Err(e) => {
+                    interrupted = Some(e);
+                    ControlFlow::Break(())
                 }
-            },
-        )
+            }
+        })
     });
     bar.finish_and_clear();
     if let Some(e) = interrupted {
@@ -185,17 +170,31 @@ pub(crate) fn run_campaign(
         state,
         wall_time: start.elapsed().as_secs_f64(),
     };
-    Ok(CampaignData::from_campaign(&c, c.wall_time))
+    Ok(PyCampaign::of(&c, c.wall_time))
 }
 
-/// A finished (or partial) campaign: its archive as [`CampaignResults`], the per-batch
-/// log and, when known, the genomes of the elites and the resolved scenario.
-#[pyclass(name = "CampaignData", module = "wsm._native", frozen)]
-pub struct CampaignData {
+/// Each task's elite genome (`None`: no elite) of a campaign's archive.
+pub(crate) fn elite_genomes(c: &Campaign) -> Vec<Option<Vec<f64>>> {
+    wsm_core::mtme::Optimizer::archive(&c.state.optimizer)
+        .elites()
+        .iter()
+        .map(|e| e.as_ref().map(|e| e.genome.clone()))
+        .collect()
+}
+
+/// A finished (or partial) campaign: its `archive`, per-batch `log`, progress `curve`,
+/// and the resolved `scenario` when known.
+///
+/// Returned by `wsm.run_campaign`, `wsm.distributed.run_campaign` and
+/// `Optimizer.campaign()`; `save(dir)` writes a run directory (`archive.json`,
+/// `archive.csv`, `log.csv`, figures, `resolved_scenario.toml`) and `Campaign.load(dir)`
+/// reads one written by `save` or by `wsm campaign`.
+#[pyclass(name = "Campaign", module = "wsm", frozen)]
+pub struct PyCampaign {
     results: CampaignResults,
     log: Vec<LogRow>,
-    /// Normalised genome of each task's elite (`None`: no elite); `None` when loaded from
-    /// a run directory (archive.json holds the physical parameters only).
+    /// Each task's elite genome, exactly as evaluated, when known (a campaign of this
+    /// process, or a run directory's checkpoint).
     genomes: Option<Vec<Option<Vec<f64>>>>,
     scenario_toml: Option<String>,
     wall_time: Option<f64>,
@@ -204,337 +203,162 @@ pub struct CampaignData {
     finished: Option<bool>,
 }
 
-impl CampaignData {
+impl PyCampaign {
     /// The data of a campaign run in this process.
-    pub(crate) fn from_campaign(c: &Campaign, wall_time: f64) -> Self {
-        let archive = c.state.optimizer.archive();
-        CampaignData {
+    pub(crate) fn of(c: &Campaign, wall_time: f64) -> Self {
+        PyCampaign {
             results: wsm_core::campaign::results(c),
             log: c.state.log.clone(),
-            genomes: Some(
-                archive
-                    .elites()
-                    .iter()
-                    .map(|e| e.as_ref().map(|e| e.genome.clone()))
-                    .collect(),
-            ),
+            genomes: Some(elite_genomes(c)),
             scenario_toml: Some(c.evaluator.scenario().to_toml_string()),
             wall_time: Some(wall_time),
-            evaluations: c.state.optimizer.evaluations(),
+            evaluations: wsm_core::mtme::Optimizer::evaluations(&c.state.optimizer),
             budget: Some(c.state.budget),
             finished: Some(c.state.finished),
         }
     }
-}
 
-/// The archive of `results` as a dict of numpy arrays and lists.
-pub(crate) fn archive_out<'py>(
-    py: Python<'py>,
-    results: &CampaignResults,
-    genomes: Option<&[Option<Vec<f64>>]>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let m = &results.morphologies;
-    let col = |f: &dyn Fn(&wsm_core::results::MorphologyResult) -> f64| -> Vec<f64> {
-        m.iter().map(f).collect()
-    };
-    let d = PyDict::new(py);
-    d.set_item("height", PyArray1::from_vec(py, col(&|r| r.height_m)))?;
-    d.set_item("bmi", PyArray1::from_vec(py, col(&|r| r.bmi)))?;
-    d.set_item(
-        "status",
-        m.iter().map(|r| r.status.as_str()).collect::<Vec<_>>(),
-    )?;
-    d.set_item("f_suit", PyArray1::from_vec(py, col(&|r| r.f_suit)))?;
-    d.set_item("f_perf", PyArray1::from_vec(py, col(&|r| r.f_perf)))?;
-    d.set_item("f_ergo", PyArray1::from_vec(py, col(&|r| r.f_ergo)))?;
-    d.set_item("eps_p", PyArray1::from_vec(py, col(&|r| r.eps_p)))?;
-    d.set_item("eps_r", PyArray1::from_vec(py, col(&|r| r.eps_r)))?;
-    d.set_item(
-        "termination",
-        m.iter().map(|r| r.termination.clone()).collect::<Vec<_>>(),
-    )?;
-    let n_par = results.parameter_names.len();
-    let params: Vec<Vec<f64>> = m.iter().map(|r| r.parameters.clone()).collect();
-    d.set_item("parameters", rows_out(py, &params, n_par)?)?;
-    d.set_item(
-        "found_at",
-        PyArray1::from_vec(py, m.iter().map(|r| r.found_at as i64).collect::<Vec<_>>()),
-    )?;
-    match genomes {
-        Some(g) => {
-            let rows: Vec<Vec<f64>> = g
-                .iter()
-                .map(|e| e.clone().unwrap_or_else(|| vec![f64::NAN; N_PARAMS]))
-                .collect();
-            d.set_item("genomes", rows_out(py, &rows, N_PARAMS)?)?;
-        }
-        None => d.set_item("genomes", py.None())?,
-    }
-    Ok(d)
-}
-
-/// A per-batch log as a dict of numpy arrays (`None` values as NaN).
-pub(crate) fn log_out<'py>(py: Python<'py>, log: &[LogRow]) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let int =
-        |f: &dyn Fn(&LogRow) -> u64| -> Vec<i64> { log.iter().map(|r| f(r) as i64).collect() };
-    let float = |f: &dyn Fn(&LogRow) -> Option<f64>| -> Vec<f64> {
-        log.iter().map(|r| f(r).unwrap_or(f64::NAN)).collect()
-    };
-    d.set_item("batch", PyArray1::from_vec(py, int(&|r| r.batch)))?;
-    d.set_item(
-        "evaluations",
-        PyArray1::from_vec(py, int(&|r| r.evaluations)),
-    )?;
-    d.set_item(
-        "batch_evaluations",
-        PyArray1::from_vec(py, int(&|r| r.batch_evaluations as u64)),
-    )?;
-    d.set_item(
-        "improvements",
-        PyArray1::from_vec(py, int(&|r| r.improvements as u64)),
-    )?;
-    d.set_item("errors", PyArray1::from_vec(py, int(&|r| r.errors as u64)))?;
-    d.set_item(
-        "t_size",
-        PyArray1::from_vec(py, float(&|r| r.t_size.map(|t| t as f64))),
-    )?;
-    d.set_item(
-        "filled",
-        PyArray1::from_vec(py, int(&|r| r.stats.filled as u64)),
-    )?;
-    d.set_item(
-        "fill_ratio",
-        PyArray1::from_vec(py, float(&|r| Some(r.stats.fill_ratio))),
-    )?;
-    d.set_item(
-        "fail_rate",
-        PyArray1::from_vec(py, float(&|r| Some(r.stats.fail_rate))),
-    )?;
-    d.set_item(
-        "mean_cost",
-        PyArray1::from_vec(py, float(&|r| r.stats.mean_cost)),
-    )?;
-    d.set_item(
-        "median_cost",
-        PyArray1::from_vec(py, float(&|r| r.stats.median_cost)),
-    )?;
-    d.set_item(
-        "p5_cost",
-        PyArray1::from_vec(py, float(&|r| r.stats.p5_cost)),
-    )?;
-    d.set_item(
-        "p95_cost",
-        PyArray1::from_vec(py, float(&|r| r.stats.p95_cost)),
-    )?;
-    Ok(d)
-}
-
-/// Parses a `log.csv` written by `wsm_core::outputs::write_log_csv`.
-fn parse_log_csv(text: &str, path: &Path) -> PyResult<Vec<LogRow>> {
-    let err = |line: usize, msg: String| value_error(format!("{}:{line}: {msg}", path.display()));
-    let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, h)) if h.trim_end().split(',').eq(LOG_COLUMNS) => {}
-        Some((_, h)) => {
-            return Err(err(
-                1,
-                format!(
-                    "unexpected header `{h}` (expected {})",
-                    LOG_COLUMNS.join(",")
-                ),
-            ));
-        }
-        None => return Ok(Vec::new()),
-    }
-    let mut rows = Vec::new();
-    for (i, line) in lines {
-        let line_no = i + 1;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let cells: Vec<&str> = line.trim_end().split(',').collect();
-        if cells.len() != LOG_COLUMNS.len() {
-            return Err(err(
-                line_no,
-                format!("{} cells, expected {}", cells.len(), LOG_COLUMNS.len()),
-            ));
-        }
-        let int = |k: usize| -> PyResult<u64> {
-            cells[k].parse().map_err(|_| {
-                err(
-                    line_no,
-                    format!("`{}` is not an integer ({})", cells[k], LOG_COLUMNS[k]),
-                )
-            })
-        };
-        let opt = |k: usize| -> PyResult<Option<f64>> {
-            if cells[k].is_empty() {
-                return Ok(None);
-            }
-            cells[k].parse().map(Some).map_err(|_| {
-                err(
-                    line_no,
-                    format!("`{}` is not a number ({})", cells[k], LOG_COLUMNS[k]),
-                )
-            })
-        };
-        let num = |k: usize| -> PyResult<f64> { Ok(opt(k)?.unwrap_or(f64::NAN)) };
-        rows.push(LogRow {
-            batch: int(0)?,
-            evaluations: int(1)?,
-            batch_evaluations: int(2)? as usize,
-            improvements: int(3)? as usize,
-            errors: int(4)? as usize,
-            t_size: if cells[5].is_empty() {
-                None
-            } else {
-                Some(int(5)? as usize)
-            },
-            stats: ArchiveStats {
-                filled: int(6)? as usize,
-                fill_ratio: num(7)?,
-                fail_rate: num(8)?,
-                mean_cost: opt(9)?,
-                median_cost: opt(10)?,
-                p5_cost: opt(11)?,
-                p95_cost: opt(12)?,
-            },
+    fn read(r: RunRecord) -> Self {
+        let evaluations = r.checkpoint.as_ref().map(|c| c.evaluations).or_else(|| {
+            let curve = r.results.curve.last().map(|c| c.evaluations);
+            curve.or_else(|| r.log.last().map(|l| l.evaluations))
         });
+        PyCampaign {
+            genomes: r.checkpoint.as_ref().map(|c| c.genomes.clone()),
+            budget: r.checkpoint.as_ref().map(|c| c.budget),
+            finished: r.checkpoint.as_ref().map(|c| c.finished),
+            evaluations: evaluations.unwrap_or(0),
+            results: r.results,
+            log: r.log,
+            scenario_toml: r.scenario_toml,
+            wall_time: None,
+        }
     }
-    Ok(rows)
 }
+
+/// An error of [`wsm_core::campaign::read_run_dir`] on `dir` as a Python exception
+/// (`FileNotFoundError` for a missing file; a JSON error is `archive.json`'s, the only JSON
+/// file it parses itself, and is named so).
+fn read_error(dir: &std::path::Path, e: OutputError) -> PyErr {
+    match &e {
+        OutputError::Json(_) => value_error(format!("{}: {e}", dir.join("archive.json").display())),
+        OutputError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
+            PyFileNotFoundError::new_err(e.to_string())
+        }
+        OutputError::Io { .. } => PyOSError::new_err(e.to_string()),
+        _ => value_error(e.to_string()),
+    }
+}
+
+/// The per-batch log as a dict of numpy arrays keyed by [`LOG_COLUMNS`] (the columns of
+/// `log.csv`): counts as int64, the others float64 (`None` as NaN).
+pub(crate) fn log_dict<'py>(py: Python<'py>, log: &[LogRow]) -> PyResult<Bound<'py, PyDict>> {
+    enum Col {
+        Count(fn(&LogRow) -> usize),
+        Value(fn(&LogRow) -> Option<f64>),
+    }
+    use Col::{Count, Value};
+    // In LOG_COLUMNS order.
+    let cols: [Col; LOG_COLUMNS.len()] = [
+        Count(|r| r.batch as usize),
+        Count(|r| r.evaluations as usize),
+        Count(|r| r.batch_evaluations),
+        Count(|r| r.improvements),
+        Count(|r| r.errors),
+        Value(|r| r.t_size.map(|t| t as f64)),
+        Count(|r| r.stats.filled),
+        Value(|r| Some(r.stats.fill_ratio)),
+        Value(|r| Some(r.stats.fail_rate)),
+        Value(|r| r.stats.mean_cost),
+        Value(|r| r.stats.median_cost),
+        Value(|r| r.stats.p5_cost),
+        Value(|r| r.stats.p95_cost),
+    ];
+    let d = PyDict::new(py);
+    for (name, col) in LOG_COLUMNS.iter().zip(cols) {
+        match col {
+            Count(f) => d.set_item(name, column(py, log, |r| f(r) as i64))?,
+            Value(f) => d.set_item(name, column(py, log, |r| f(r).unwrap_or(f64::NAN)))?,
+        }
+    }
+    Ok(d)
+}
+
+/// The attributes of a campaign that are its archive's.
+const CAMPAIGN_FROM_ARCHIVE: [&str; 3] = ["heights", "bmis", "parameter_names"];
 
 #[pymethods]
-impl CampaignData {
-    /// Reads a run directory written by `wsm campaign` or `save` (`archive.json`, plus
-    /// `log.csv` and `resolved_scenario.toml` when present). `path` may also be the
-    /// `archive.json` file itself.
+impl PyCampaign {
+    /// Reads a run directory (or its `archive.json`) written by `wsm campaign` or `save`:
+    /// `archive.json`, plus `log.csv`, `resolved_scenario.toml` and `checkpoint.json`
+    /// (exact genomes, budget) when present. Raises `FileNotFoundError` without an
+    /// `archive.json`.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        py.detach(|| {
-            let (dir, archive) = if path.is_dir() {
-                (path.clone(), path.join("archive.json"))
-            } else {
-                (
-                    path.parent().map_or_else(PathBuf::new, Path::to_path_buf),
-                    path.clone(),
-                )
-            };
-            if !archive.exists() {
-                return Err(io_error(
-                    &archive,
-                    &std::io::Error::new(
-                        std::io::ErrorKind::NotFound,
-                        "no archive.json (not a run directory)",
-                    ),
-                ));
-            }
-            let results = outputs::read_archive_json(&archive)
-                .map_err(|e| value_error(format!("{}: {e}", archive.display())))?;
-            let log_path = dir.join("log.csv");
-            let log = match std::fs::read_to_string(&log_path) {
-                Ok(text) => parse_log_csv(&text, &log_path)?,
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-                Err(e) => return Err(io_error(&log_path, &e)),
-            };
-            let scenario_path = dir.join("resolved_scenario.toml");
-            let scenario_toml = match std::fs::read_to_string(&scenario_path) {
-                Ok(t) => Some(t),
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
-                Err(e) => return Err(io_error(&scenario_path, &e)),
-            };
-            let evaluations = results
-                .curve
-                .last()
-                .map(|c| c.evaluations)
-                .or_else(|| log.last().map(|r| r.evaluations))
-                .unwrap_or(0);
-            Ok(CampaignData {
-                results,
-                log,
-                genomes: None,
-                scenario_toml,
-                wall_time: None,
-                evaluations,
-                budget: None,
-                finished: None,
-            })
-        })
+        let dir = if path.is_dir() {
+            path
+        } else {
+            path.parent().map_or_else(PathBuf::new, PathBuf::from)
+        };
+        let record = py
+            .detach(|| wsm_core::campaign::read_run_dir(&dir))
+            .map_err(|e| read_error(&dir, e))?;
+        Ok(Self::read(record))
     }
 
-    /// Writes `archive.csv`, `archive.json`, `log.csv`, the figures (suitability map PNG
-    /// and SVG, fail-rate curve, parameter maps) and `resolved_scenario.toml` (when the
-    /// scenario is known) into `dir` (created); returns the paths written.
-    fn save(&self, py: Python<'_>, dir: PathBuf) -> PyResult<Vec<String>> {
-        py.detach(|| {
-            std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, &e))?;
-            let r = &self.results;
-            let e = |x: outputs::OutputError| PyOSError::new_err(x.to_string());
-            let f = |n: &str| dir.join(n);
-            let mut files = Vec::new();
-            if let Some(t) = &self.scenario_toml {
-                outputs::write_atomic(&f("resolved_scenario.toml"), t.as_bytes()).map_err(e)?;
-                files.push(f("resolved_scenario.toml"));
-            }
-            outputs::write_archive_csv(r, &f("archive.csv")).map_err(e)?;
-            outputs::write_archive_json(r, &f("archive.json")).map_err(e)?;
-            outputs::write_log_csv(&self.log, &f("log.csv")).map_err(e)?;
-            outputs::suitability_map(r, &f("suitability_map.png"), &f("suitability_map.svg"))
-                .map_err(e)?;
-            outputs::fail_rate_plot(
-                &[(r.algorithm.clone(), vec![r.curve.clone()])],
-                &f("fail_rate.png"),
-            )
-            .map_err(e)?;
-            outputs::parameter_maps(r, &f("parameter_maps.png")).map_err(e)?;
-            files.extend(
-                [
-                    "archive.csv",
-                    "archive.json",
-                    "log.csv",
-                    "suitability_map.png",
-                    "suitability_map.svg",
-                    "fail_rate.png",
-                    "parameter_maps.png",
-                ]
-                .iter()
-                .map(|n| f(n)),
-            );
-            Ok(files.iter().map(|p| p.display().to_string()).collect())
-        })
+    /// Writes the run directory `directory` (created): `archive.json`, `archive.csv`,
+    /// `log.csv`, `suitability_map.png`/`.svg`, `fail_rate.png`, `parameter_maps.png`
+    /// (the figures of `wsm campaign`) and `resolved_scenario.toml` when the scenario is
+    /// known. No checkpoint and no MCAP recordings (record a behaviour with
+    /// `wsm.evaluate`). Returns the paths written; `OSError` if any file could not be.
+    fn save(&self, py: Python<'_>, directory: PathBuf) -> PyResult<Vec<PathBuf>> {
+        let (files, failures) = py.detach(|| {
+            std::fs::create_dir_all(&directory)
+                .map_err(|e| PyOSError::new_err(format!("{}: {e}", directory.display())))?;
+            Ok::<_, PyErr>(wsm_core::campaign::write_run_outputs(
+                &self.results,
+                &self.log,
+                self.scenario_toml.as_deref(),
+                &directory,
+            ))
+        })?;
+        if !failures.is_empty() {
+            return Err(PyOSError::new_err(failures.join("; ")));
+        }
+        Ok(files)
     }
 
-    /// The archive: one entry per morphology (dict of arrays and lists).
-    fn archive<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        archive_out(py, &self.results, self.genomes.as_deref())
+    /// The best behaviour of each morphology (see `Archive`).
+    #[getter]
+    fn archive(&self) -> Archive {
+        Archive::new(self.results.clone(), self.genomes.as_deref())
     }
 
-    /// The per-batch log (dict of arrays; empty arrays when no log was found).
+    /// One entry per batch (the columns of `log.csv`): `batch`, `evaluations` (so far),
+    /// `batch_evaluations`, `improvements`, `errors`, `t_size` (MTME tournament size, NaN
+    /// otherwise), `filled`, `fill_ratio`, `fail_rate`, `mean_cost`, `median_cost`,
+    /// `p5_cost`, `p95_cost` (NaN when empty). `pandas.DataFrame(campaign.log)` makes a
+    /// table of it.
+    #[getter]
     fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        log_out(py, &self.log)
+        log_dict(py, &self.log)
     }
 
-    /// The progress curve (`evaluations`, `fail_rate`, `mean_f_suit`), one point per batch.
+    /// Progress curve, one point per batch: `evaluations`, `fail_rate`, `mean_f_suit`
+    /// (stored in `archive.json`, so also known for loaded runs).
+    #[getter]
     fn curve<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = &self.results.curve;
         let d = PyDict::new(py);
-        d.set_item(
-            "evaluations",
-            PyArray1::from_vec(
-                py,
-                c.iter().map(|p| p.evaluations as i64).collect::<Vec<_>>(),
-            ),
-        )?;
-        d.set_item(
-            "fail_rate",
-            PyArray1::from_vec(py, c.iter().map(|p| p.fail_rate).collect::<Vec<_>>()),
-        )?;
-        d.set_item(
-            "mean_f_suit",
-            PyArray1::from_vec(py, c.iter().map(|p| p.mean_f_suit).collect::<Vec<_>>()),
-        )?;
+        d.set_item("evaluations", column(py, c, |p| p.evaluations as i64))?;
+        d.set_item("fail_rate", column(py, c, |p| p.fail_rate))?;
+        d.set_item("mean_f_suit", column(py, c, |p| p.mean_f_suit))?;
         Ok(d)
+    }
+
+    /// Final fail rate: fraction of morphologies without a suitable behaviour.
+    fn fail_rate(&self) -> f64 {
+        fail_rate(&self.results)
     }
 
     /// Scenario name.
@@ -549,40 +373,42 @@ impl CampaignData {
         self.results.algorithm.clone()
     }
 
-    /// Grid statures [m].
-    #[getter]
-    fn heights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.results.heights)
+    /// The archive's `heights`, `bmis` and `parameter_names` (the grid and the parameters
+    /// of the campaign).
+    fn __getattr__<'py>(slf: &Bound<'py, Self>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        if !CAMPAIGN_FROM_ARCHIVE.contains(&name) {
+            return Err(PyAttributeError::new_err(format!(
+                "'Campaign' object has no attribute '{name}'"
+            )));
+        }
+        slf.getattr("archive")?.getattr(name)
     }
 
-    /// Grid BMIs [kg/m²].
-    #[getter]
-    fn bmis<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.results.bmis)
+    fn __dir__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let names = slf.py_super()?.call_method0("__dir__")?;
+        names.call_method1("extend", (CAMPAIGN_FROM_ARCHIVE,))?;
+        Ok(names)
     }
 
-    /// Names of the optimised parameters.
-    #[getter]
-    fn parameter_names(&self) -> Vec<String> {
-        self.results.parameter_names.clone()
-    }
-
-    /// Physical ranges of the optimised parameters, shape (10, 2).
+    /// Physical search ranges of the parameters, shape (10, 2).
     #[getter]
     fn parameter_bounds<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         fixed_rows_out(py, &self.results.parameter_ranges)
     }
 
-    /// The resolved scenario's TOML text, when known.
+    /// The resolved scenario (`[campaign]` set to the run's algorithm, budget and seed),
+    /// or `None` for a run directory without `resolved_scenario.toml`.
     #[getter]
-    fn scenario_toml(&self) -> Option<String> {
-        self.scenario_toml.clone()
-    }
-
-    /// Wall time of the run [s] (None when loaded).
-    #[getter]
-    fn wall_time(&self) -> Option<f64> {
-        self.wall_time
+    fn scenario(&self) -> PyResult<Option<PyScenario>> {
+        let origin = wsm_core::campaign::RESOLVED_SCENARIO;
+        self.scenario_toml
+            .as_deref()
+            .map(|t| {
+                Scenario::from_toml_str(t, origin)
+                    .map(|s| PyScenario::new(s, origin))
+                    .map_err(crate::scenario::scenario_error)
+            })
+            .transpose()
     }
 
     /// Evaluations done.
@@ -591,25 +417,281 @@ impl CampaignData {
         self.evaluations
     }
 
-    /// Evaluation budget (None when loaded).
+    /// Evaluation budget (`None` for a loaded run without checkpoint).
     #[getter]
     fn budget(&self) -> Option<u64> {
         self.budget
     }
 
-    /// Whether the budget was spent (None when loaded).
+    /// Whether the budget was spent (`None` for a loaded run without checkpoint).
     #[getter]
     fn finished(&self) -> Option<bool> {
         self.finished
     }
 
+    /// Wall time of the run [s] (`None` for a loaded run).
+    #[getter]
+    fn wall_time(&self) -> Option<f64> {
+        self.wall_time
+    }
+
     fn __repr__(&self) -> String {
         format!(
-            "CampaignData(scenario={:?}, algorithm={:?}, morphologies={}, evaluations={})",
+            "Campaign(scenario={:?}, algorithm={:?}, morphologies={}, evaluations={}, \
+             fail_rate={:.3})",
             self.results.scenario,
             self.results.algorithm,
             self.results.morphologies.len(),
-            self.evaluations
+            self.evaluations,
+            self.fail_rate()
+        )
+    }
+}
+
+/// Fraction of morphologies without a suitable behaviour (1 for an empty grid).
+fn fail_rate(results: &CampaignResults) -> f64 {
+    let c = status_counts(results);
+    match c.total() {
+        0 => 1.0,
+        n => (n - c.suitable) as f64 / n as f64,
+    }
+}
+
+/// The search space of an archive's parameter names and ranges.
+fn search_of(results: &CampaignResults) -> Option<Search> {
+    let table: toml::Table = results
+        .parameter_names
+        .iter()
+        .zip(&results.parameter_ranges)
+        .map(|(n, r)| (n.clone(), toml::Value::from(r.to_vec())))
+        .collect();
+    toml::Value::Table(table).try_into().ok()
+}
+
+/// A number column of an archive: its attribute name and value.
+type FloatColumn = (&'static str, fn(&MorphologyResult) -> f64);
+
+/// The number columns of an archive, by attribute name.
+const FLOAT_COLUMNS: [FloatColumn; 9] = [
+    ("height", |m| m.height_m),
+    ("bmi", |m| m.bmi),
+    ("f_suit", |m| m.f_suit),
+    ("f_perf", |m| m.f_perf),
+    ("f_ergo", |m| m.f_ergo),
+    ("eps_p", |m| m.eps_p),
+    ("eps_r", |m| m.eps_r),
+    ("belt_contact_time", |m| m.belt_contact_time),
+    ("belt_peak_force", |m| m.belt_peak_force),
+];
+
+/// The best behaviour found for each morphology of the grid (heights outer, BMIs
+/// inner), as numpy arrays of length `n` (the number of morphologies):
+///
+/// * `height` [m], `bmi` [kg/m²];
+/// * `status`: `"suitable"` (M_p+: C_perf met), `"inaccurate"` (completed without
+///   C_perf), `"terminated"` (every behaviour tried ended early) or `"not_evaluated"`;
+/// * `f_suit`, `f_perf`, `f_ergo`, `eps_p` [m], `eps_r` [deg] of the elite (NaN when not
+///   evaluated; ∞ when not measured — a run directory stores both as `null`, read back
+///   as NaN); `belt_contact_time` [s], `belt_peak_force` [N] of the elite;
+/// * `termination`: object array of the early-termination reason or `None`;
+/// * `parameters`: shape (n, 10), the elite's controller parameters in physical units
+///   (`parameter_names`);
+/// * `found_at`: 1-based evaluation index at which the elite was found (0: none);
+/// * `genomes`: shape (n, 10), the normalised genomes (exact — `exact_genomes` — for a
+///   campaign of this process or a run directory with its checkpoint; otherwise
+///   computed from `parameters`).
+#[pyclass(name = "Archive", module = "wsm", frozen)]
+pub struct Archive {
+    results: CampaignResults,
+    genomes: Vec<Vec<f64>>,
+    exact: bool,
+}
+
+impl Archive {
+    pub(crate) fn new(results: CampaignResults, exact: Option<&[Option<Vec<f64>>]>) -> Self {
+        let nan = || vec![f64::NAN; N_PARAMS];
+        let genomes = match (exact, search_of(&results)) {
+            (Some(g), _) => g.iter().map(|e| e.clone().unwrap_or_else(nan)).collect(),
+            (None, Some(search)) => results
+                .morphologies
+                .iter()
+                .map(
+                    |m| match <[f64; N_PARAMS]>::try_from(m.parameters.as_slice()) {
+                        Ok(p) => search.to_genome(&p).to_vec(),
+                        Err(_) => nan(),
+                    },
+                )
+                .collect(),
+            (None, None) => results.morphologies.iter().map(|_| nan()).collect(),
+        };
+        Archive {
+            exact: exact.is_some(),
+            results,
+            genomes,
+        }
+    }
+}
+
+#[pymethods]
+impl Archive {
+    fn __len__(&self) -> usize {
+        self.results.morphologies.len()
+    }
+
+    /// The number columns (`height`, `bmi`, `f_suit`, … `belt_peak_force`; see the class
+    /// docs).
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (_, f) = FLOAT_COLUMNS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| {
+                PyAttributeError::new_err(format!("'Archive' object has no attribute '{name}'"))
+            })?;
+        Ok(column(py, &self.results.morphologies, f))
+    }
+
+    fn __dir__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let names = slf.py_super()?.call_method0("__dir__")?;
+        let columns: Vec<&str> = FLOAT_COLUMNS.iter().map(|(n, _)| *n).collect();
+        names.call_method1("extend", (columns,))?;
+        Ok(names)
+    }
+
+    /// Outcome class of each morphology's elite.
+    #[getter]
+    fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let s: Vec<&str> = self
+            .results
+            .morphologies
+            .iter()
+            .map(|m| m.status.as_str())
+            .collect();
+        str_array(py, &s)
+    }
+
+    /// Mask of the morphologies in M_p+ (C_perf met).
+    #[getter]
+    fn suitable<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        column(py, &self.results.morphologies, |m| {
+            m.status == Status::Suitable
+        })
+    }
+
+    /// Early-termination reason of the elites (object array of str or None).
+    #[getter]
+    fn termination<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let t: Vec<Option<&str>> = self
+            .results
+            .morphologies
+            .iter()
+            .map(|m| m.termination.as_deref())
+            .collect();
+        object_array(py, &t)
+    }
+
+    /// The elites' parameters in physical units, shape (n, 10).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let rows: Vec<Vec<f64>> = self
+            .results
+            .morphologies
+            .iter()
+            .map(|m| m.parameters.clone())
+            .collect();
+        rows_out(py, &rows, self.results.parameter_names.len())
+    }
+
+    /// 1-based evaluation index at which each elite was found (0: none).
+    #[getter]
+    fn found_at<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        column(py, &self.results.morphologies, |m| m.found_at as i64)
+    }
+
+    /// The elites' normalised genomes, shape (n, 10) (NaN rows: no elite).
+    #[getter]
+    fn genomes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows_out(py, &self.genomes, N_PARAMS)
+    }
+
+    /// Whether `genomes` are exactly those evaluated (not computed from `parameters`).
+    #[getter]
+    fn exact_genomes(&self) -> bool {
+        self.exact
+    }
+
+    /// Names of the optimised parameters (columns of `parameters`).
+    #[getter]
+    fn parameter_names(&self) -> Vec<String> {
+        self.results.parameter_names.clone()
+    }
+
+    /// Grid statures [m] (map rows).
+    #[getter]
+    fn heights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.results.heights)
+    }
+
+    /// Grid BMIs [kg/m²] (map columns).
+    #[getter]
+    fn bmis<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.results.bmis)
+    }
+
+    /// Fraction of morphologies without a suitable behaviour (missing or not meeting
+    /// C_perf).
+    fn fail_rate(&self) -> f64 {
+        fail_rate(&self.results)
+    }
+
+    /// Per-morphology `values` (length n, or a field name such as `"f_ergo"`) reshaped to
+    /// the map's grid, shape `(len(heights), len(bmis), ...)`.
+    fn grid<'py>(
+        slf: &Bound<'py, Self>,
+        values: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let v = match values.extract::<String>() {
+            Ok(name) => slf.getattr(name.as_str())?,
+            Err(_) => py.import("numpy")?.call_method1("asarray", (values,))?,
+        };
+        let this = slf.get();
+        let shape: Vec<usize> = v.getattr("shape")?.extract()?;
+        let mut grid = vec![this.results.heights.len(), this.results.bmis.len()];
+        grid.extend(shape.iter().skip(1));
+        v.call_method1("reshape", (grid,))
+    }
+
+    /// The archive as a `pandas.DataFrame`: one row per morphology, one column per field
+    /// and per parameter (physical units).
+    fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let cols = PyDict::new(py);
+        // Every per-morphology column, then one column per parameter.
+        let fields = "height bmi status f_suit f_perf f_ergo eps_p eps_r termination \
+                      belt_contact_time belt_peak_force found_at";
+        for name in fields.split_whitespace() {
+            cols.set_item(name, slf.getattr(name)?)?;
+        }
+        let this = slf.get();
+        for (k, name) in this.results.parameter_names.iter().enumerate() {
+            cols.set_item(
+                name,
+                column(py, &this.results.morphologies, |m| m.parameters[k]),
+            )?;
+        }
+        py.import("pandas")?.getattr("DataFrame")?.call1((cols,))
+    }
+
+    fn __repr__(&self) -> String {
+        let c = status_counts(&self.results);
+        format!(
+            "Archive(morphologies={}, suitable={}, inaccurate={}, terminated={}, \
+             not_evaluated={})",
+            c.total(),
+            c.suitable,
+            c.inaccurate,
+            c.terminated,
+            c.not_evaluated
         )
     }
 }

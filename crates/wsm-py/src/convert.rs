@@ -3,11 +3,11 @@
 //! TOML floats too, and the `toml` crate writes and reads them exactly.
 
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyMapping, PyString, PyTuple};
 
 use crate::args::value_error;
 
-/// `obj` (nested dicts with str keys, lists/tuples, str, bool, int, float; numpy arrays
+/// `obj` (nested dicts or other mappings with str keys, lists/tuples, str, bool, int, float; numpy arrays
 /// and scalars through `tolist()`/`item()`) as a TOML value. `path` is the dotted key of
 /// `obj`, for error messages.
 pub(crate) fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
@@ -57,6 +57,14 @@ pub(crate) fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::V
             table.insert(key, py_to_toml(&v, &sub)?);
         }
         return Ok(toml::Value::Table(table));
+    }
+    if let Ok(m) = obj.cast::<PyMapping>() {
+        let d = PyDict::new(obj.py());
+        for item in m.items()? {
+            let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item.extract()?;
+            d.set_item(k, v)?;
+        }
+        return py_to_toml(&d, path);
     }
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
         let mut out = Vec::new();

@@ -1,19 +1,20 @@
-//! `wsm._native.Scenario`: a validated scenario and its population grid (the tasks of a
-//! campaign), shared by every evaluation and optimiser.
+//! `wsm._native.Scenario` (public as `wsm.Scenario`): a validated scenario, its population
+//! grid (the tasks of a campaign) and its search space, shared by every evaluation and
+//! optimiser; `ParameterSpace`, the names and ranges of the optimised parameters.
 
 use std::path::PathBuf;
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyMapping, PyString, PyTuple};
 use wsm_core::campaign::ActivityEvaluator;
-use wsm_core::scenario::{Scenario, ScenarioError};
+use wsm_core::scenario::{Scenario, ScenarioError, Search};
 
-use crate::args::{f64_vector, fixed_rows_out, io_error, value_error};
+use crate::args::{f64_vector, fixed_rows_out, io_error, require, value_error};
 use crate::convert::{py_to_toml, toml_to_py};
 
 /// Number of optimised controller parameters (genome length).
-pub(crate) const N_PARAMS: usize = 10;
+pub(crate) const N_PARAMS: usize = wsm_core::wbc::OPTIMISED_NAMES.len();
 
 /// A scenario error as a Python exception: `FileNotFoundError`/`OSError` for files,
 /// `ValueError` (naming the key and its line) for everything else.
@@ -41,9 +42,60 @@ fn table_at_error(text: &str, message: &str) -> Option<String> {
         .map(str::to_string)
 }
 
-/// A validated scenario. Python: `wsm._native.Scenario.from_file(path)`,
-/// `.from_toml_str(text, origin)`, `.from_dict(d)`; the typed facade is `wsm.Scenario`.
-#[pyclass(name = "Scenario", module = "wsm._native", frozen)]
+/// A scenario from a TOML table (a dict converted by [`py_to_toml`]): written as TOML
+/// text, then parsed and validated as a file would be; a parse error names its table.
+fn from_table(table: &toml::Table) -> PyResult<Scenario> {
+    let text = toml::to_string_pretty(table)
+        .map_err(|e| value_error(format!("the scenario dict cannot be written as TOML: {e}")))?;
+    Scenario::from_toml_str(&text, "<dict>").map_err(|e| match &e {
+        ScenarioError::Parse { .. } => match table_at_error(&text, &e.to_string()) {
+            Some(t) => value_error(format!("{e} (in the `{t}` table of the dict)")),
+            None => scenario_error(e),
+        },
+        _ => scenario_error(e),
+    })
+}
+
+/// A population axis for [`PyScenario::with_population`]: `(min, max, count)`, a mapping
+/// `{"min", "max", "count"}` or a sequence of values.
+fn axis(spec: &Bound<'_, PyAny>, what: &str) -> PyResult<toml::Value> {
+    let bad = || {
+        value_error(format!(
+            "{what} must be (min, max, count), a dict with min/max/count or a list of values, \
+             got {spec}"
+        ))
+    };
+    if spec.cast::<PyMapping>().is_ok() {
+        return py_to_toml(spec, &format!("population.{what}"));
+    }
+    if let Ok(t) = spec.cast::<PyTuple>()
+        && t.len() == 3
+    {
+        let (lo, hi, n): (f64, f64, i64) = t.extract().map_err(|_| bad())?;
+        let mut table = toml::Table::new();
+        table.insert("min".into(), lo.into());
+        table.insert("max".into(), hi.into());
+        table.insert("count".into(), n.into());
+        return Ok(toml::Value::Table(table));
+    }
+    if spec.is_instance_of::<PyString>() {
+        return Err(bad());
+    }
+    let values: Vec<f64> = spec.extract().map_err(|_| bad())?;
+    Ok(toml::Value::Array(
+        values.into_iter().map(Into::into).collect(),
+    ))
+}
+
+/// A validated scenario: one TOML file (workstation, activity, population, controller,
+/// search space, campaign defaults; see `assets/scenario_a.toml`).
+///
+/// Build one with `Scenario.from_toml(path)`, `Scenario.from_toml_str(text)` or
+/// `Scenario.from_dict(d)` (nested dicts with the file's structure, e.g. from `to_dict()`).
+/// Invalid scenarios raise `ValueError` naming the key (and its line); a missing file
+/// raises `FileNotFoundError`. Scenarios are immutable, compare equal by content and
+/// pickle as their TOML text.
+#[pyclass(name = "Scenario", module = "wsm", frozen)]
 pub struct PyScenario {
     /// The scenario with its population grid (tasks in order: heights outer, BMIs inner).
     evaluator: ActivityEvaluator,
@@ -69,67 +121,109 @@ impl PyScenario {
     pub(crate) fn evaluator(&self) -> &ActivityEvaluator {
         &self.evaluator
     }
+
+    fn search(&self) -> &Search {
+        &self.scenario().search
+    }
+
+    /// The ten physical values of a mapping by name (see `physical_parameters`).
+    fn physical_of(&self, params: &Bound<'_, PyMapping>) -> PyResult<[f64; N_PARAMS]> {
+        let mut pairs: Vec<(String, f64)> = Vec::new();
+        for item in params.items()? {
+            let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item.extract()?;
+            let name: String = k
+                .extract()
+                .map_err(|_| value_error(format!("parameter names must be str, got {k}")))?;
+            let x: f64 = v.extract().map_err(|_| {
+                value_error(format!("parameter `{name}` must be a number, got {v}"))
+            })?;
+            pairs.push((name, x));
+        }
+        self.search()
+            .physical(pairs.iter().map(|(k, x)| (k.as_str(), *x)))
+            .map_err(value_error)
+    }
 }
 
 #[pymethods]
 impl PyScenario {
-    /// Reads and validates a scenario file (a bare name such as `scenario_b.toml` is also
-    /// looked up in the shipped `assets/`).
+    /// Reads a scenario file; a bare name such as `"scenario_b.toml"` is also looked up in
+    /// the shipped `assets/` directory.
     #[staticmethod]
-    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+    fn from_toml(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let path: PathBuf = path
+            .extract()
+            .map_err(|_| value_error(format!("path must be a str or path-like, got {path}")))?;
         let s = py
             .detach(|| Scenario::from_file(&path))
             .map_err(scenario_error)?;
         Ok(PyScenario::new(s, path.display().to_string()))
     }
 
-    /// Parses and validates scenario TOML text; `origin` names it in error messages.
+    /// Parses scenario TOML text; `origin` names it in error messages.
     #[staticmethod]
     #[pyo3(signature = (text, origin = "<string>"))]
-    fn from_toml_str(text: &str, origin: &str) -> PyResult<Self> {
-        let s = Scenario::from_toml_str(text, origin).map_err(scenario_error)?;
+    fn from_toml_str(text: &Bound<'_, PyAny>, origin: &str) -> PyResult<Self> {
+        let text: String = text
+            .extract()
+            .map_err(|_| value_error(format!("text must be a str, got {}", text.get_type())))?;
+        let s = Scenario::from_toml_str(&text, origin).map_err(scenario_error)?;
         Ok(PyScenario::new(s, origin))
     }
 
-    /// Builds a scenario from nested dicts (the structure of the TOML file): converted to
-    /// TOML text, then parsed and validated as a file would be.
+    /// Builds a scenario from nested dicts of the TOML file's structure (str keys; values
+    /// dicts, lists, tuples, str, bool, int, float or numpy scalars/arrays). Keys left out
+    /// take their defaults, as in a file.
     #[staticmethod]
     fn from_dict(d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        if d.cast::<PyDict>().is_err() {
+        if d.cast::<PyMapping>().is_err() {
             return Err(value_error(format!(
-                "a scenario dict must be a dict, got a {}",
+                "a scenario dict must be a mapping, got {}",
                 d.get_type().name()?
             )));
         }
         let toml::Value::Table(table) = py_to_toml(d, "")? else {
-            unreachable!("a dict converts to a table")
+            unreachable!("a mapping converts to a table")
         };
-        let text = toml::to_string_pretty(&table).map_err(|e| {
-            value_error(format!("the scenario dict cannot be written as TOML: {e}"))
-        })?;
-        let s = Scenario::from_toml_str(&text, "<dict>").map_err(|e| match &e {
-            ScenarioError::Parse { .. } => match table_at_error(&text, &e.to_string()) {
-                Some(t) => value_error(format!("{e} (in the `{t}` table of the dict)")),
-                None => scenario_error(e),
-            },
-            _ => scenario_error(e),
-        })?;
-        Ok(PyScenario::new(s, "<dict>"))
+        Ok(PyScenario::new(from_table(&table)?, "<dict>"))
     }
 
-    /// The scenario as TOML text (what `resolved_scenario.toml` holds).
+    /// The scenario as TOML text (every key, defaults included; what
+    /// `resolved_scenario.toml` holds).
     fn to_toml(&self) -> String {
         self.scenario().to_toml_string()
     }
 
-    /// The scenario as nested dicts (every key, defaults included).
+    /// The scenario as nested dicts (every key, defaults included); edit and pass to
+    /// `from_dict`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let table: toml::Table = self
-            .scenario()
-            .to_toml_string()
-            .parse()
-            .map_err(|e| value_error(format!("internal: {e}")))?;
-        toml_to_py(py, &toml::Value::Table(table))
+        toml_to_py(py, &toml::Value::Table(self.table()?))
+    }
+
+    /// A copy with another population grid. `heights` [m] and `bmis` [kg/m²] are each
+    /// `(min, max, count)`, a dict `{"min", "max", "count"}` or a list of values; `None`
+    /// keeps the current axis (and sex).
+    #[pyo3(signature = (heights = None, bmis = None, sex = None))]
+    fn with_population(
+        &self,
+        heights: Option<&Bound<'_, PyAny>>,
+        bmis: Option<&Bound<'_, PyAny>>,
+        sex: Option<&str>,
+    ) -> PyResult<Self> {
+        let mut table = self.table()?;
+        let Some(toml::Value::Table(pop)) = table.get_mut("population") else {
+            return Err(value_error("internal: no [population] table"));
+        };
+        if let Some(h) = heights {
+            pop.insert("heights".into(), axis(h, "heights")?);
+        }
+        if let Some(b) = bmis {
+            pop.insert("bmis".into(), axis(b, "bmis")?);
+        }
+        if let Some(s) = sex {
+            pop.insert("sex".into(), s.into());
+        }
+        Ok(PyScenario::new(from_table(&table)?, "<dict>"))
     }
 
     /// Scenario name.
@@ -144,14 +238,14 @@ impl PyScenario {
         self.scenario().scenario.description.clone()
     }
 
-    /// Where the scenario was read from.
+    /// Where the scenario was read from (path, `<string>`, `<dict>`).
     #[getter]
     fn origin(&self) -> String {
         self.origin.clone()
     }
 
-    /// The population grid, shape (n, 2): (height [m], BMI [kg/m²]) per task, heights
-    /// outer, BMIs inner.
+    /// The population grid, shape (n, 2): (height [m], BMI [kg/m²]) of each task, heights
+    /// outer, BMIs inner (task `i` is row `i`).
     #[getter]
     fn morphologies<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let rows: Vec<[f64; 2]> = self
@@ -163,13 +257,13 @@ impl PyScenario {
         fixed_rows_out(py, &rows)
     }
 
-    /// Grid statures [m] (map rows).
+    /// Grid statures [m] (rows of the suitability map).
     #[getter]
     fn heights<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_vec(py, self.scenario().population.heights.values())
     }
 
-    /// Grid BMIs [kg/m²] (map columns).
+    /// Grid BMIs [kg/m²] (columns of the suitability map).
     #[getter]
     fn bmis<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_vec(py, self.scenario().population.bmis.values())
@@ -184,10 +278,23 @@ impl PyScenario {
         }
     }
 
-    /// Number of morphologies (tasks).
+    /// Number of morphologies (`len(heights) * len(bmis)`).
     #[getter]
     fn n_tasks(&self) -> usize {
         self.evaluator.morphologies().len()
+    }
+
+    /// Index of the task of morphology (`height` [m], `bmi` [kg/m²]) in the grid;
+    /// `ValueError` if it is not a grid point (within `tol`).
+    #[pyo3(signature = (height, bmi, tol = 1e-9))]
+    fn task_index(&self, height: f64, bmi: f64, tol: f64) -> PyResult<usize> {
+        self.evaluator
+            .morphologies()
+            .iter()
+            .position(|m| (m.height_m - height).abs() <= tol && (m.bmi - bmi).abs() <= tol)
+            .ok_or_else(|| {
+                value_error(format!("({height}, {bmi}) is not a morphology of the grid"))
+            })
     }
 
     /// Names of the 10 optimised parameters, in genome order.
@@ -196,13 +303,23 @@ impl PyScenario {
         wsm_core::wbc::OPTIMISED_NAMES.to_vec()
     }
 
-    /// Physical search range of each parameter, shape (10, 2) (units: see the names).
+    /// Physical search range of each parameter, shape (10, 2).
     #[getter]
     fn parameter_bounds<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        fixed_rows_out(py, &self.scenario().search.ranges())
+        fixed_rows_out(py, &self.search().ranges())
     }
 
-    /// Normalised task coordinates (height, BMI on the grid's extent), shape (n, 2).
+    /// Names and physical search ranges of the optimised parameters.
+    #[getter]
+    fn parameter_space(&self) -> PyResult<ParameterSpace> {
+        Ok(ParameterSpace {
+            ranges: self.search().ranges(),
+            centre: self.search().physical([]).map_err(value_error)?,
+        })
+    }
+
+    /// Normalised task coordinates (height, BMI scaled to [0, 1] on the grid's extent),
+    /// shape (n, 2): what MTME measures task distances on.
     #[getter]
     fn task_coords<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let rows: Vec<[f64; 2]> = wsm_core::mtme::Evaluator::all_task_coords(&self.evaluator)
@@ -218,44 +335,105 @@ impl PyScenario {
         self.scenario().duration()
     }
 
-    /// `[campaign]` defaults: algorithm, evaluations, seed, checkpoint_every, record.
+    /// The `[campaign]` table: `algorithm`, `evaluations`, `seed`, `checkpoint_every`,
+    /// `record`.
     #[getter]
-    fn campaign_defaults<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let c = &self.scenario().campaign;
-        let d = PyDict::new(py);
-        d.set_item("algorithm", &c.algorithm)?;
-        d.set_item("evaluations", c.evaluations)?;
-        d.set_item("seed", c.seed)?;
-        d.set_item("checkpoint_every", c.checkpoint_every)?;
-        d.set_item("record", &c.record)?;
-        Ok(d)
+    fn campaign_defaults<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        match self.table()?.get("campaign") {
+            Some(t) => toml_to_py(py, t),
+            None => Err(value_error("internal: no [campaign] table")),
+        }
     }
 
-    /// Physical parameter values of a genome (entries clipped to [0, 1]), shape (10,).
+    /// Physical parameter values of a genome (10 values, clipped to [0, 1]), shape (10,).
     fn to_physical<'py>(
         &self,
         py: Python<'py>,
         genome: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let g = f64_vector(genome, Some(N_PARAMS), "genome", false)?;
-        Ok(PyArray1::from_slice(
-            py,
-            &self.scenario().search.to_physical(&g),
-        ))
+        let g = f64_vector(
+            &require(genome, "float64", "genome")?,
+            Some(N_PARAMS),
+            "genome",
+            false,
+        )?;
+        Ok(PyArray1::from_slice(py, &self.search().to_physical(&g)))
     }
 
-    /// Genome of physical parameter values (not clipped), shape (10,).
+    /// The genome (10 values) of physical parameter values: a dict by name (unset names
+    /// take the centre of their range; values must lie in their range) or an array of 10
+    /// values in genome order (not clipped).
     fn to_genome<'py>(
         &self,
         py: Python<'py>,
-        physical: &Bound<'py, PyAny>,
+        params: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let p = f64_vector(physical, Some(N_PARAMS), "physical", false)?;
-        let p: [f64; N_PARAMS] = p.try_into().expect("length checked");
-        Ok(PyArray1::from_slice(
-            py,
-            &self.scenario().search.to_genome(&p),
-        ))
+        let p: [f64; N_PARAMS] = match params.cast::<PyMapping>() {
+            Ok(m) => self.physical_of(m)?,
+            Err(_) => {
+                let v = f64_vector(
+                    &require(params, "float64", "params")?,
+                    Some(N_PARAMS),
+                    "params",
+                    false,
+                )?;
+                v.try_into().expect("length checked")
+            }
+        };
+        Ok(PyArray1::from_slice(py, &self.search().to_genome(&p)))
+    }
+
+    /// The 10 physical values of a dict by name: unset names take the centre of their
+    /// range; unknown names and values outside the range raise `ValueError`.
+    fn physical_parameters<'py>(
+        &self,
+        py: Python<'py>,
+        params: &Bound<'py, PyMapping>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(PyArray1::from_slice(py, &self.physical_of(params)?))
+    }
+
+    /// The genome (10 values in [0, 1]) of `params`: `None` (every parameter at the centre
+    /// of its range), a dict of physical values by name (unset names at the centre), a
+    /// `"name=value,…"` string (as `wsm simulate --params`) or a genome array.
+    #[pyo3(signature = (params = None))]
+    fn genome_of<'py>(
+        &self,
+        py: Python<'py>,
+        params: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let search = self.search();
+        let physical = match params {
+            None => Some(search.physical([]).map_err(value_error)?),
+            Some(p) if p.is_none() => Some(search.physical([]).map_err(value_error)?),
+            Some(p) => match (p.extract::<String>(), p.cast::<PyMapping>()) {
+                (Ok(text), _) => Some(search.parse_params(&text).map_err(value_error)?),
+                (_, Ok(m)) => Some(self.physical_of(m)?),
+                _ => None,
+            },
+        };
+        if let Some(physical) = physical {
+            return Ok(PyArray1::from_slice(py, &search.to_genome(&physical)));
+        }
+        let p = params.expect("None handled above");
+        let g = require(p, "float64", "genome")?;
+        let shape: Vec<usize> = g.getattr("shape")?.extract()?;
+        if shape != [N_PARAMS] {
+            return Err(value_error(format!(
+                "a genome must have shape ({N_PARAMS},), got {shape:?}; pass physical values \
+                 as a dict"
+            )));
+        }
+        let v = f64_vector(&g, Some(N_PARAMS), "genome", true)?;
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(value_error(format!("the genome must be finite, got {v:?}")));
+        }
+        if v.iter().any(|x| !(0.0..=1.0).contains(x)) {
+            return Err(value_error(
+                "genome values are normalised to [0, 1]; pass physical values as a dict by name",
+            ));
+        }
+        Ok(PyArray1::from_vec(py, v))
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
@@ -288,4 +466,87 @@ impl PyScenario {
             self.origin
         )
     }
+}
+
+impl PyScenario {
+    /// The scenario as a TOML table.
+    fn table(&self) -> PyResult<toml::Table> {
+        self.scenario()
+            .to_toml_string()
+            .parse()
+            .map_err(|e| value_error(format!("internal: {e}")))
+    }
+}
+
+/// The 10 optimised controller parameters: `names` (genome order) and their physical
+/// search ranges `bounds`, shape (10, 2) (gains in 1/s², weights unitless, `com_x_ref`
+/// normalised on the support polygon, feet spacings and positions in m). A genome in
+/// [0, 1]^10 maps linearly onto the ranges. Unpacks as `names, bounds = space`.
+#[pyclass(name = "ParameterSpace", module = "wsm", frozen)]
+pub struct ParameterSpace {
+    ranges: [[f64; 2]; N_PARAMS],
+    centre: [f64; N_PARAMS],
+}
+
+#[pymethods]
+impl ParameterSpace {
+    /// Parameter names, in genome order.
+    #[getter]
+    fn names<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(py, wsm_core::wbc::OPTIMISED_NAMES)
+    }
+
+    /// Physical ranges, shape (10, 2).
+    #[getter]
+    fn bounds<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        fixed_rows_out(py, &self.ranges)
+    }
+
+    /// Lower bounds, shape (10,).
+    #[getter]
+    fn lower<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.ranges.iter().map(|r| r[0]))
+    }
+
+    /// Upper bounds, shape (10,).
+    #[getter]
+    fn upper<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.ranges.iter().map(|r| r[1]))
+    }
+
+    /// Centre of each range (the value of a parameter left unset), shape (10,).
+    #[getter]
+    fn centre<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.centre)
+    }
+
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pair = PyTuple::new(py, [self.names(py)?.into_any(), self.bounds(py).into_any()])?;
+        pair.try_iter().map(Bound::into_any)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("ParameterSpace(names={:?})", wsm_core::wbc::OPTIMISED_NAMES)
+    }
+}
+
+/// `obj` as a scenario: a `Scenario`, a mapping (`Scenario.from_dict`) or a path
+/// (`Scenario.from_toml`).
+#[pyfunction]
+pub(crate) fn as_scenario<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyScenario>> {
+    let py = obj.py();
+    if let Ok(s) = obj.cast::<PyScenario>() {
+        return Ok(s.clone());
+    }
+    let s = if obj.cast::<PyMapping>().is_ok() {
+        PyScenario::from_dict(obj)?
+    } else if obj.extract::<PathBuf>().is_ok() {
+        PyScenario::from_toml(py, obj)?
+    } else {
+        return Err(value_error(format!(
+            "scenario must be a wsm.Scenario, a path or a dict, got {}",
+            obj.get_type().name()?
+        )));
+    };
+    Bound::new(py, s)
 }

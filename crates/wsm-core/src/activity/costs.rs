@@ -76,6 +76,15 @@ impl CostAccumulator {
         self.hold_steps += 1;
     }
 
+    /// Whether C_perf is out of reach by a factor `margin` (≥ 1): even if every one of the
+    /// `total` hold steps still to come had no error at all, the mean ε_p or ε_r over all
+    /// of them would exceed `margin` × its threshold (the sums so far exceed
+    /// `margin` × threshold × `total`). With `margin` = 1: C_perf can no longer be met.
+    pub fn out_of_reach(&self, th: &Thresholds, total: usize, margin: f64) -> bool {
+        let n = total as f64 * margin;
+        self.pos_err_sum > th.eps_p * n || self.rot_err_sum > th.eps_r_deg * n
+    }
+
     /// Final costs; `terminated` gives f_suit = p1.
     pub fn finish(&self, th: &Thresholds, terminated: bool) -> Costs {
         let (eps_p, eps_r) = if self.hold_steps > 0 {

@@ -67,6 +67,12 @@ pub struct Outcome {
     pub belt_contact_time: f64,
     /// Largest normal force between the belt and the upper body or the tool [N].
     pub belt_peak_force: f64,
+    /// When C_perf went out of reach by each factor of [`STOP_MARGINS`]
+    /// ([`CostAccumulator::out_of_reach`]): (margin, activity time [s], f_perf over the
+    /// hold steps so far), in increasing margin, for the margins reached. A stop at
+    /// margin m (`simulation.stop_when_infeasible`, `simulation.infeasible_margin`) ends
+    /// the evaluation at that time and reports that f_perf.
+    pub out_of_reach: Vec<(f64, f64, f64)>,
     /// Wall time breakdown.
     pub timing: Timing,
     /// Time series, when asked for.
@@ -101,6 +107,8 @@ struct Run<'a> {
     belt: BeltContact,
     /// Per dhm body, whether it is a lower-body segment.
     lower_body: Vec<bool>,
+    /// (margin, time, f_perf so far) when C_perf went out of reach by each margin.
+    out_of_reach: Vec<(f64, f64, f64)>,
 }
 
 /// The upper body's and the tool's contact with the belt, accumulated per step.
@@ -144,6 +152,7 @@ pub fn evaluate(
             .iter()
             .map(|b| b.segment.is_none_or(|seg| seg.is_lower_body()))
             .collect(),
+        out_of_reach: Vec::new(),
     };
     let result = run.simulate(model, params);
     let (simulated, ended) = match result {
@@ -163,10 +172,15 @@ pub fn evaluate(
         max_torque_ratio: run.max_torque_ratio,
         belt_contact_time: run.belt.time,
         belt_peak_force: run.belt.peak_force,
+        out_of_reach: run.out_of_reach,
         timing: run.timing,
         series: run.series,
     })
 }
+
+/// The margins by which an evaluation notes that C_perf is out of reach
+/// ([`Outcome::out_of_reach`]).
+pub const STOP_MARGINS: [f64; 4] = [1.0, 1.5, 2.0, 3.0];
 
 /// How far the pelvis can shift over fixed feet when reaching [m] (a generous bound).
 const PELVIS_SHIFT: f64 = 0.2;
@@ -315,6 +329,9 @@ impl Run<'_> {
         let lumbar = lumbar_dofs(&model);
         let hand_body = model.body_id("right_hand").expect("right_hand");
         let soles = Soles::new(&model, &physics);
+        let hold_steps = (0..n_steps)
+            .filter(|&k| matches!(timeline.phase(k as f64 * dt), Phase::Hold(_)))
+            .count();
         let mut grasped = false;
         let mut predicted: Option<DVector<f64>> = None;
         // The CoM jump when the tool is picked up, faded out over the approach.
@@ -402,6 +419,9 @@ impl Run<'_> {
                 let angle = (pose.rotation * axis).angle(&(rot * axis)).to_degrees();
                 self.acc
                     .add_hold((pose.translation.vector - target).norm(), angle);
+                if self.note_out_of_reach(hold_steps, t) {
+                    return Ok(t + dt);
+                }
             }
             if let Some(series) = self.series.as_mut()
                 && k % s.simulation.record_every == 0
@@ -429,6 +449,26 @@ impl Run<'_> {
             self.check_safety(&physics, conveyor, pelvis_z0, t + dt, dt)?;
         }
         Ok(n_steps as f64 * dt)
+    }
+
+    /// Notes the margins by which C_perf went out of reach at this hold step; returns
+    /// whether the evaluation stops here (`simulation.stop_when_infeasible`).
+    fn note_out_of_reach(&mut self, hold_steps: usize, t: f64) -> bool {
+        let s = self.scenario;
+        let mut stop = false;
+        for &m in STOP_MARGINS.iter().skip(self.out_of_reach.len()) {
+            if !self.acc.out_of_reach(&s.thresholds, hold_steps, m) {
+                break;
+            }
+            let f_perf = self.acc.finish(&s.thresholds, false).f_perf;
+            self.out_of_reach.push((m, t, f_perf));
+        }
+        if s.simulation.stop_when_infeasible {
+            stop = self
+                .acc
+                .out_of_reach(&s.thresholds, hold_steps, s.simulation.infeasible_margin);
+        }
+        stop
     }
 
     fn grasp(

@@ -549,6 +549,15 @@ pub const BOUNDS: &[Bound] = &[
         |s| s.simulation.record_every as f64
     ),
     bound!(
+        "simulation.infeasible_margin",
+        1.0,
+        false,
+        100.0,
+        "",
+        "a factor of the thresholds: 1 stops as soon as C_perf is impossible",
+        |s| s.simulation.infeasible_margin
+    ),
+    bound!(
         "simulation.contact_settle",
         0.0,
         false,

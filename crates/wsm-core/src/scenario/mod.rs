@@ -420,6 +420,15 @@ pub struct Simulation {
     /// 0.1 (docs/physics.md: without it the feet start unloaded and a stiff behaviour can
     /// make an ankle diverge within the first 0.1 s).
     pub contact_settle: f64,
+    /// Stop an evaluation as soon as C_perf is out of reach by `infeasible_margin` (the
+    /// errors of the hold steps so far exceed `infeasible_margin` × the threshold × all
+    /// hold steps: even with no error from then on, the mean would), reporting f_perf over
+    /// the hold steps so far. The verdict never changes (the evaluation could not have
+    /// met C_perf); the rest of the activity's time is saved. Default false.
+    pub stop_when_infeasible: bool,
+    /// The margin of `stop_when_infeasible` (≥ 1; 1: as soon as C_perf is impossible).
+    /// Default 2.
+    pub infeasible_margin: f64,
 }
 
 impl Default for Simulation {
@@ -429,6 +438,8 @@ impl Default for Simulation {
             physics: crate::physics::PhysicsSettings::default(),
             locked_dofs: vec!["left_toe_extension".into(), "right_toe_extension".into()],
             contact_settle: 0.1,
+            stop_when_infeasible: false,
+            infeasible_margin: 2.0,
         }
     }
 }
