@@ -1,8 +1,11 @@
 //! One full scenario-B evaluation (≈ 10 s of activity, 5 000 steps of 2 ms) for the
 //! 1.75 m / BMI 24 worker with the hand-tuned behaviour of `tests/activity.rs`, on one
-//! thread. Target ≤ 3 s wall time. Besides criterion's estimate, a plain loop prints the
-//! median split between the controller (dhm terms + velocity estimate + QP), the physics
-//! (Rapier steps) and the rest (set-up, costs).
+//! thread, with every speed-up of the evaluation on ("new", the defaults) and off ("old":
+//! `simulation.single_dynamics_pass`, `controller.solver.fast_rotations`,
+//! `controller.solver.reuse_factorizations` false), side by side in one process. Besides
+//! criterion's estimates, a plain loop (the two interleaved, so that they see the same
+//! machine load) prints the median split between the controller (dhm terms + velocity
+//! estimate + QP), the physics (Rapier steps) and the rest (set-up, costs).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -12,8 +15,14 @@ use wsm_core::scenario::Scenario;
 const REFERENCE: &str = "posture_gain=250,hand_gain=6000,torque_weight=1,feet_x_root=0.25,\
     feet_y_root=0.35,com_x_ref=0.2,torso_posture_weight=1,legs_posture_weight=10";
 
-fn setup() -> (Scenario, dhm::Morphology, wbc::ControllerParams) {
-    let s = Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).unwrap();
+/// Scenario B and the reference behaviour; with `old`, every speed-up off.
+fn setup(old: bool) -> (Scenario, dhm::Morphology, wbc::ControllerParams) {
+    let mut s = Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).unwrap();
+    if old {
+        s.simulation.single_dynamics_pass = false;
+        s.controller.solver.fast_rotations = false;
+        s.controller.solver.reuse_factorizations = false;
+    }
     let phys = s.search.parse_params(REFERENCE).unwrap();
     let mut p = s.controller.clone();
     p.set_optimised_physical(&phys);
@@ -30,33 +39,40 @@ fn median(mut x: Vec<f64>) -> f64 {
 }
 
 fn bench(c: &mut Criterion) {
-    let (s, m, p) = setup();
-    let mut split = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let setups = [("new", setup(false)), ("old", setup(true))];
+    let mut split = vec![[Vec::new(), Vec::new(), Vec::new(), Vec::new()]; 2];
     for _ in 0..5 {
-        let o = evaluate(&s, &m, &p, EvalOptions::default()).unwrap();
-        assert!(
-            o.ended.is_none(),
-            "the reference behaviour must complete: {:?}",
-            o.ended
-        );
-        let t = o.timing;
-        split.0.push(t.controller + t.physics + t.other);
-        split.1.push(t.controller);
-        split.2.push(t.physics);
-        split.3.push(t.other);
+        for (k, (_, (s, m, p))) in setups.iter().enumerate() {
+            let o = evaluate(s, m, p, EvalOptions::default()).unwrap();
+            assert!(
+                o.ended.is_none(),
+                "the reference behaviour must complete: {:?}",
+                o.ended
+            );
+            let t = o.timing;
+            split[k][0].push(t.controller + t.physics + t.other);
+            split[k][1].push(t.controller);
+            split[k][2].push(t.physics);
+            split[k][3].push(t.other);
+        }
     }
-    println!(
-        "evaluation split (median of 5): total {:.3} s = controller {:.3} s + physics {:.3} s + rest {:.3} s",
-        median(split.0),
-        median(split.1),
-        median(split.2),
-        median(split.3)
-    );
+    let mut totals = Vec::new();
+    for ((name, _), sp) in setups.iter().zip(split) {
+        let [total, ctrl, phys, rest] = sp.map(median);
+        totals.push(total);
+        println!(
+            "evaluation [{name}] split (median of 5): total {total:.3} s = controller {ctrl:.3} s \
+             + physics {phys:.3} s + rest {rest:.3} s"
+        );
+    }
+    println!("evaluation: new / old = {:.3}", totals[0] / totals[1]);
     let mut g = c.benchmark_group("evaluation");
     g.sample_size(10);
-    g.bench_function("scenario_b_1.75m_bmi24", |b| {
-        b.iter(|| black_box(evaluate(&s, &m, &p, EvalOptions::default()).unwrap()))
-    });
+    for (name, (s, m, p)) in &setups {
+        g.bench_function(format!("scenario_b_1.75m_bmi24_{name}"), |b| {
+            b.iter(|| black_box(evaluate(s, m, p, EvalOptions::default()).unwrap()))
+        });
+    }
     g.finish();
 }
 

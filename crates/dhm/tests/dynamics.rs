@@ -284,3 +284,38 @@ fn torque_free_rollout_conserves_energy_and_momentum() {
         "angular momentum {a0} -> {a1}"
     );
 }
+
+#[test]
+fn the_velocity_pass_alone_equals_all_terms_bit_for_bit() {
+    let mut rng = Rng(41);
+    for model in reference_humans() {
+        let q = random_q(&model, &mut rng);
+        let (v1, v2) = (
+            random_v(&model, &mut rng, 1.0),
+            random_v(&model, &mut rng, 1.0),
+        );
+        let mut full = dhm::Data::new(&model);
+        dhm::compute_all_terms(&model, &mut full, &q, &v2);
+        let mut pass = dhm::Data::new(&model);
+        dhm::compute_all_terms(&model, &mut pass, &q, &v1);
+        dhm::update_velocity_terms(&model, &mut pass, &v2);
+        assert_eq!(pass.bias, full.bias);
+        assert_eq!(pass.mass_matrix, full.mass_matrix);
+        assert_eq!(
+            (pass.com, pass.com_velocity, pass.com_drift),
+            (full.com, full.com_velocity, full.com_drift)
+        );
+        assert_eq!(pass.com_jacobian, full.com_jacobian);
+        for f in ["right_grip", "left_sole", "gaze"] {
+            let id = model.frame_id(f).unwrap();
+            assert_eq!(
+                dhm::frame_drift(&model, &pass, id),
+                dhm::frame_drift(&model, &full, id)
+            );
+            assert_eq!(
+                dhm::frame_velocity(&model, &pass, id),
+                dhm::frame_velocity(&model, &full, id)
+            );
+        }
+    }
+}

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
-use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3, Vector6};
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn, Isometry3, Matrix6xX, Vector3, Vector6};
 
 use crate::constraints::bounds::{JointBounds, acceleration_bounds};
 use crate::constraints::contact::{placement_error, wrench_constraints, wrench_violation};
@@ -118,6 +118,9 @@ pub struct Controller<S: QpSolver = AnyQp> {
     a_post: Vec<f64>,
     locked: Vec<bool>,
     com_offset: nalgebra::Vector2<f64>,
+    /// The last mass matrix factored and its Cholesky factor
+    /// ([`crate::SolverSettings::reuse_factorizations`]).
+    mass_factor: Option<(DMatrix<f64>, Cholesky<f64, Dyn>)>,
 }
 
 impl Controller<AnyQp> {
@@ -184,6 +187,7 @@ impl<S: QpSolver> Controller<S> {
             a_post: vec![0.0; model.n_actuated()],
             locked: vec![false; model.n_actuated()],
             com_offset: nalgebra::Vector2::zeros(),
+            mass_factor: None,
             params: params.clone(),
         };
         c.set_params(params);
@@ -304,7 +308,7 @@ impl<S: QpSolver> Controller<S> {
     /// ([`crate::estimation::contact_consistent_velocity`]). Use it, with the terms of
     /// `data` recomputed, when the plant's contacts are compliant.
     pub fn contact_consistent_velocity(
-        &self,
+        &mut self,
         model: &Model,
         data: &Data,
         v: &DVector<f64>,
@@ -316,7 +320,19 @@ impl<S: QpSolver> Controller<S> {
             .map(|c| c.frame)
             .collect();
         let locked: Vec<usize> = (0..self.locked.len()).filter(|&j| self.locked[j]).collect();
-        crate::estimation::contact_consistent_velocity(model, data, &frames, &locked, v)
+        let chol = self.mass_factor(&data.mass_matrix)?;
+        crate::estimation::contact_consistent_velocity_with(model, data, chol, &frames, &locked, v)
+    }
+
+    /// The Cholesky factor of `mass`: the cached one when `mass` is the matrix it was
+    /// computed for and `solver.reuse_factorizations` is on (the velocity estimate and the
+    /// polishing of one step factor the same M), else a new one.
+    fn mass_factor(&mut self, mass: &DMatrix<f64>) -> Result<&Cholesky<f64, Dyn>, WbcError> {
+        mass_factor(
+            &mut self.mass_factor,
+            self.params.solver.reuse_factorizations,
+            mass,
+        )
     }
 
     /// The QP of the last step (for inspection and benchmarks).
@@ -551,10 +567,8 @@ impl<S: QpSolver> Controller<S> {
         }
         let mass = &data.mass_matrix;
         let r = crate::constraints::dynamics::residual(mass, &data.bias, &dv, &tau, &jt_f);
-        match mass.clone().cholesky() {
-            Some(ch) => dv -= ch.solve(&r),
-            None => return Err(WbcError::Model("mass matrix not positive definite".into())),
-        }
+        let reuse = self.params.solver.reuse_factorizations;
+        dv -= mass_factor(&mut self.mass_factor, reuse, mass)?.solve(&r);
         let res = crate::constraints::dynamics::residual(mass, &data.bias, &dv, &tau, &jt_f);
         let dynamics_residual = res.amax();
         // Acceleration-level task errors of the returned ν̇.
@@ -592,6 +606,24 @@ impl<S: QpSolver> Controller<S> {
             timing: StepTiming::default(),
         })
     }
+}
+
+/// The Cholesky factor of `mass`, from `cache` when it holds the factor of this very
+/// matrix and `reuse` is on.
+fn mass_factor<'a>(
+    cache: &'a mut Option<(DMatrix<f64>, Cholesky<f64, Dyn>)>,
+    reuse: bool,
+    mass: &DMatrix<f64>,
+) -> Result<&'a Cholesky<f64, Dyn>, WbcError> {
+    let fresh = !reuse || cache.as_ref().is_none_or(|(m, _)| m != mass);
+    if fresh {
+        let chol = mass
+            .clone()
+            .cholesky()
+            .ok_or_else(|| WbcError::Model("mass matrix not positive definite".into()))?;
+        *cache = Some((mass.clone(), chol));
+    }
+    Ok(&cache.as_ref().expect("just set").1)
 }
 
 /// Rejects non-finite or mis-sized inputs.

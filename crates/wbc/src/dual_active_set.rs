@@ -32,6 +32,10 @@ pub struct DualActiveSetQp {
     /// Feasibility tolerance on the violation of a constraint, scaled by the norm of its
     /// row (so in units of y) .
     pub tol: f64,
+    /// Givens rotations with √(a² + b²) instead of libm's `hypot` (which guards against
+    /// overflow at a cost: 3 % of an evaluation). The entries rotated here are far from
+    /// overflow; results differ in the last bits only. Default true.
+    pub fast_rotations: bool,
     n: usize,
     j: Vec<f64>,
     r: Vec<f64>,
@@ -112,6 +116,7 @@ impl DualActiveSetQp {
         DualActiveSetQp {
             max_iter,
             tol,
+            fast_rotations: true,
             n: 0,
             j: Vec::new(),
             r: Vec::new(),
@@ -370,6 +375,16 @@ impl DualActiveSetQp {
         }
     }
 
+    /// √(a² + b²) of a Givens rotation ([`Self::fast_rotations`]).
+    #[inline]
+    fn rotation_norm(&self, a: f64, b: f64) -> f64 {
+        if self.fast_rotations {
+            (a * a + b * b).sqrt()
+        } else {
+            a.hypot(b)
+        }
+    }
+
     /// Adds the constraint whose d = Jᵀ n is in `self.d` as column q of R.
     fn add(&mut self, q: usize) {
         let n = self.n;
@@ -378,7 +393,7 @@ impl DualActiveSetQp {
             if b == 0.0 {
                 continue;
             }
-            let h = a.hypot(b);
+            let h = self.rotation_norm(a, b);
             let (cs, sn) = (a / h, b / h);
             self.d[c - 1] = h;
             self.d[c] = 0.0;
@@ -410,7 +425,7 @@ impl DualActiveSetQp {
             if b == 0.0 {
                 continue;
             }
-            let h = a.hypot(b);
+            let h = self.rotation_norm(a, b);
             let (cs, sn) = (a / h, b / h);
             for k in c..q - 1 {
                 let (x, y) = (self.r[c + n * k], self.r[c + 1 + n * k]);

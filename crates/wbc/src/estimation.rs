@@ -23,7 +23,7 @@
 //! is still seen by the physics-side checks (foot slide, fall), never by this estimate.
 
 use dhm::{Data, FrameId, Model, frame_jacobian};
-use nalgebra::{DMatrix, DVector, Matrix6xX};
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn, Matrix6xX};
 
 use crate::WbcError;
 
@@ -43,6 +43,24 @@ use crate::WbcError;
 pub fn contact_consistent_velocity(
     model: &Model,
     data: &Data,
+    contacts: &[FrameId],
+    locked: &[usize],
+    v: &DVector<f64>,
+) -> Result<DVector<f64>, WbcError> {
+    let m = data
+        .mass_matrix
+        .clone()
+        .cholesky()
+        .ok_or_else(|| WbcError::Model("mass matrix not positive definite".into()))?;
+    contact_consistent_velocity_with(model, data, &m, contacts, locked, v)
+}
+
+/// [`contact_consistent_velocity`] with the Cholesky factor of `data.mass_matrix` already
+/// computed (`mass`).
+pub fn contact_consistent_velocity_with(
+    model: &Model,
+    data: &Data,
+    mass: &Cholesky<f64, Dyn>,
     contacts: &[FrameId],
     locked: &[usize],
     v: &DVector<f64>,
@@ -67,12 +85,7 @@ pub fn contact_consistent_velocity(
         }
         jc[(6 * contacts.len() + k, 6 + j)] = 1.0;
     }
-    let m = data
-        .mass_matrix
-        .clone()
-        .cholesky()
-        .ok_or_else(|| WbcError::Model("mass matrix not positive definite".into()))?;
-    let minv_jt = m.solve(&jc.transpose());
+    let minv_jt = mass.solve(&jc.transpose());
     let lambda = (&jc * &minv_jt).cholesky().ok_or_else(|| {
         WbcError::Model("contact-space inertia not positive definite (singular contacts)".into())
     })?;

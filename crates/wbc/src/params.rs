@@ -311,6 +311,12 @@ pub struct SolverSettings {
     pub equilibrate: bool,
     /// Iterative refinement of the KKT solves (−35 to −45 % time when off). Default false.
     pub iterative_refinement: bool,
+    /// Dual active set: Givens rotations with √(a² + b²) instead of `hypot`
+    /// ([`crate::DualActiveSetQp::fast_rotations`]). Default true.
+    pub fast_rotations: bool,
+    /// Factor the mass matrix once per step, for the velocity estimate and the polishing
+    /// of the solution, instead of twice (the same factor: same numbers). Default true.
+    pub reuse_factorizations: bool,
 }
 
 impl Default for SolverSettings {
@@ -323,6 +329,8 @@ impl Default for SolverSettings {
             tol_gap: 1e-7,
             equilibrate: true,
             iterative_refinement: false,
+            fast_rotations: true,
+            reuse_factorizations: true,
         }
     }
 }

@@ -221,7 +221,11 @@ impl AnyQp {
     pub fn new(settings: &SolverSettings) -> Self {
         match settings.method {
             QpMethod::Clarabel => AnyQp::Clarabel(Box::new(ClarabelQp::new(settings.clone()))),
-            QpMethod::DualActiveSet => AnyQp::DualActiveSet(Box::default()),
+            QpMethod::DualActiveSet => {
+                let mut s = DualActiveSetQp::default();
+                s.fast_rotations = settings.fast_rotations;
+                AnyQp::DualActiveSet(Box::new(s))
+            }
         }
     }
 }

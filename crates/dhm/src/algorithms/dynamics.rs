@@ -24,6 +24,19 @@ pub fn compute_all_terms(model: &Model, data: &mut Data, q: &DVector<f64>, v: &D
     data.bias.copy_from(&data.tau);
 }
 
+/// The velocity-dependent terms of [`compute_all_terms`] for a new velocity ν (nv) at the
+/// configuration of the last `compute_all_terms`: link velocities and drifts (so frame
+/// velocities and drifts), the CoM velocity and drift, and the bias forces h(q, ν). The
+/// mass matrix, placements, Jacobians and CoM are those of that call, unchanged. The
+/// result equals `compute_all_terms(model, data, q, v)` bit for bit, at the cost of the
+/// velocity pass alone (no kinematics, no composite inertias, no mass matrix).
+pub fn update_velocity_terms(model: &Model, data: &mut Data, v: &DVector<f64>) {
+    crate::algorithms::kinematics::velocity_kinematics(model, data, v);
+    com_drift_from_velocities(model, data);
+    rnea_from_placements(model, data, Some(v), None, true);
+    data.bias.copy_from(&data.tau);
+}
+
 /// Forward dynamics ν̇ = M⁻¹(τ − h) for q (nq), ν (nv) and generalized forces τ (nv,
 /// the first 6 being a wrench on the free root, usually zero). Returns `None` when M is
 /// not positive definite. Dense Cholesky: for tests and reference rollouts.

@@ -68,6 +68,12 @@ pub fn forward_kinematics_with_velocity(
 ) {
     debug_assert_eq!(v.len(), model.nv());
     forward_kinematics(model, data, q);
+    velocity_kinematics(model, data, v);
+}
+
+/// Link velocities and drift accelerations (ν̇ = 0, no gravity) for velocity ν (nv), on
+/// the placements [`forward_kinematics`] left in `data`.
+pub(crate) fn velocity_kinematics(model: &Model, data: &mut Data, v: &DVector<f64>) {
     let (l0, w0) = base_motion(data, v);
     data.v_lin[0] = l0;
     data.v_ang[0] = w0;

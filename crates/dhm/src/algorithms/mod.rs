@@ -14,7 +14,7 @@ pub mod rnea;
 
 pub use com::{center_of_mass, com_jacobian};
 pub use crba::crba;
-pub use dynamics::{compute_all_terms, forward_dynamics, kinetic_energy};
+pub use dynamics::{compute_all_terms, forward_dynamics, kinetic_energy, update_velocity_terms};
 pub use kinematics::{
     forward_kinematics, forward_kinematics_with_velocity, frame_drift, frame_jacobian,
     frame_placement, frame_velocity,

@@ -4,7 +4,9 @@
 
 use std::time::Instant;
 
-use dhm::{Data, Model, Morphology, build_human, compute_all_terms, frame_placement};
+use dhm::{
+    Data, Model, Morphology, build_human, compute_all_terms, frame_placement, update_velocity_terms,
+};
 use nalgebra::{DVector, Isometry3, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 use wbc::{Controller, ControllerParams, Foot, HandReference};
@@ -354,7 +356,11 @@ impl Run<'_> {
             let v = ctrl
                 .contact_consistent_velocity(&ctrl_model, &data, &v_measured)
                 .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
-            compute_all_terms(&ctrl_model, &mut data, &q, &v);
+            if s.simulation.single_dynamics_pass {
+                update_velocity_terms(&ctrl_model, &mut data, &v);
+            } else {
+                compute_all_terms(&ctrl_model, &mut data, &q, &v);
+            }
             let (frame, r) = timeline.reference(t);
             let reference = HandReference {
                 pose: Isometry3::from_parts(r.position.into(), r.orientation),

@@ -511,7 +511,8 @@ pub fn results_of(
     }
 }
 
-/// Task index of the `smallest` (shortest, lightest), `largest` or `middle` morphology.
+/// Task index of the `smallest` (shortest, lightest), `largest` or `middle` (nearest the
+/// grid's centre) morphology.
 fn pick(ev: &ActivityEvaluator, which: &str) -> Option<usize> {
     let m = ev.morphologies();
     let key = |i: &usize| (m[*i].height_m, m[*i].bmi);
@@ -519,7 +520,15 @@ fn pick(ev: &ActivityEvaluator, which: &str) -> Option<usize> {
     match which {
         "smallest" => (0..m.len()).min_by(cmp),
         "largest" => (0..m.len()).max_by(cmp),
-        "middle" => (!m.is_empty()).then_some(m.len() / 2),
+        // The morphology nearest the centre of the grid (normalised height × BMI; ties:
+        // the first in task order).
+        "middle" => {
+            let d = |t: usize| {
+                let c = mtme::Evaluator::task_coords(ev, t);
+                (c[0] - 0.5).powi(2) + (c[1] - 0.5).powi(2)
+            };
+            (0..m.len()).min_by(|&a, &b| d(a).total_cmp(&d(b)))
+        }
         _ => None,
     }
 }
