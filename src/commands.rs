@@ -6,8 +6,22 @@ use std::path::{Path, PathBuf};
 use wsm_core::activity::params_from_genome;
 use wsm_core::scenario::Scenario;
 
+/// `KEY=VALUE` scenario overrides (`--set`), split at the first `=`.
+pub fn parse_overrides(items: &[String]) -> Result<Vec<(String, String)>, String> {
+    items
+        .iter()
+        .map(|s| {
+            s.split_once('=')
+                .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+                .filter(|(k, _)| !k.is_empty())
+                .ok_or_else(|| format!("--set `{s}`: expected KEY=VALUE, e.g. conveyor.depth=0.9"))
+        })
+        .collect()
+}
+
 /// `wsm simulate`: one evaluation, costs printed; optional recording and plots.
 pub fn simulate(
+    overrides: &[(String, String)],
     scenario: &Path,
     height: f64,
     bmi: f64,
@@ -15,7 +29,7 @@ pub fn simulate(
     record: Option<&Path>,
     plots: Option<&Path>,
 ) -> Result<(), String> {
-    let scenario = Scenario::from_file(scenario).map_err(|e| e.to_string())?;
+    let scenario = Scenario::from_file_with(scenario, overrides).map_err(|e| e.to_string())?;
     let morph = wsm_core::dhm::Morphology::new(height, bmi, scenario.population.sex)
         .map_err(|e| e.to_string())?;
     let physical = scenario.search.parse_params(params)?;
@@ -100,6 +114,8 @@ pub struct CampaignArgs {
     pub progress: bool,
     /// Warm start from this run directory's elites.
     pub init_from: Option<PathBuf>,
+    /// Scenario overrides (`--set KEY=VALUE`).
+    pub overrides: Vec<(String, String)>,
 }
 
 /// `wsm campaign`: runs (or resumes) a campaign and writes its outputs.
@@ -121,7 +137,8 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
                 .scenario
                 .as_ref()
                 .ok_or("a scenario file is needed (or --resume DIR)")?;
-            let scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
+            let scenario =
+                Scenario::from_file_with(path, &args.overrides).map_err(|e| e.to_string())?;
             let mut config = wsm_core::campaign::CampaignConfig::from_scenario(&scenario);
             if let Some(a) = &args.algorithm {
                 config.algorithm =
@@ -233,6 +250,8 @@ pub struct ReferenceArgs {
     pub resume: Option<PathBuf>,
     /// Show the progress bar.
     pub progress: bool,
+    /// Scenario overrides (`--set KEY=VALUE`).
+    pub overrides: Vec<(String, String)>,
 }
 
 /// `wsm reference`: the intensive per-morphology search of a panel and its CSV
@@ -248,7 +267,8 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
                 .scenario
                 .as_ref()
                 .ok_or("a scenario file is needed (or --resume DIR)")?;
-            let mut scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
+            let mut scenario =
+                Scenario::from_file_with(path, &args.overrides).map_err(|e| e.to_string())?;
             if args.per_morphology == 0 {
                 return Err("--evaluations-per-morphology must be at least 1".into());
             }

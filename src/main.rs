@@ -59,7 +59,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Continue the campaign of this run directory from its checkpoint.
-        #[arg(long, conflicts_with_all = ["scenario", "algorithm", "evaluations", "seed", "out", "init_from"])]
+        #[arg(long, conflicts_with_all = ["scenario", "algorithm", "evaluations", "seed", "out", "init_from", "set"])]
         resume: Option<PathBuf>,
         /// No progress bar.
         #[arg(long)]
@@ -69,6 +69,11 @@ enum Command {
         /// learnt on the previous one).
         #[arg(long, value_name = "RUN_DIR")]
         init_from: Option<PathBuf>,
+        /// Override a scenario value, `KEY=VALUE` with a dotted key and a TOML value
+        /// (repeatable), e.g. `--set conveyor.depth=0.9` or
+        /// `--set 'population.heights={min=1.5,max=1.95,count=5}'`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Reference verdicts: an intensive search (CMA-ES restarts) on each morphology of a
     /// panel alone; writes one CSV row per morphology with its best behaviour.
@@ -101,11 +106,16 @@ enum Command {
         #[arg(long, value_name = "RUN_DIR")]
         init_from: Option<PathBuf>,
         /// Continue the search of this run directory, then write --out.
-        #[arg(long, conflicts_with_all = ["scenario", "run_dir", "init_from"])]
+        #[arg(long, conflicts_with_all = ["scenario", "run_dir", "init_from", "set"])]
         resume: Option<PathBuf>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Override a scenario value, `KEY=VALUE` with a dotted key and a TOML value
+        /// (repeatable), e.g. `--set conveyor.depth=0.9` or
+        /// `--set 'population.heights={min=1.5,max=1.95,count=5}'`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Convergence of several campaigns: fail rate and mean f_suit against evaluations
     /// (median and min–max band per algorithm), agreement with reference verdicts.
@@ -154,6 +164,11 @@ enum Command {
         /// Draw the time series as PNG into this directory.
         #[arg(long)]
         plots: Option<PathBuf>,
+        /// Override a scenario value, `KEY=VALUE` with a dotted key and a TOML value
+        /// (repeatable), e.g. `--set conveyor.depth=0.9` or
+        /// `--set 'population.heights={min=1.5,max=1.95,count=5}'`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
 }
 
@@ -178,6 +193,7 @@ fn run(cli: Cli) -> Result<(), String> {
             resume,
             quiet,
             init_from,
+            set,
         } => commands::campaign(commands::CampaignArgs {
             scenario,
             algorithm,
@@ -188,6 +204,7 @@ fn run(cli: Cli) -> Result<(), String> {
             resume,
             progress: !quiet,
             init_from,
+            overrides: commands::parse_overrides(&set)?,
         }),
         Command::Reference {
             scenario,
@@ -201,6 +218,7 @@ fn run(cli: Cli) -> Result<(), String> {
             init_from,
             resume,
             quiet,
+            set,
         } => commands::reference(commands::ReferenceArgs {
             scenario,
             out,
@@ -213,6 +231,7 @@ fn run(cli: Cli) -> Result<(), String> {
             init_from,
             resume,
             progress: !quiet,
+            overrides: commands::parse_overrides(&set)?,
         }),
         Command::Curves {
             runs,
@@ -228,7 +247,9 @@ fn run(cli: Cli) -> Result<(), String> {
             params,
             record,
             plots,
+            set,
         } => commands::simulate(
+            &commands::parse_overrides(&set)?,
             &scenario,
             height,
             bmi,

@@ -62,7 +62,8 @@ fn resuming_a_run_whose_scenario_was_edited_is_refused_naming_the_key() {
 
 /// Runs `wsm campaign` on the small scenario (4 morphologies: one seed batch of 4, then
 /// the optimiser's batch) with `budget` evaluations into `dir`; `during` is called once the
-/// first batch is in `evaluations.csv`.
+/// first batch is in `evaluations.csv` and its outputs are written (the parameter maps
+/// are the last of them).
 fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, String) {
     let scenario = dir.with_extension("toml");
     std::fs::write(&scenario, small_scenario_text()).unwrap();
@@ -92,6 +93,7 @@ fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, Strin
     while child.try_wait().unwrap().is_none() {
         let n = std::fs::read_to_string(&rows).map_or(0, |t| t.lines().count());
         if n >= 5
+            && dir.join("parameter_maps.png").is_file()
             && let Some(f) = during.take()
         {
             f();
@@ -114,10 +116,31 @@ fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, Strin
 #[test]
 fn a_run_directory_that_fails_mid_campaign_loses_nothing() {
     let budget = 10;
-    // The reference: the same campaign in a healthy directory.
+    // The reference: the same campaign in a healthy directory. While it runs (read by this
+    // second process after its first batch), the log, the archive and the map are there
+    // already; at the end they hold the whole campaign.
     let clean = tmp("clean");
-    let (ok, text) = campaign_with(&clean, budget, || {});
+    let rows = |p: PathBuf| std::fs::read_to_string(p).map_or(0, |t| t.lines().count());
+    let mid = std::sync::Mutex::new((0, 0, false));
+    let (ok, text) = campaign_with(&clean, budget, || {
+        *mid.lock().unwrap() = (
+            rows(clean.join("log.csv")),
+            rows(clean.join("archive.csv")),
+            clean.join("suitability_map.png").is_file(),
+        );
+    });
     assert!(ok, "{text}");
+    let (log_mid, archive_mid, map_mid) = mid.into_inner().unwrap();
+    assert_eq!(
+        (log_mid, archive_mid, map_mid),
+        (2, 5, true),
+        "header + 1 batch; header + 4"
+    );
+    assert_eq!(
+        rows(clean.join("log.csv")),
+        3,
+        "the log grew by the second batch"
+    );
     // The same campaign whose directory stops taking writes after the first batch: every
     // output, the evaluation log and the checkpoint are then obstructed (a directory where
     // a file should be: the writes fail whoever runs the test, root included).

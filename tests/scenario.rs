@@ -118,7 +118,7 @@ fn semantic_errors_name_key_and_line() {
             "simulation.contact_settle",
         ),
         (
-            "algorithm = \"mtme\"",
+            "algorithm = \"mt-cma-me\"",
             "algorithm = \"ga\"",
             "campaign.algorithm",
         ),

@@ -77,7 +77,7 @@ def reference(small_scenario):
 
 @pytest.fixture(scope="module")
 def cli_and_python_runs(small_scenario, tmp_path_factory):
-    """The same campaign (default MTME, 12 evaluations, seed 3) by the CLI and by
+    """The same campaign (MTME, 12 evaluations, seed 3) by the CLI and by
     ``run_campaign(out_dir=...)``: (cli_dir, py_dir, py_campaign)."""
     base = tmp_path_factory.mktemp("cli")
     scen = base / "small_b.toml"
@@ -86,8 +86,8 @@ def cli_and_python_runs(small_scenario, tmp_path_factory):
     cargo = shutil.which("cargo")
     assert cargo, "cargo is needed to run the wsm binary"
     cmd = [cargo, "run", "--release", "--locked", "--quiet", "--bin", "wsm", "--", "campaign",
-           str(scen), "--evaluations", str(BUDGET), "--seed", str(CLI_SEED), "--out",
-           str(cli_dir), "--quiet"]
+           str(scen), "--algorithm", "mtme", "--evaluations", str(BUDGET), "--seed",
+           str(CLI_SEED), "--out", str(cli_dir), "--quiet"]
     subprocess.run(cmd, cwd=ROOT, check=True, timeout=3600, stdout=subprocess.DEVNULL)
     c = wsm.run_campaign(small_scenario, "mtme", BUDGET, CLI_SEED, out_dir=py_dir,
                          progress=False)
@@ -142,7 +142,7 @@ def test_scenario_grid_and_parameter_space(scenario_b, small_scenario):
     assert np.allclose(np.delete(g, [i, 3]), 0.5)
     assert np.allclose(scenario_b.to_physical(g)[[i, 3]], [250.0, 10000.0])
     assert scenario_b.duration == pytest.approx(10.0)
-    assert scenario_b.campaign_defaults["algorithm"] == "mtme"
+    assert scenario_b.campaign_defaults["algorithm"] == "mt-cma-me"
 
 
 def test_scenario_round_trips(scenario_b):

@@ -94,7 +94,7 @@ CASES = [
     ("locked_dof_unknown", [("contact_settle = 0.1 ", "locked_dofs = [\"left_toe_extension\", \"no_such\"]\ncontact_settle = 0.1 ")], "simulation.locked_dofs[1]", "no_such", "no DoF is named"),
     ("locked_dof_twice", [("contact_settle = 0.1 ", "locked_dofs = [\"left_toe_extension\", \"left_toe_extension\"]\ncontact_settle = 0.1 ")], "simulation.locked_dofs[1]", "locked_dofs", "twice"),
     # --- campaign ---
-    ("unknown_algorithm", [("algorithm = \"mtme\"", "algorithm = \"ga\"")], "campaign.algorithm", "algorithm = \"ga\"", "unknown algorithm"),
+    ("unknown_algorithm", [("algorithm = \"mt-cma-me\"", "algorithm = \"ga\"")], "campaign.algorithm", "algorithm = \"ga\"", "unknown algorithm"),
     ("zero_evaluations", [("evaluations = 1000", "evaluations = 0")], "campaign.evaluations", "evaluations = 0", "at least one evaluation"),
     ("zero_checkpoint_period", [("checkpoint_every = 500", "checkpoint_every = 0")], "campaign.checkpoint_every", "checkpoint_every = 0", "outside"),
     ("record_bogus", [("record = [\"smallest\", \"largest\", \"middle\"]", "record = [\"smallest\", \"bogus\"]")], "campaign.record[1]", "bogus", "unknown `bogus`"),

@@ -521,13 +521,22 @@ fn pick(ev: &ActivityEvaluator, which: &str) -> Option<usize> {
         "smallest" => (0..m.len()).min_by(cmp),
         "largest" => (0..m.len()).max_by(cmp),
         // The morphology nearest the centre of the grid (normalised height × BMI; ties:
-        // the first in task order).
+        // the one nearest the middle of the task order, e.g. 1.75 m / BMI 24 on the
+        // 10 × 10 grid).
         "middle" => {
             let d = |t: usize| {
                 let c = mtme::Evaluator::task_coords(ev, t);
                 (c[0] - 0.5).powi(2) + (c[1] - 0.5).powi(2)
             };
-            (0..m.len()).min_by(|&a, &b| d(a).total_cmp(&d(b)))
+            let half = m.len() / 2;
+            (0..m.len()).min_by(|&a, &b| {
+                let (da, db) = (d(a), d(b));
+                if (da - db).abs() < 1e-12 {
+                    a.abs_diff(half).cmp(&b.abs_diff(half))
+                } else {
+                    da.total_cmp(&db)
+                }
+            })
         }
         _ => None,
     }

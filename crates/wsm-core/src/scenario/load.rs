@@ -25,7 +25,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value that parses but makes no sense.
-    #[error("{path}:{line}: `{key}`: {message}")]
+    #[error("{path}{}: `{key}`: {message}", if *line > 0 { format!(":{line}") } else { String::new() })]
     Invalid {
         /// File path (or `<string>`).
         path: String,
@@ -85,6 +85,69 @@ impl Scenario {
         Scenario::from_toml_str(&cleaned, &origin)
     }
 
+    /// Reads a scenario file with some values replaced: each override is a dotted key
+    /// (`population.heights`, `conveyor.depth`, `holes[1].position`) and a TOML value
+    /// (`[1.5, 1.75]`, `{ min = 1.5, max = 1.95, count = 5 }`, `0.9`; a bare word is a
+    /// string). The result is validated as a whole; an error in an overridden key names
+    /// the override, an error elsewhere the file's line.
+    pub fn from_file_with(
+        path: &Path,
+        overrides: &[(String, String)],
+    ) -> Result<Scenario, ScenarioError> {
+        if overrides.is_empty() {
+            return Scenario::from_file(path);
+        }
+        let resolved = find_scenario_file(path);
+        let origin = resolved.display().to_string();
+        let text = std::fs::read_to_string(&resolved).map_err(|source| ScenarioError::Io {
+            path: origin.clone(),
+            source,
+        })?;
+        let mut doc: toml::Value = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
+            path: origin.clone(),
+            message: e.to_string().trim_end().replace('\n', " | "),
+        })?;
+        for (key, value) in overrides {
+            let bad = |message: String| ScenarioError::Invalid {
+                path: format!("--set {key}={value}"),
+                key: key.clone(),
+                line: 0,
+                message,
+            };
+            let v = parse_value(value);
+            set_dotted(&mut doc, key, v).map_err(bad)?;
+        }
+        let edited = toml::to_string_pretty(&doc).expect("a TOML value serialises");
+        let scenario: Scenario = toml::from_str(&edited).map_err(|e| ScenarioError::Parse {
+            path: format!("{origin} with --set"),
+            message: e.to_string().trim_end().replace('\n', " | "),
+        })?;
+        let keys = super::KeyLines::parse(&text);
+        scenario
+            .validate_with(Some(&super::KeyLines::parse(&edited)))
+            .map_err(|(key, message)| {
+                match overrides.iter().find(|(k, _)| {
+                    key == *k
+                        || key.starts_with(&format!("{k}."))
+                        || key.starts_with(&format!("{k}["))
+                }) {
+                    Some((k, v)) => ScenarioError::Invalid {
+                        path: format!("--set {k}={v}"),
+                        line: 0,
+                        key,
+                        message,
+                    },
+                    None => ScenarioError::Invalid {
+                        path: origin.clone(),
+                        line: keys.line(&key),
+                        key,
+                        message,
+                    },
+                }
+            })?;
+        Ok(scenario)
+    }
+
     /// Reads a scenario file (see [`find_scenario_file`] for bare names).
     pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
         let resolved = find_scenario_file(path);
@@ -110,6 +173,66 @@ impl Scenario {
         }
         toml::to_string_pretty(&value).expect("a scenario serialises to TOML")
     }
+}
+
+/// A TOML value from command-line text; text that is not a TOML value is a string.
+fn parse_value(text: &str) -> toml::Value {
+    toml::from_str::<toml::Table>(&format!("v = {text}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(text.to_string()))
+}
+
+/// Sets `key` (dotted, with `[i]` indices into arrays) in `doc`, creating missing tables.
+fn set_dotted(doc: &mut toml::Value, key: &str, value: toml::Value) -> Result<(), String> {
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err("not a dotted key".into());
+    }
+    let mut node = doc;
+    for (i, part) in parts.iter().enumerate() {
+        let last = i + 1 == parts.len();
+        let (name, index) = match part.split_once('[') {
+            Some((n, rest)) => {
+                let idx = rest
+                    .strip_suffix(']')
+                    .and_then(|r| r.parse::<usize>().ok())
+                    .ok_or_else(|| format!("`{part}`: an index is written `name[0]`"))?;
+                (n, Some(idx))
+            }
+            None => (*part, None),
+        };
+        let table = node
+            .as_table_mut()
+            .ok_or_else(|| format!("`{name}` is not inside a table"))?;
+        match index {
+            None if last => {
+                table.insert(name.to_string(), value);
+                return Ok(());
+            }
+            None => {
+                node = table
+                    .entry(name.to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            }
+            Some(idx) => {
+                let arr = table
+                    .get_mut(name)
+                    .and_then(toml::Value::as_array_mut)
+                    .ok_or_else(|| format!("`{name}` is not an array in the scenario"))?;
+                let len = arr.len();
+                let slot = arr
+                    .get_mut(idx)
+                    .ok_or_else(|| format!("`{name}` has {len} elements, no [{idx}]"))?;
+                if last {
+                    *slot = value;
+                    return Ok(());
+                }
+                node = slot;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A path as given when it exists; otherwise, a bare file name is looked up in the

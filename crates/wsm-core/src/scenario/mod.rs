@@ -453,7 +453,9 @@ impl Default for Simulation {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CampaignDefaults {
-    /// `mtme`, `random`, `cma-single` or `cma-all`. Default `mtme`.
+    /// One of `mtme::ALGORITHM_NAMES`: `mt-cma-me` (default: the improved search of
+    /// docs/method.md §7.4), `mtme` (the paper's Multi-Task MAP-Elites), `random`,
+    /// `cma-single`, `cma-all`, `cma-restarts`.
     pub algorithm: String,
     /// Evaluation budget. Default 1000.
     pub evaluations: usize,
@@ -469,7 +471,7 @@ pub struct CampaignDefaults {
 impl Default for CampaignDefaults {
     fn default() -> Self {
         CampaignDefaults {
-            algorithm: "mtme".into(),
+            algorithm: "mt-cma-me".into(),
             evaluations: 1000,
             seed: 1,
             checkpoint_every: 500,
