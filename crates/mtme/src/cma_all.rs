@@ -12,19 +12,16 @@ use crate::archive::{Archive, mean};
 use crate::cmaes::{CmaConfig, CmaEs};
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta, WORST_COST};
-use crate::mtme::check_problem;
-use crate::optimizer::{Optimizer, Pending, TellReport, record};
+use crate::optimizer::{Base, Optimizer, TellReport};
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
 /// One CMA-ES for all tasks (see the module documentation).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CmaAll<M> {
-    genome_dim: usize,
+    #[serde(flatten)]
+    base: Base<M>,
     rng: ChaCha8Rng,
-    archive: Archive<M>,
-    evaluations: u64,
     es: CmaEs,
-    pending: Pending,
 }
 
 impl<M: Meta> CmaAll<M> {
@@ -39,14 +36,11 @@ impl<M: Meta> CmaAll<M> {
         n_tasks: usize,
         seed: u64,
     ) -> Result<Self, MtmeError> {
-        check_problem(genome_dim, n_tasks)?;
+        let base = Base::new(genome_dim, n_tasks)?;
         Ok(Self {
-            genome_dim,
+            base,
             rng: rng_from_seed(seed),
-            archive: Archive::new(n_tasks),
-            evaluations: 0,
             es: CmaEs::new(genome_dim, config)?,
-            pending: Pending::default(),
         })
     }
 
@@ -61,14 +55,10 @@ impl<M: Meta> Optimizer<M> for CmaAll<M> {
         "cma-all"
     }
 
-    fn genome_dim(&self) -> usize {
-        self.genome_dim
-    }
-
     fn ask(&mut self) -> Vec<Candidate> {
-        if !self.pending.is_active() {
-            let n_tasks = self.archive.n_tasks();
-            self.pending.candidates = self
+        if !self.base.pending.is_active() {
+            let n_tasks = self.base.archive.n_tasks();
+            self.base.pending.candidates = self
                 .es
                 .ask(&mut self.rng)
                 .into_iter()
@@ -80,7 +70,7 @@ impl<M: Meta> Optimizer<M> for CmaAll<M> {
                 })
                 .collect();
         }
-        self.pending.candidates.clone()
+        self.base.pending.candidates.clone()
     }
 
     fn tell(
@@ -88,61 +78,20 @@ impl<M: Meta> Optimizer<M> for CmaAll<M> {
         candidates: Vec<Candidate>,
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError> {
-        self.pending.check(&candidates, results.len())?;
-        let costs: Vec<f64> = results
-            .iter()
-            .map(|r| {
-                if r.cost.is_finite() {
-                    r.cost
-                } else {
-                    WORST_COST
-                }
-            })
-            .collect();
-        let complete = candidates.len() == self.pending.candidates.len();
-        let (improvements, errors) = record(
-            &mut self.archive,
-            &mut self.evaluations,
-            &candidates,
-            results,
-        );
+        let complete = candidates.len() == self.base.pending.candidates.len();
+        let (told, report) = self.base.tell(&candidates, results)?;
         if complete {
+            let costs: Vec<f64> = told.iter().map(|t| t.cost).collect();
             let per_genome: Vec<f64> = costs
-                .chunks(self.archive.n_tasks())
+                .chunks(self.base.archive.n_tasks())
                 .map(|c| mean(c).unwrap_or(WORST_COST))
                 .collect();
             self.es.tell(&per_genome)?;
         } else {
             self.es.discard();
         }
-        self.pending = Pending::default();
-        Ok(TellReport {
-            evaluations: candidates.len(),
-            improvements,
-            errors,
-            t_size: None,
-        })
+        Ok(report)
     }
 
-    fn inject(
-        &mut self,
-        candidates: &[Candidate],
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        crate::optimizer::inject(
-            &mut self.archive,
-            &mut self.evaluations,
-            &self.pending,
-            candidates,
-            results,
-        )
-    }
-
-    fn archive(&self) -> &Archive<M> {
-        &self.archive
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    crate::optimizer::base_methods!();
 }

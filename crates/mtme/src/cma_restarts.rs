@@ -23,8 +23,7 @@ use crate::archive::Archive;
 use crate::emitters::{CmaEmitterConfig, CmaRun, latin_hypercube};
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::mtme::check_problem;
-use crate::optimizer::{Optimizer, Pending, TellReport, record};
+use crate::optimizer::{Base, Optimizer, TaskGroup, TellReport, round_robin, within_budget};
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
 /// Parameters of [`CmaRestarts`].
@@ -83,9 +82,9 @@ struct TaskSearch {
 /// What a group of the pending batch is.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct Group {
-    task: usize,
-    start: usize,
-    len: usize,
+    #[serde(flatten)]
+    group: TaskGroup,
+    /// Whether the group is the task's starting points (else a CMA-ES generation).
     starts: bool,
 }
 
@@ -93,13 +92,11 @@ struct Group {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CmaRestarts<M> {
     config: CmaRestartsConfig,
-    genome_dim: usize,
+    #[serde(flatten)]
+    base: Base<M>,
     rng: ChaCha8Rng,
-    archive: Archive<M>,
-    evaluations: u64,
     tasks: Vec<TaskSearch>,
     cursor: usize,
-    pending: Pending,
     groups: Vec<Group>,
 }
 
@@ -116,7 +113,7 @@ impl<M: Meta> CmaRestarts<M> {
         total_budget: u64,
         seed: u64,
     ) -> Result<Self, MtmeError> {
-        check_problem(genome_dim, n_tasks)?;
+        let base = Base::new(genome_dim, n_tasks)?;
         if config.batch_size == 0
             || config.starts == 0
             || !(config.cma.sigma0 > 0.0 && config.cma.sigma0.is_finite())
@@ -139,14 +136,11 @@ impl<M: Meta> CmaRestarts<M> {
             })
             .collect();
         Ok(CmaRestarts {
+            base,
             config,
-            genome_dim,
             rng: rng_from_seed(seed),
-            archive: Archive::new(n_tasks),
-            evaluations: 0,
             tasks,
             cursor: 0,
-            pending: Pending::default(),
             groups: Vec::new(),
         })
     }
@@ -165,7 +159,7 @@ impl<M: Meta> CmaRestarts<M> {
     /// (starting a run first when none is going).
     fn group(&mut self, task: usize) -> (Vec<Vec<f64>>, bool) {
         let config = &self.config;
-        let dim = self.genome_dim;
+        let dim = self.base.genome_dim;
         let t = &mut self.tasks[task];
         if !t.sampled {
             let n = config.starts.min(t.budget_left as usize);
@@ -219,46 +213,33 @@ impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
         "cma-restarts"
     }
 
-    fn genome_dim(&self) -> usize {
-        self.genome_dim
-    }
-
     fn ask(&mut self) -> Vec<Candidate> {
-        if !self.pending.is_active() {
-            let n_tasks = self.tasks.len();
-            let mut batch = Vec::new();
-            let mut groups = Vec::new();
-            let first = self.cursor;
-            for step in 0..n_tasks {
-                if batch.len() >= self.config.batch_size {
-                    break;
-                }
-                let task = (first + step) % n_tasks;
-                if self.tasks[task].budget_left == 0 {
-                    continue;
-                }
-                let (points, starts) = self.group(task);
-                let len = points
-                    .len()
-                    .min(usize::try_from(self.tasks[task].budget_left).unwrap_or(usize::MAX));
-                groups.push(Group {
-                    task,
-                    start: batch.len(),
-                    len,
-                    starts,
-                });
-                batch.extend(
-                    points
-                        .into_iter()
-                        .take(len)
-                        .map(|genome| Candidate { genome, task }),
-                );
-                self.cursor = (task + 1) % n_tasks;
-            }
-            self.pending.candidates = batch;
+        if !self.base.pending.is_active() {
+            let mut starts = Vec::new();
+            let (batch, groups, cursor) = round_robin(
+                self.tasks.len(),
+                self.cursor,
+                self.config.batch_size,
+                |task| {
+                    let budget = self.tasks[task].budget_left;
+                    if budget == 0 {
+                        return None;
+                    }
+                    let (points, are_starts) = self.group(task);
+                    starts.push(are_starts);
+                    within_budget(points, budget)
+                },
+            );
+            self.cursor = cursor;
+            let groups = groups
+                .into_iter()
+                .zip(starts)
+                .map(|(group, starts)| Group { group, starts })
+                .collect();
+            self.base.pending.candidates = batch;
             self.groups = groups;
         }
-        self.pending.candidates.clone()
+        self.base.pending.candidates.clone()
     }
 
     fn tell(
@@ -266,24 +247,17 @@ impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
         candidates: Vec<Candidate>,
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError> {
-        self.pending.check(&candidates, results.len())?;
-        let results: Vec<Evaluation<M>> = results.into_iter().map(Evaluation::sanitized).collect();
-        let scores: Vec<(f64, f64)> = results.iter().map(|r| (r.cost, r.secondary)).collect();
-        let (improvements, errors) = record(
-            &mut self.archive,
-            &mut self.evaluations,
-            &candidates,
-            results,
-        );
-        for g in std::mem::take(&mut self.groups) {
-            let told = candidates.len().saturating_sub(g.start).min(g.len);
+        let (told, report) = self.base.tell(&candidates, results)?;
+        let scores: Vec<(f64, f64)> = told.iter().map(|t| (t.cost, t.secondary)).collect();
+        for Group { group: g, starts } in std::mem::take(&mut self.groups) {
+            let told = g.told(candidates.len());
             self.tasks[g.task].budget_left -= told as u64;
             for k in g.start..g.start + told {
                 let (c, s) = scores[k];
-                self.note_point(g.task, &candidates[k].genome, c, s, g.starts);
+                self.note_point(g.task, &candidates[k].genome, c, s, starts);
             }
             let t = &mut self.tasks[g.task];
-            if g.starts {
+            if starts {
                 t.sampled = true;
                 continue;
             }
@@ -304,13 +278,7 @@ impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
                 run.discard();
             }
         }
-        self.pending = Pending::default();
-        Ok(TellReport {
-            evaluations: candidates.len(),
-            improvements,
-            errors,
-            t_size: None,
-        })
+        Ok(report)
     }
 
     /// Injected evaluations (seeds) enter the archive and become starting points of their
@@ -320,31 +288,13 @@ impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
         candidates: &[Candidate],
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError> {
-        let scores: Vec<(f64, f64)> = results
-            .iter()
-            .map(|r| {
-                let r = r.clone().sanitized();
-                (r.cost, r.secondary)
-            })
-            .collect();
-        let report = crate::optimizer::inject(
-            &mut self.archive,
-            &mut self.evaluations,
-            &self.pending,
-            candidates,
-            results,
-        )?;
-        for (c, (cost, sec)) in candidates.iter().zip(scores) {
-            self.note_point(c.task, &c.genome, cost, sec, true);
+        let (told, report) = self.base.inject(candidates, results)?;
+        for t in told {
+            let c = t.candidate;
+            self.note_point(c.task, &c.genome, t.cost, t.secondary, true);
         }
         Ok(report)
     }
 
-    fn archive(&self) -> &Archive<M> {
-        &self.archive
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    crate::optimizer::base_methods!(custom_inject);
 }

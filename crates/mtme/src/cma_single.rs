@@ -12,9 +12,8 @@ use serde::{Deserialize, Serialize};
 use crate::archive::Archive;
 use crate::cmaes::{CmaConfig, CmaEs};
 use crate::error::MtmeError;
-use crate::eval::{Candidate, Evaluation, Meta, WORST_COST};
-use crate::mtme::check_problem;
-use crate::optimizer::{Optimizer, Pending, TellReport, record};
+use crate::eval::{Candidate, Evaluation, Meta};
+use crate::optimizer::{Base, Optimizer, TaskGroup, TellReport, round_robin, within_budget};
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
 /// Parameters of [`CmaSingle`].
@@ -43,26 +42,16 @@ struct TaskRun {
     budget_left: u64,
 }
 
-/// A generation of one task inside the pending batch.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-struct Group {
-    task: usize,
-    start: usize,
-    len: usize,
-}
-
 /// One CMA-ES per task (see the module documentation).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CmaSingle<M> {
     config: CmaSingleConfig,
-    genome_dim: usize,
+    #[serde(flatten)]
+    base: Base<M>,
     rng: ChaCha8Rng,
-    archive: Archive<M>,
-    evaluations: u64,
     runs: Vec<TaskRun>,
     cursor: usize,
-    pending: Pending,
-    groups: Vec<Group>,
+    groups: Vec<TaskGroup>,
 }
 
 impl<M: Meta> CmaSingle<M> {
@@ -79,7 +68,7 @@ impl<M: Meta> CmaSingle<M> {
         total_budget: u64,
         seed: u64,
     ) -> Result<Self, MtmeError> {
-        check_problem(genome_dim, n_tasks)?;
+        let base = Base::new(genome_dim, n_tasks)?;
         if config.batch_size == 0 {
             return Err(MtmeError::InvalidConfig(
                 "batch size must be positive".into(),
@@ -94,14 +83,11 @@ impl<M: Meta> CmaSingle<M> {
             })
             .collect();
         Ok(Self {
+            base,
             config,
-            genome_dim,
             rng: rng_from_seed(seed),
-            archive: Archive::new(n_tasks),
-            evaluations: 0,
             runs,
             cursor: 0,
-            pending: Pending::default(),
             groups: Vec::new(),
         })
     }
@@ -122,46 +108,22 @@ impl<M: Meta> Optimizer<M> for CmaSingle<M> {
         "cma-single"
     }
 
-    fn genome_dim(&self) -> usize {
-        self.genome_dim
-    }
-
     fn ask(&mut self) -> Vec<Candidate> {
-        if !self.pending.is_active() {
-            let n_tasks = self.runs.len();
-            let mut batch = Vec::new();
-            let mut groups = Vec::new();
-            let start = self.cursor;
-            for step in 0..n_tasks {
-                if batch.len() >= self.config.batch_size {
-                    break;
-                }
-                let task = (start + step) % n_tasks;
-                let run = &mut self.runs[task];
-                if run.budget_left == 0 {
-                    continue;
-                }
-                let points = run.es.ask(&mut self.rng);
-                let len = points
-                    .len()
-                    .min(usize::try_from(run.budget_left).unwrap_or(usize::MAX));
-                groups.push(Group {
-                    task,
-                    start: batch.len(),
-                    len,
+        if !self.base.pending.is_active() {
+            let (rng, runs) = (&mut self.rng, &mut self.runs);
+            let (batch, groups, cursor) =
+                round_robin(runs.len(), self.cursor, self.config.batch_size, |task| {
+                    let run = &mut runs[task];
+                    if run.budget_left == 0 {
+                        return None;
+                    }
+                    within_budget(run.es.ask(rng), run.budget_left)
                 });
-                batch.extend(
-                    points
-                        .into_iter()
-                        .take(len)
-                        .map(|genome| Candidate { genome, task }),
-                );
-                self.cursor = (task + 1) % n_tasks;
-            }
-            self.pending.candidates = batch;
+            self.cursor = cursor;
+            self.base.pending.candidates = batch;
             self.groups = groups;
         }
-        self.pending.candidates.clone()
+        self.base.pending.candidates.clone()
     }
 
     fn tell(
@@ -169,25 +131,10 @@ impl<M: Meta> Optimizer<M> for CmaSingle<M> {
         candidates: Vec<Candidate>,
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError> {
-        self.pending.check(&candidates, results.len())?;
-        let costs: Vec<f64> = results
-            .iter()
-            .map(|r| {
-                if r.cost.is_finite() {
-                    r.cost
-                } else {
-                    WORST_COST
-                }
-            })
-            .collect();
-        let (improvements, errors) = record(
-            &mut self.archive,
-            &mut self.evaluations,
-            &candidates,
-            results,
-        );
+        let (told, report) = self.base.tell(&candidates, results)?;
+        let costs: Vec<f64> = told.iter().map(|t| t.cost).collect();
         for g in core::mem::take(&mut self.groups) {
-            let told = candidates.len().saturating_sub(g.start).min(g.len);
+            let told = g.told(candidates.len());
             let run = &mut self.runs[g.task];
             run.budget_left -= told as u64;
             if told == run.es.lambda() {
@@ -196,34 +143,8 @@ impl<M: Meta> Optimizer<M> for CmaSingle<M> {
                 run.es.discard();
             }
         }
-        self.pending = Pending::default();
-        Ok(TellReport {
-            evaluations: candidates.len(),
-            improvements,
-            errors,
-            t_size: None,
-        })
+        Ok(report)
     }
 
-    fn inject(
-        &mut self,
-        candidates: &[Candidate],
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        crate::optimizer::inject(
-            &mut self.archive,
-            &mut self.evaluations,
-            &self.pending,
-            candidates,
-            results,
-        )
-    }
-
-    fn archive(&self) -> &Archive<M> {
-        &self.archive
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    crate::optimizer::base_methods!();
 }

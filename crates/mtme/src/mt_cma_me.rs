@@ -24,12 +24,11 @@ use serde::{Deserialize, Serialize};
 use crate::archive::Archive;
 use crate::emitters::{
     AnyEmitter, CmaEmitter, CmaEmitterConfig, Context, Emitter, IsoLineEmitter, RandomEmitter,
-    Told, TransferEmitter, neighbour_lists,
+    TransferEmitter, neighbour_lists,
 };
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::mtme::check_problem;
-use crate::optimizer::{Optimizer, Pending, TellReport};
+use crate::optimizer::{Base, Optimizer, TellReport};
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
 /// Parameters of [`MtCmaMe`]; every default is documented on its field.
@@ -88,15 +87,13 @@ struct Slice {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MtCmaMe<M> {
     config: MtCmaMeConfig,
-    genome_dim: usize,
+    #[serde(flatten)]
+    base: Base<M>,
     task_coords: Vec<Vec<f64>>,
     neighbours: Vec<Vec<usize>>,
     rng: ChaCha8Rng,
-    archive: Archive<M>,
     /// CMA emitters, then transfer, iso+line and random (fixed order: the draw order).
     emitters: Vec<AnyEmitter>,
-    evaluations: u64,
-    pending: Pending,
     slices: Vec<Slice>,
 }
 
@@ -112,7 +109,7 @@ impl<M: Meta> MtCmaMe<M> {
         task_coords: Vec<Vec<f64>>,
         seed: u64,
     ) -> Result<Self, MtmeError> {
-        check_problem(genome_dim, task_coords.len())?;
+        let base = Base::new(genome_dim, task_coords.len())?;
         let share_ok = |s: f64| (0.0..=1.0).contains(&s);
         if config.batch_size == 0
             || !share_ok(config.transfer_share)
@@ -142,15 +139,12 @@ impl<M: Meta> MtCmaMe<M> {
         )));
         emitters.push(AnyEmitter::Random(RandomEmitter::default()));
         Ok(MtCmaMe {
+            base,
             neighbours: neighbour_lists(&task_coords),
             config,
-            genome_dim,
             task_coords,
             rng: rng_from_seed(seed),
-            archive: Archive::new(n_tasks),
             emitters,
-            evaluations: 0,
-            pending: Pending::default(),
             slices: Vec::new(),
         })
     }
@@ -176,7 +170,7 @@ impl<M: Meta> MtCmaMe<M> {
 
     /// The next batch and who proposed which part of it.
     fn compose(&mut self) -> (Vec<Candidate>, Vec<Slice>) {
-        let initial = self.archive.filled() == 0;
+        let initial = self.base.archive.filled() == 0;
         let (transfer, iso_line) = self.shares();
         let n_emitters = self.emitters.len();
         let mut batch: Vec<Candidate> = Vec::new();
@@ -198,10 +192,10 @@ impl<M: Meta> MtCmaMe<M> {
             }
             let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
             let ctx = Context {
-                archive: &self.archive,
+                archive: &self.base.archive,
                 task_coords: &self.task_coords,
                 neighbours: &self.neighbours,
-                genome_dim: self.genome_dim,
+                genome_dim: self.base.genome_dim,
                 busy: &busy,
             };
             let proposed = self.emitters[i].ask(&ctx, n, &mut self.rng);
@@ -221,17 +215,13 @@ impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
         "mt-cma-me"
     }
 
-    fn genome_dim(&self) -> usize {
-        self.genome_dim
-    }
-
     fn ask(&mut self) -> Vec<Candidate> {
-        if !self.pending.is_active() {
+        if !self.base.pending.is_active() {
             let (batch, slices) = self.compose();
-            self.pending.candidates = batch;
+            self.base.pending.candidates = batch;
             self.slices = slices;
         }
-        self.pending.candidates.clone()
+        self.base.pending.candidates.clone()
     }
 
     fn tell(
@@ -239,30 +229,13 @@ impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
         candidates: Vec<Candidate>,
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError> {
-        self.pending.check(&candidates, results.len())?;
-        let mut told = Vec::with_capacity(candidates.len());
-        let (mut improvements, mut errors) = (0, 0);
-        for (c, r) in candidates.iter().zip(results) {
-            self.evaluations += 1;
-            let r = r.sanitized();
-            errors += usize::from(r.is_error());
-            let (cost, secondary, feasible) = (r.cost, r.secondary, r.feasible);
-            let improved = self.archive.insert(c.task, &c.genome, r, self.evaluations);
-            improvements += usize::from(improved);
-            told.push(Told {
-                candidate: c,
-                cost,
-                secondary,
-                feasible,
-                improved,
-            });
-        }
+        let (told, report) = self.base.tell(&candidates, results)?;
         let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
         let ctx = Context {
-            archive: &self.archive,
+            archive: &self.base.archive,
             task_coords: &self.task_coords,
             neighbours: &self.neighbours,
-            genome_dim: self.genome_dim,
+            genome_dim: self.base.genome_dim,
             busy: &busy,
         };
         for s in std::mem::take(&mut self.slices) {
@@ -270,34 +243,8 @@ impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
             let end = (s.start + s.len).min(told.len());
             self.emitters[s.emitter].tell(&ctx, &told[start..end], &mut self.rng);
         }
-        self.pending = Pending::default();
-        Ok(TellReport {
-            evaluations: candidates.len(),
-            improvements,
-            errors,
-            t_size: None,
-        })
+        Ok(report)
     }
 
-    fn inject(
-        &mut self,
-        candidates: &[Candidate],
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        crate::optimizer::inject(
-            &mut self.archive,
-            &mut self.evaluations,
-            &self.pending,
-            candidates,
-            results,
-        )
-    }
-
-    fn archive(&self) -> &Archive<M> {
-        &self.archive
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    crate::optimizer::base_methods!();
 }

@@ -21,7 +21,7 @@ use crate::archive::Archive;
 use crate::bandit::Ucb1;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::optimizer::{Optimizer, Pending, TellReport, record};
+use crate::optimizer::{Base, Optimizer, TellReport};
 use crate::sampling::{ChaCha8Rng, index, normal, rng_from_seed, uniform_genome};
 
 /// Parameters of [`Mtme`]; the defaults are those of the paper and of pymap_elites.
@@ -59,13 +59,11 @@ impl Default for MtmeConfig {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Mtme<M> {
     config: MtmeConfig,
-    genome_dim: usize,
+    #[serde(flatten)]
+    base: Base<M>,
     task_coords: Vec<Vec<f64>>,
     rng: ChaCha8Rng,
-    archive: Archive<M>,
     bandit: Ucb1,
-    evaluations: u64,
-    pending: Pending,
     /// Bandit arm used by the pending batch (`None` for an initialisation batch).
     pending_arm: Option<usize>,
     /// Tournament size of every variation batch told so far.
@@ -85,7 +83,7 @@ impl<M: Meta> Mtme<M> {
         task_coords: Vec<Vec<f64>>,
         seed: u64,
     ) -> Result<Self, MtmeError> {
-        check_problem(genome_dim, task_coords.len())?;
+        let base = Base::new(genome_dim, task_coords.len())?;
         let k = task_coords[0].len();
         if task_coords
             .iter()
@@ -102,14 +100,11 @@ impl<M: Meta> Mtme<M> {
         }
         let n_tasks = task_coords.len();
         Ok(Self {
+            base,
             bandit: Ucb1::new(&config.tournament_sizes, n_tasks),
             config,
-            genome_dim,
             task_coords,
             rng: rng_from_seed(seed),
-            archive: Archive::new(n_tasks),
-            evaluations: 0,
-            pending: Pending::default(),
             pending_arm: None,
             t_size_history: Vec::new(),
         })
@@ -132,16 +127,16 @@ impl<M: Meta> Mtme<M> {
 
     /// Whether the next batch is still a random-initialisation batch.
     pub fn initialising(&self) -> bool {
-        let n = self.archive.n_tasks() as f64;
+        let n = self.base.archive.n_tasks() as f64;
         let target = (self.config.init_fill_fraction * n).ceil().max(1.0) as usize;
-        self.archive.filled() < target.min(self.archive.n_tasks())
+        self.base.archive.filled() < target.min(self.base.archive.n_tasks())
     }
 
     fn init_batch(&mut self) -> Vec<Candidate> {
-        let n_tasks = self.archive.n_tasks();
+        let n_tasks = self.base.archive.n_tasks();
         (0..self.config.init_batch_size)
             .map(|_| {
-                let genome = uniform_genome(&mut self.rng, self.genome_dim);
+                let genome = uniform_genome(&mut self.rng, self.base.genome_dim);
                 Candidate {
                     genome,
                     task: index(&mut self.rng, n_tasks),
@@ -151,12 +146,12 @@ impl<M: Meta> Mtme<M> {
     }
 
     fn variation_batch(&mut self, t_size: usize) -> Vec<Candidate> {
-        let filled = self.archive.filled_tasks();
+        let filled = self.base.archive.filled_tasks();
         (0..self.config.batch_size)
             .map(|_| {
                 iso_line_child(
                     &mut self.rng,
-                    &self.archive,
+                    &self.base.archive,
                     &filled,
                     &self.task_coords,
                     (self.config.sigma_iso, self.config.sigma_line),
@@ -211,13 +206,9 @@ impl<M: Meta> Optimizer<M> for Mtme<M> {
         "mtme"
     }
 
-    fn genome_dim(&self) -> usize {
-        self.genome_dim
-    }
-
     fn ask(&mut self) -> Vec<Candidate> {
-        if !self.pending.is_active() {
-            self.pending.candidates = if self.initialising() {
+        if !self.base.pending.is_active() {
+            self.base.pending.candidates = if self.initialising() {
                 self.pending_arm = None;
                 self.init_batch()
             } else {
@@ -226,7 +217,7 @@ impl<M: Meta> Optimizer<M> for Mtme<M> {
                 self.variation_batch(self.bandit.arms()[arm])
             };
         }
-        self.pending.candidates.clone()
+        self.base.pending.candidates.clone()
     }
 
     fn tell(
@@ -234,69 +225,22 @@ impl<M: Meta> Optimizer<M> for Mtme<M> {
         candidates: Vec<Candidate>,
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError> {
-        self.pending.check(&candidates, results.len())?;
-        let (improvements, errors) = record(
-            &mut self.archive,
-            &mut self.evaluations,
-            &candidates,
-            results,
-        );
-        let t_size = self.pending_arm.take().map(|arm| {
+        let (_, mut report) = self.base.tell(&candidates, results)?;
+        report.t_size = self.pending_arm.take().map(|arm| {
             if !candidates.is_empty() {
-                self.bandit
-                    .update(arm, 100.0 * improvements as f64 / candidates.len() as f64);
+                let reward = 100.0 * report.improvements as f64 / candidates.len() as f64;
+                self.bandit.update(arm, reward);
             }
             let size = self.bandit.arms()[arm];
             self.t_size_history.push(size);
             size
         });
-        self.pending = Pending::default();
-        Ok(TellReport {
-            evaluations: candidates.len(),
-            improvements,
-            errors,
-            t_size,
-        })
+        Ok(report)
     }
 
-    fn inject(
-        &mut self,
-        candidates: &[Candidate],
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        crate::optimizer::inject(
-            &mut self.archive,
-            &mut self.evaluations,
-            &self.pending,
-            candidates,
-            results,
-        )
-    }
-
-    fn archive(&self) -> &Archive<M> {
-        &self.archive
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    crate::optimizer::base_methods!();
 }
 
 fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
-}
-
-/// Checks the problem dimensions shared by every optimiser.
-pub(crate) fn check_problem(genome_dim: usize, n_tasks: usize) -> Result<(), MtmeError> {
-    if genome_dim == 0 {
-        return Err(MtmeError::InvalidConfig(
-            "genome dimension must be positive".into(),
-        ));
-    }
-    if n_tasks == 0 {
-        return Err(MtmeError::InvalidConfig(
-            "at least one task is required".into(),
-        ));
-    }
-    Ok(())
 }

@@ -16,6 +16,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::archive::Archive;
+use crate::emitters::Told;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
 
@@ -113,56 +114,216 @@ impl Pending {
     }
 }
 
-/// The shared body of [`Optimizer::inject`]: checks that nothing is pending, then
-/// [`record`]s the results.
-pub(crate) fn inject<M: Meta>(
-    archive: &mut Archive<M>,
-    evaluations: &mut u64,
-    pending: &Pending,
-    candidates: &[Candidate],
-    results: Vec<Evaluation<M>>,
-) -> Result<TellReport, MtmeError> {
-    if pending.is_active() {
-        return Err(MtmeError::TellMismatch(
-            "cannot inject results while a batch is pending".into(),
-        ));
-    }
-    if candidates.len() != results.len() {
-        return Err(MtmeError::TellMismatch(format!(
-            "{} candidates but {} results",
-            candidates.len(),
-            results.len()
-        )));
-    }
-    if let Some(c) = candidates.iter().find(|c| c.task >= archive.n_tasks()) {
-        return Err(MtmeError::TellMismatch(format!(
-            "task {} of an injected candidate (the archive has {})",
-            c.task,
-            archive.n_tasks()
-        )));
-    }
-    let (improvements, errors) = record(archive, evaluations, candidates, results);
-    Ok(TellReport {
-        evaluations: candidates.len(),
-        improvements,
-        errors,
-        t_size: None,
-    })
+/// The [`Optimizer`] methods that only read or record through the optimiser's `base: Base<M>`
+/// field: `genome_dim`, `archive`, `evaluations` and, unless the optimiser passes
+/// `custom_inject`, `inject` (results enter the archive and count as evaluations).
+macro_rules! base_methods {
+    () => {
+        $crate::optimizer::base_methods!(custom_inject);
+
+        fn inject(
+            &mut self,
+            candidates: &[Candidate],
+            results: Vec<Evaluation<M>>,
+        ) -> Result<TellReport, MtmeError> {
+            Ok(self.base.inject(candidates, results)?.1)
+        }
+    };
+    (custom_inject) => {
+        fn genome_dim(&self) -> usize {
+            self.base.genome_dim
+        }
+
+        fn archive(&self) -> &Archive<M> {
+            &self.base.archive
+        }
+
+        fn evaluations(&self) -> u64 {
+            self.base.evaluations
+        }
+    };
+}
+pub(crate) use base_methods;
+
+/// The bookkeeping every optimiser shares: the archive of elites, the evaluation counter
+/// and the batch awaiting its results. Optimisers embed it with `#[serde(flatten)]`, so a
+/// checkpoint keeps the keys `genome_dim`, `archive`, `evaluations` and `pending`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct Base<M> {
+    /// Genome dimension `d`.
+    pub(crate) genome_dim: usize,
+    /// Per-task elites of every evaluation told or injected.
+    pub(crate) archive: Archive<M>,
+    /// Evaluations told or injected so far.
+    pub(crate) evaluations: u64,
+    /// The batch returned by the last `ask`.
+    pub(crate) pending: Pending,
 }
 
-/// Inserts told results into an archive; returns `(improvements, errors)` and advances the
-/// evaluation counter (elites record their 1-based evaluation index).
-pub(crate) fn record<M: Meta>(
-    archive: &mut Archive<M>,
-    evaluations: &mut u64,
-    candidates: &[Candidate],
-    results: Vec<Evaluation<M>>,
-) -> (usize, usize) {
-    let (mut improvements, mut errors) = (0, 0);
-    for (c, r) in candidates.iter().zip(results) {
-        *evaluations += 1;
-        errors += usize::from(r.is_error());
-        improvements += usize::from(archive.insert(c.task, &c.genome, r, *evaluations));
+impl<M: Meta> Base<M> {
+    /// An empty archive of `n_tasks` tasks for genomes in `[0, 1]^genome_dim`.
+    ///
+    /// # Errors
+    /// [`MtmeError::InvalidConfig`] for a zero genome dimension or no task.
+    pub(crate) fn new(genome_dim: usize, n_tasks: usize) -> Result<Self, MtmeError> {
+        if genome_dim == 0 {
+            return Err(MtmeError::InvalidConfig(
+                "genome dimension must be positive".into(),
+            ));
+        }
+        if n_tasks == 0 {
+            return Err(MtmeError::InvalidConfig(
+                "at least one task is required".into(),
+            ));
+        }
+        Ok(Self {
+            genome_dim,
+            archive: Archive::new(n_tasks),
+            evaluations: 0,
+            pending: Pending::default(),
+        })
     }
-    (improvements, errors)
+
+    /// The shared part of [`Optimizer::tell`]: checks that `candidates` is a prefix of the
+    /// pending batch, records the results in order and clears the pending batch. Returns
+    /// what became of each result (sanitised costs, as the archive keeps them) for the
+    /// optimiser's own update.
+    ///
+    /// # Errors
+    /// [`MtmeError::TellMismatch`] as [`Pending::check`]; nothing is recorded then.
+    pub(crate) fn tell<'a>(
+        &mut self,
+        candidates: &'a [Candidate],
+        results: Vec<Evaluation<M>>,
+    ) -> Result<(Vec<Told<'a>>, TellReport), MtmeError> {
+        self.pending.check(candidates, results.len())?;
+        let out = self.record(candidates, results);
+        self.pending = Pending::default();
+        Ok(out)
+    }
+
+    /// The shared part of [`Optimizer::inject`]: checks that nothing is pending and that
+    /// the tasks exist, then records the results.
+    ///
+    /// # Errors
+    /// [`MtmeError::TellMismatch`] if a batch is pending, the lengths differ or a task is
+    /// out of range; nothing is recorded then.
+    pub(crate) fn inject<'a>(
+        &mut self,
+        candidates: &'a [Candidate],
+        results: Vec<Evaluation<M>>,
+    ) -> Result<(Vec<Told<'a>>, TellReport), MtmeError> {
+        if self.pending.is_active() {
+            return Err(MtmeError::TellMismatch(
+                "cannot inject results while a batch is pending".into(),
+            ));
+        }
+        if candidates.len() != results.len() {
+            return Err(MtmeError::TellMismatch(format!(
+                "{} candidates but {} results",
+                candidates.len(),
+                results.len()
+            )));
+        }
+        let n_tasks = self.archive.n_tasks();
+        if let Some(c) = candidates.iter().find(|c| c.task >= n_tasks) {
+            return Err(MtmeError::TellMismatch(format!(
+                "task {} of an injected candidate (the archive has {n_tasks})",
+                c.task
+            )));
+        }
+        Ok(self.record(candidates, results))
+    }
+
+    /// Inserts results into the archive in order, advancing the evaluation counter (elites
+    /// record their 1-based evaluation index).
+    fn record<'a>(
+        &mut self,
+        candidates: &'a [Candidate],
+        results: Vec<Evaluation<M>>,
+    ) -> (Vec<Told<'a>>, TellReport) {
+        let mut told = Vec::with_capacity(candidates.len());
+        let (mut improvements, mut errors) = (0, 0);
+        for (candidate, r) in candidates.iter().zip(results) {
+            self.evaluations += 1;
+            let r = r.sanitized();
+            errors += usize::from(r.is_error());
+            let (cost, secondary, feasible) = (r.cost, r.secondary, r.feasible);
+            let improved =
+                self.archive
+                    .insert(candidate.task, &candidate.genome, r, self.evaluations);
+            improvements += usize::from(improved);
+            told.push(Told {
+                candidate,
+                cost,
+                secondary,
+                feasible,
+                improved,
+            });
+        }
+        let report = TellReport {
+            evaluations: candidates.len(),
+            improvements,
+            errors,
+            t_size: None,
+        };
+        (told, report)
+    }
+}
+
+/// Candidates `start..start + len` of a pending batch, proposed for `task` (one CMA-ES
+/// generation, or a task's starting points).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub(crate) struct TaskGroup {
+    /// The task the group was proposed for.
+    pub(crate) task: usize,
+    /// Index of its first candidate in the batch.
+    pub(crate) start: usize,
+    /// Number of candidates.
+    pub(crate) len: usize,
+}
+
+impl TaskGroup {
+    /// How many of the group's candidates are among the first `n_told` of the batch.
+    pub(crate) fn told(&self, n_told: usize) -> usize {
+        n_told.saturating_sub(self.start).min(self.len)
+    }
+}
+
+/// A batch of whole groups from successive tasks, the per-task optimisers' way of sharing a
+/// batch: tasks are visited round-robin from `cursor` until the batch holds `batch_size`
+/// candidates (groups are never split, so the last one may overflow it) or every task was
+/// visited once. `propose(task)` returns the task's next group, `None` when the task has
+/// nothing left to do (it is skipped). Returns the batch, its groups and the cursor of the
+/// next batch (the task after the last one served).
+pub(crate) fn round_robin(
+    n_tasks: usize,
+    cursor: usize,
+    batch_size: usize,
+    mut propose: impl FnMut(usize) -> Option<Vec<Vec<f64>>>,
+) -> (Vec<Candidate>, Vec<TaskGroup>, usize) {
+    let (mut batch, mut groups, mut next) = (Vec::new(), Vec::new(), cursor);
+    for step in 0..n_tasks {
+        if batch.len() >= batch_size {
+            break;
+        }
+        let task = (cursor + step) % n_tasks;
+        let Some(points) = propose(task) else {
+            continue;
+        };
+        groups.push(TaskGroup {
+            task,
+            start: batch.len(),
+            len: points.len(),
+        });
+        batch.extend(points.into_iter().map(|genome| Candidate { genome, task }));
+        next = (task + 1) % n_tasks;
+    }
+    (batch, groups, next)
+}
+
+/// `points` cut to what a task's remaining `budget` allows; `None` when nothing is left.
+pub(crate) fn within_budget(mut points: Vec<Vec<f64>>, budget: u64) -> Option<Vec<Vec<f64>>> {
+    points.truncate(usize::try_from(budget).unwrap_or(usize::MAX));
+    (!points.is_empty()).then_some(points)
 }

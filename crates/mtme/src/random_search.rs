@@ -5,8 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::archive::Archive;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::mtme::check_problem;
-use crate::optimizer::{Optimizer, Pending, TellReport, record};
+use crate::optimizer::{Base, Optimizer, TellReport};
 use crate::sampling::{ChaCha8Rng, index, rng_from_seed, uniform_genome};
 
 /// Parameters of [`RandomSearch`].
@@ -27,11 +26,9 @@ impl Default for RandomSearchConfig {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RandomSearch<M> {
     config: RandomSearchConfig,
-    genome_dim: usize,
+    #[serde(flatten)]
+    base: Base<M>,
     rng: ChaCha8Rng,
-    archive: Archive<M>,
-    evaluations: u64,
-    pending: Pending,
 }
 
 impl<M: Meta> RandomSearch<M> {
@@ -45,19 +42,16 @@ impl<M: Meta> RandomSearch<M> {
         n_tasks: usize,
         seed: u64,
     ) -> Result<Self, MtmeError> {
-        check_problem(genome_dim, n_tasks)?;
+        let base = Base::new(genome_dim, n_tasks)?;
         if config.batch_size == 0 {
             return Err(MtmeError::InvalidConfig(
                 "batch size must be positive".into(),
             ));
         }
         Ok(Self {
+            base,
             config,
-            genome_dim,
             rng: rng_from_seed(seed),
-            archive: Archive::new(n_tasks),
-            evaluations: 0,
-            pending: Pending::default(),
         })
     }
 }
@@ -67,16 +61,12 @@ impl<M: Meta> Optimizer<M> for RandomSearch<M> {
         "random"
     }
 
-    fn genome_dim(&self) -> usize {
-        self.genome_dim
-    }
-
     fn ask(&mut self) -> Vec<Candidate> {
-        if !self.pending.is_active() {
-            let n_tasks = self.archive.n_tasks();
-            self.pending.candidates = (0..self.config.batch_size)
+        if !self.base.pending.is_active() {
+            let n_tasks = self.base.archive.n_tasks();
+            self.base.pending.candidates = (0..self.config.batch_size)
                 .map(|_| {
-                    let genome = uniform_genome(&mut self.rng, self.genome_dim);
+                    let genome = uniform_genome(&mut self.rng, self.base.genome_dim);
                     Candidate {
                         genome,
                         task: index(&mut self.rng, n_tasks),
@@ -84,7 +74,7 @@ impl<M: Meta> Optimizer<M> for RandomSearch<M> {
                 })
                 .collect();
         }
-        self.pending.candidates.clone()
+        self.base.pending.candidates.clone()
     }
 
     fn tell(
@@ -92,41 +82,8 @@ impl<M: Meta> Optimizer<M> for RandomSearch<M> {
         candidates: Vec<Candidate>,
         results: Vec<Evaluation<M>>,
     ) -> Result<TellReport, MtmeError> {
-        self.pending.check(&candidates, results.len())?;
-        let (improvements, errors) = record(
-            &mut self.archive,
-            &mut self.evaluations,
-            &candidates,
-            results,
-        );
-        self.pending = Pending::default();
-        Ok(TellReport {
-            evaluations: candidates.len(),
-            improvements,
-            errors,
-            t_size: None,
-        })
+        Ok(self.base.tell(&candidates, results)?.1)
     }
 
-    fn inject(
-        &mut self,
-        candidates: &[Candidate],
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        crate::optimizer::inject(
-            &mut self.archive,
-            &mut self.evaluations,
-            &self.pending,
-            candidates,
-            results,
-        )
-    }
-
-    fn archive(&self) -> &Archive<M> {
-        &self.archive
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    crate::optimizer::base_methods!();
 }
