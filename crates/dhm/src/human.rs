@@ -23,8 +23,8 @@
 
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 
-use crate::algorithms::kinematics::forward_kinematics;
-use crate::anthropometry::{SegmentParameters, body_density, de_leva};
+use crate::algorithms::kinematics::{forward_kinematics, frame_placement};
+use crate::anthropometry::{SegmentParameters, SegmentTable, body_density, de_leva};
 use crate::data::Data;
 use crate::model::{
     Body, CollisionShape, Dof, Frame, Inertia, Joint, Link, Model, Shape, Side, SoleGeometry,
@@ -268,53 +268,164 @@ impl Builder {
     }
 }
 
-/// Builds the scaled 21-body, 46-DoF human of a morphology, standing in the N-pose with
-/// both soles flat on the ground plane z = 0 at the world origin (feet midpoint under the
-/// pelvis).
-pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
-    morph.validate()?;
-    let h = morph.height_m;
-    // de Leva's female fractions sum to 0.9999: renormalise so the segments add up to BMI·H².
-    let mass = morph.mass_kg() / de_leva(morph.sex).total_mass_fraction();
-    let rho = body_density(morph.bmi, morph.sex);
-    let tab = de_leva(morph.sex);
-    let vertical = tab.head_neck.length
-        + tab.upper_trunk.length
-        + tab.middle_trunk.length
-        + tab.lower_trunk.length
-        + tab.thigh.length
-        + tab.shank.length;
-    let k = (1.0 - ANKLE_HEIGHT) / vertical;
-    let lv = |p: &SegmentParameters| k * p.length * h;
-    let ln = |p: &SegmentParameters| p.length * h;
-    let (l_hn, l_upt, l_mpt, l_lpt, l_th, l_sh) = (
-        lv(&tab.head_neck),
-        lv(&tab.upper_trunk),
-        lv(&tab.middle_trunk),
-        lv(&tab.lower_trunk),
-        lv(&tab.thigh),
-        lv(&tab.shank),
-    );
-    let (l_ua, l_fa, l_hand, l_foot) = (
-        ln(&tab.upper_arm),
-        ln(&tab.forearm),
-        ln(&tab.hand),
-        ln(&tab.foot),
-    );
-    let h_a = ANKLE_HEIGHT * h;
-    let z = Vector3::z();
+/// The scale of one morphology: stature, body mass, density and de Leva's segments turned
+/// into lengths [m] (vertical chain with the stature correction, see the module
+/// documentation).
+struct Dimensions {
+    morph: Morphology,
+    /// Stature H [m].
+    h: f64,
+    /// Body mass renormalised by de Leva's mass fractions [kg].
+    mass: f64,
+    /// Body density [kg/m³].
+    rho: f64,
+    tab: &'static SegmentTable,
+    l_hn: f64,
+    l_upt: f64,
+    l_mpt: f64,
+    l_lpt: f64,
+    l_th: f64,
+    l_sh: f64,
+    l_ua: f64,
+    l_fa: f64,
+    l_hand: f64,
+    l_foot: f64,
+    /// Ankle joint height above the sole [m].
+    h_a: f64,
+}
 
-    let mut b = Builder::default();
+impl Dimensions {
+    fn new(morph: &Morphology) -> Self {
+        let h = morph.height_m;
+        // de Leva's female fractions sum to 0.9999: renormalise so the segments add up to BMI·H².
+        let mass = morph.mass_kg() / de_leva(morph.sex).total_mass_fraction();
+        let rho = body_density(morph.bmi, morph.sex);
+        let tab = de_leva(morph.sex);
+        let vertical = tab.head_neck.length
+            + tab.upper_trunk.length
+            + tab.middle_trunk.length
+            + tab.lower_trunk.length
+            + tab.thigh.length
+            + tab.shank.length;
+        let k = (1.0 - ANKLE_HEIGHT) / vertical;
+        let lv = |p: &SegmentParameters| k * p.length * h;
+        let ln = |p: &SegmentParameters| p.length * h;
+        Dimensions {
+            morph: *morph,
+            h,
+            mass,
+            rho,
+            tab,
+            l_hn: lv(&tab.head_neck),
+            l_upt: lv(&tab.upper_trunk),
+            l_mpt: lv(&tab.middle_trunk),
+            l_lpt: lv(&tab.lower_trunk),
+            l_th: lv(&tab.thigh),
+            l_sh: lv(&tab.shank),
+            l_ua: ln(&tab.upper_arm),
+            l_fa: ln(&tab.forearm),
+            l_hand: ln(&tab.hand),
+            l_foot: ln(&tab.foot),
+            h_a: ANKLE_HEIGHT * h,
+        }
+    }
 
-    // Pelvis (lower trunk), frame at its centre of mass.
-    let m_lpt = tab.lower_trunk.mass * mass;
-    let z_omph = tab.lower_trunk.com * l_lpt;
-    let z_midh = z_omph - l_lpt;
+    /// Omphalion (L5S1 joint) above the pelvis centre of mass.
+    fn z_omph(&self) -> f64 {
+        self.tab.lower_trunk.com * self.l_lpt
+    }
+
+    /// Mid-hip joint centre relative to the pelvis centre of mass (negative: below).
+    fn z_midh(&self) -> f64 {
+        self.z_omph() - self.l_lpt
+    }
+
+    /// Sternoclavicular joint of side sign `s` (+1 left, −1 right), thorax frame.
+    fn sternoclavicular(&self, s: f64) -> Vector3<f64> {
+        let h = self.h;
+        Vector3::new(
+            STERNOCLAVICULAR_OFFSET[0] * h,
+            s * STERNOCLAVICULAR_OFFSET[1] * h,
+            self.l_upt - STERNOCLAVICULAR_OFFSET[2] * h,
+        )
+    }
+
+    /// Shoulder joint centre of side sign `s`, thorax frame.
+    fn shoulder_centre(&self, s: f64) -> Vector3<f64> {
+        let h = self.h;
+        Vector3::new(
+            0.0,
+            s * SHOULDER_HALF_SPACING * h,
+            self.l_upt - SHOULDER_BELOW_C7 * h,
+        )
+    }
+
+    /// Clavicle centre of mass of side sign `s` (middle of its two joints), thorax frame.
+    fn clavicle_com(&self, s: f64) -> Vector3<f64> {
+        (self.sternoclavicular(s) + self.shoulder_centre(s)) * 0.5
+    }
+
+    /// A limb segment hanging along −z from its proximal joint: de Leva's mass, CoM and
+    /// inertia over length `l`, a capsule of the segment's volume down to `extent`.
+    fn limb(
+        &self,
+        segment: Segment,
+        side: Side,
+        p: &SegmentParameters,
+        l: f64,
+        extent: f64,
+    ) -> BodyDef {
+        let z = Vector3::z();
+        let m = p.mass * self.mass;
+        BodyDef {
+            segment,
+            side,
+            inertia: leva_inertia(m, -z * (p.com * l), p, l),
+            length: l,
+            collision: vec![capsule_between(Vector3::zeros(), -z * extent, m / self.rho)],
+        }
+    }
+}
+
+/// The foot's landmarks in the foot frame (at the ankle joint centre) [m].
+struct FootGeometry {
+    width: f64,
+    x_heel: f64,
+    l_toes: f64,
+    x_mtp: f64,
+    /// Metatarsophalangeal (toe) joint.
+    mtp: Vector3<f64>,
+    /// Centre of the heel-to-metatarsal sole rectangle, on the sole plane.
+    sole_center: Vector3<f64>,
+}
+
+impl FootGeometry {
+    fn new(dim: &Dimensions) -> Self {
+        let (h, l_foot, h_a) = (dim.h, dim.l_foot, dim.h_a);
+        let x_heel = -HEEL_SHARE * l_foot;
+        let l_toes = TOES_LENGTH_SHARE * l_foot;
+        let x_tip = x_heel + l_foot;
+        let x_mtp = x_tip - l_toes;
+        FootGeometry {
+            width: FOOT_BREADTH * h,
+            x_heel,
+            l_toes,
+            x_mtp,
+            mtp: Vector3::new(x_mtp, 0.0, -0.7 * h_a),
+            sole_center: Vector3::new(0.5 * (x_heel + x_mtp), 0.0, -h_a),
+        }
+    }
+}
+
+/// The pelvis (lower trunk), root link and body 0, frame at its centre of mass.
+fn add_pelvis(b: &mut Builder, dim: &Dimensions) -> usize {
+    let (tab, l_lpt) = (dim.tab, dim.l_lpt);
+    let m_lpt = tab.lower_trunk.mass * dim.mass;
     b.links.push(Link {
         name: "pelvis".into(),
         parent: None,
         placement: Isometry3::identity(),
-        axis: z,
+        axis: Vector3::z(),
         inertia: leva_inertia(m_lpt, Vector3::zeros(), &tab.lower_trunk, l_lpt),
         dof: None,
     });
@@ -324,18 +435,28 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
         side: Side::Midline,
         link: 0,
         length: l_lpt,
-        collision: vec![trunk_box(z_midh, l_lpt, m_lpt / rho, TRUNK_DEPTH_RATIO[0])],
+        collision: vec![trunk_box(
+            dim.z_midh(),
+            l_lpt,
+            m_lpt / dim.rho,
+            TRUNK_DEPTH_RATIO[0],
+        )],
     });
     b.add_body_frame(0);
-    let pelvis = 0;
+    0
+}
 
+/// Abdomen and thorax above the pelvis; returns the thorax body.
+fn add_trunk(b: &mut Builder, dim: &Dimensions, pelvis: usize) -> usize {
+    let (tab, mass, rho, z) = (dim.tab, dim.mass, dim.rho, Vector3::z());
+    let (l_mpt, l_upt) = (dim.l_mpt, dim.l_upt);
     // Abdomen (middle trunk), frame at the L5S1 joint (omphalion level).
     let m_mpt = tab.middle_trunk.mass * mass;
     let abdomen = b.add_joint(
         &MIDLINE_JOINTS[0],
         Side::Midline,
         pelvis,
-        Vector3::new(0.0, 0.0, z_omph),
+        Vector3::new(0.0, 0.0, dim.z_omph()),
         BodyDef {
             segment: Segment::Abdomen,
             side: Side::Midline,
@@ -348,31 +469,15 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
             length: l_mpt,
             collision: vec![trunk_box(0.0, l_mpt, m_mpt / rho, TRUNK_DEPTH_RATIO[1])],
         },
-        morph,
+        &dim.morph,
     );
-
     // Thorax (upper trunk less the clavicles), frame at T12L1 (xiphoid level).
     let m_upt = tab.upper_trunk.mass * mass;
     let m_cl = CLAVICLE_MASS * mass;
-    let sc = |s: f64| {
-        Vector3::new(
-            STERNOCLAVICULAR_OFFSET[0] * h,
-            s * STERNOCLAVICULAR_OFFSET[1] * h,
-            l_upt - STERNOCLAVICULAR_OFFSET[2] * h,
-        )
-    };
-    let sjc = |s: f64| {
-        Vector3::new(
-            0.0,
-            s * SHOULDER_HALF_SPACING * h,
-            l_upt - SHOULDER_BELOW_C7 * h,
-        )
-    };
-    let clav_com = |s: f64| (sc(s) + sjc(s)) * 0.5;
     let upt_com = z * ((1.0 - tab.upper_trunk.com) * l_upt);
-    let thorax_com =
-        (upt_com * m_upt - (clav_com(1.0) + clav_com(-1.0)) * m_cl) / (m_upt - 2.0 * m_cl);
-    let thorax = b.add_joint(
+    let thorax_com = (upt_com * m_upt - (dim.clavicle_com(1.0) + dim.clavicle_com(-1.0)) * m_cl)
+        / (m_upt - 2.0 * m_cl);
+    b.add_joint(
         &MIDLINE_JOINTS[1],
         Side::Midline,
         abdomen,
@@ -384,11 +489,16 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
             length: l_upt,
             collision: vec![trunk_box(0.0, l_upt, m_upt / rho, TRUNK_DEPTH_RATIO[2])],
         },
-        morph,
-    );
+        &dim.morph,
+    )
+}
 
-    // Neck and head, split from de Leva's head + neck keeping its centre of mass.
-    let m_hn = tab.head_neck.mass * mass;
+/// Neck and head, split from de Leva's head + neck keeping its centre of mass, and the
+/// `gaze` and `vertex` frames.
+fn add_neck_and_head(b: &mut Builder, dim: &Dimensions, thorax: usize) {
+    let (tab, h, rho, z) = (dim.tab, dim.h, dim.rho, Vector3::z());
+    let l_hn = dim.l_hn;
+    let m_hn = tab.head_neck.mass * dim.mass;
     let (m_neck, m_head) = (NECK_MASS_SHARE * m_hn, (1.0 - NECK_MASS_SHARE) * m_hn);
     let l_neck = NECK_LENGTH_SHARE * l_hn;
     let l_head = l_hn - l_neck;
@@ -398,7 +508,7 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
         &MIDLINE_JOINTS[2],
         Side::Midline,
         thorax,
-        Vector3::new(0.0, 0.0, l_upt),
+        Vector3::new(0.0, 0.0, dim.l_upt),
         BodyDef {
             segment: Segment::Neck,
             side: Side::Midline,
@@ -406,7 +516,7 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
             length: l_neck,
             collision: vec![capsule_between(Vector3::zeros(), z * l_neck, neck_volume)],
         },
-        morph,
+        &dim.morph,
     );
     // Head CoM from the vertex so that the combined CoM is de Leva's.
     let neck_com_from_vertex = l_head + 0.5 * l_neck;
@@ -429,7 +539,7 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
                 placement: t(0.0, 0.0, head_com.z),
             }],
         },
-        morph,
+        &dim.morph,
     );
     b.add_frame(
         "gaze",
@@ -437,180 +547,140 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
         t(EYES_FROM_C1[0] * h, 0.0, EYES_FROM_C1[1] * h),
     );
     b.add_frame("vertex", head, t(0.0, 0.0, l_head));
+}
 
-    // Arms.
-    for (side, s) in [(Side::Left, 1.0), (Side::Right, -1.0)] {
-        let cl_vec = sjc(s) - sc(s);
-        let clavicle = b.add_joint(
-            &ARM_JOINTS[0],
+/// One arm (side sign `s`: +1 left, −1 right) on the thorax: clavicle, upper arm,
+/// forearm, hand, and its grip frame.
+fn add_arm(b: &mut Builder, dim: &Dimensions, thorax: usize, side: Side, s: f64) {
+    let (tab, h, z) = (dim.tab, dim.h, Vector3::z());
+    let (l_ua, l_fa, l_hand) = (dim.l_ua, dim.l_fa, dim.l_hand);
+    let m_cl = CLAVICLE_MASS * dim.mass;
+    let sc = dim.sternoclavicular(s);
+    let cl_vec = dim.shoulder_centre(s) - sc;
+    let clavicle = b.add_joint(
+        &ARM_JOINTS[0],
+        side,
+        thorax,
+        sc,
+        BodyDef {
+            segment: Segment::Clavicle,
             side,
-            thorax,
-            sc(s),
-            BodyDef {
-                segment: Segment::Clavicle,
-                side,
-                inertia: cylinder_inertia(m_cl, cl_vec * 0.5, 0.02 * h, cl_vec.norm(), cl_vec),
-                length: cl_vec.norm(),
-                collision: vec![capsule_between(Vector3::zeros(), cl_vec, m_cl / rho)],
-            },
-            morph,
-        );
-        let limb = |p: &SegmentParameters, l: f64, extent: f64| {
-            let m = p.mass * mass;
-            BodyDef {
-                segment: Segment::Pelvis, // replaced below
-                side,
-                inertia: leva_inertia(m, -z * (p.com * l), p, l),
-                length: l,
-                collision: vec![capsule_between(Vector3::zeros(), -z * extent, m / rho)],
-            }
-        };
-        let ua = b.add_joint(
-            &ARM_JOINTS[1],
-            side,
-            clavicle,
-            cl_vec,
-            BodyDef {
-                segment: Segment::UpperArm,
-                ..limb(&tab.upper_arm, l_ua, l_ua)
-            },
-            morph,
-        );
-        let fa = b.add_joint(
-            &ARM_JOINTS[2],
-            side,
-            ua,
-            -z * l_ua,
-            BodyDef {
-                segment: Segment::Forearm,
-                ..limb(&tab.forearm, l_fa, l_fa)
-            },
-            morph,
-        );
-        // The hand's capsule runs to the fingertips (about twice wrist → 3rd metacarpale).
-        let hand = b.add_joint(
-            &ARM_JOINTS[3],
-            side,
-            fa,
-            -z * l_fa,
-            BodyDef {
-                segment: Segment::Hand,
-                ..limb(&tab.hand, l_hand, 2.0 * l_hand)
-            },
-            morph,
-        );
-        b.add_frame(
-            &format!("{}grip", side.prefix()),
-            hand,
-            t(0.0, -s * GRIP_PALM_OFFSET * h, -tab.hand.com * l_hand),
-        );
-    }
+            inertia: cylinder_inertia(m_cl, cl_vec * 0.5, 0.02 * h, cl_vec.norm(), cl_vec),
+            length: cl_vec.norm(),
+            collision: vec![capsule_between(Vector3::zeros(), cl_vec, m_cl / dim.rho)],
+        },
+        &dim.morph,
+    );
+    let upper_arm = dim.limb(Segment::UpperArm, side, &tab.upper_arm, l_ua, l_ua);
+    let ua = b.add_joint(
+        &ARM_JOINTS[1],
+        side,
+        clavicle,
+        cl_vec,
+        upper_arm,
+        &dim.morph,
+    );
+    let forearm = dim.limb(Segment::Forearm, side, &tab.forearm, l_fa, l_fa);
+    let fa = b.add_joint(&ARM_JOINTS[2], side, ua, -z * l_ua, forearm, &dim.morph);
+    // The hand's capsule runs to the fingertips (about twice wrist → 3rd metacarpale).
+    let hand_def = dim.limb(Segment::Hand, side, &tab.hand, l_hand, 2.0 * l_hand);
+    let hand = b.add_joint(&ARM_JOINTS[3], side, fa, -z * l_fa, hand_def, &dim.morph);
+    b.add_frame(
+        &format!("{}grip", side.prefix()),
+        hand,
+        t(0.0, -s * GRIP_PALM_OFFSET * h, -tab.hand.com * l_hand),
+    );
+}
 
-    // Legs.
-    let foot_w = FOOT_BREADTH * h;
-    let x_heel = -HEEL_SHARE * l_foot;
-    let l_toes = TOES_LENGTH_SHARE * l_foot;
-    let x_tip = x_heel + l_foot;
-    let x_mtp = x_tip - l_toes;
-    let mtp = Vector3::new(x_mtp, 0.0, -0.7 * h_a);
-    let sole_center = Vector3::new(0.5 * (x_heel + x_mtp), 0.0, -h_a);
-    for (side, s) in [(Side::Left, 1.0), (Side::Right, -1.0)] {
-        let limb = |seg: Segment, p: &SegmentParameters, l: f64| {
-            let m = p.mass * mass;
-            BodyDef {
-                segment: seg,
-                side,
-                inertia: leva_inertia(m, -z * (p.com * l), p, l),
-                length: l,
-                collision: vec![capsule_between(Vector3::zeros(), -z * l, m / rho)],
-            }
-        };
-        let thigh = b.add_joint(
-            &LEG_JOINTS[0],
-            side,
-            pelvis,
-            Vector3::new(0.0, s * HIP_HALF_SPACING * h, z_midh),
-            limb(Segment::Thigh, &tab.thigh, l_th),
-            morph,
-        );
-        let shank = b.add_joint(
-            &LEG_JOINTS[1],
-            side,
-            thigh,
-            -z * l_th,
-            limb(Segment::Shank, &tab.shank, l_sh),
-            morph,
-        );
-        // Foot + toes keep de Leva's foot mass and CoM (along the sole, 0.4·ankle height up).
-        let m_foot_all = tab.foot.mass * mass;
-        let m_toes = TOES_MASS_SHARE * m_foot_all;
-        let m_foot = m_foot_all - m_toes;
-        let foot_com_all = Vector3::new(x_heel + tab.foot.com * l_foot, 0.0, -0.6 * h_a);
-        let toes_com = Vector3::new(x_mtp + 0.5 * l_toes, 0.0, -0.85 * h_a);
-        let foot_com = (foot_com_all * m_foot_all - toes_com * m_toes) / m_foot;
-        let i = |r: f64| m_foot * (r * l_foot).powi(2);
-        let foot_inertia = Inertia {
-            mass: m_foot,
-            com: foot_com,
-            inertia: diag(
-                i(tab.foot.r_longitudinal),
-                i(tab.foot.r_transverse),
-                i(tab.foot.r_sagittal),
-            ),
-        };
-        let sole_half = Vector3::new(0.5 * (x_mtp - x_heel), 0.5 * foot_w, 0.3 * h_a);
-        let foot = b.add_joint(
-            &LEG_JOINTS[2],
-            side,
-            shank,
-            -z * l_sh,
-            BodyDef {
-                segment: Segment::Foot,
-                side,
-                inertia: foot_inertia,
-                length: l_foot - l_toes,
-                collision: vec![boxed(sole_center + z * sole_half.z, sole_half)],
-            },
-            morph,
-        );
-        let toes_half = Vector3::new(0.5 * l_toes, 0.5 * foot_w, 0.15 * h_a);
-        let toes_center_in_toes = Vector3::new(
-            0.5 * l_toes,
-            0.0,
-            -h_a + toes_half.z + TOES_GROUND_CLEARANCE - mtp.z,
-        );
-        b.add_joint(
-            &LEG_JOINTS[3],
-            side,
-            foot,
-            mtp,
-            BodyDef {
-                segment: Segment::Toes,
-                side,
-                inertia: box_inertia(m_toes, toes_com - mtp, toes_half * 2.0),
-                length: l_toes,
-                collision: vec![boxed(toes_center_in_toes, toes_half)],
-            },
-            morph,
-        );
-        b.add_frame(
-            &format!("{}sole", side.prefix()),
-            foot,
-            t(sole_center.x, sole_center.y, sole_center.z),
-        );
-    }
+/// The foot and toes bodies of one side: de Leva's foot mass and CoM (along the sole,
+/// 0.4·ankle height up) kept by the pair; the foot's box is the sole, the toes' box
+/// clears the ground by [`TOES_GROUND_CLEARANCE`].
+fn foot_and_toes(dim: &Dimensions, foot: &FootGeometry, side: Side) -> (BodyDef, BodyDef) {
+    let (tab, l_foot, h_a, z) = (dim.tab, dim.l_foot, dim.h_a, Vector3::z());
+    let (x_heel, x_mtp, l_toes, mtp) = (foot.x_heel, foot.x_mtp, foot.l_toes, foot.mtp);
+    let m_foot_all = tab.foot.mass * dim.mass;
+    let m_toes = TOES_MASS_SHARE * m_foot_all;
+    let m_foot = m_foot_all - m_toes;
+    let foot_com_all = Vector3::new(x_heel + tab.foot.com * l_foot, 0.0, -0.6 * h_a);
+    let toes_com = Vector3::new(x_mtp + 0.5 * l_toes, 0.0, -0.85 * h_a);
+    let foot_com = (foot_com_all * m_foot_all - toes_com * m_toes) / m_foot;
+    let i = |r: f64| m_foot * (r * l_foot).powi(2);
+    let foot_inertia = Inertia {
+        mass: m_foot,
+        com: foot_com,
+        inertia: diag(
+            i(tab.foot.r_longitudinal),
+            i(tab.foot.r_transverse),
+            i(tab.foot.r_sagittal),
+        ),
+    };
+    let sole_half = Vector3::new(0.5 * (x_mtp - x_heel), 0.5 * foot.width, 0.3 * h_a);
+    let foot_def = BodyDef {
+        segment: Segment::Foot,
+        side,
+        inertia: foot_inertia,
+        length: l_foot - l_toes,
+        collision: vec![boxed(foot.sole_center + z * sole_half.z, sole_half)],
+    };
+    let toes_half = Vector3::new(0.5 * l_toes, 0.5 * foot.width, 0.15 * h_a);
+    let toes_center_in_toes = Vector3::new(
+        0.5 * l_toes,
+        0.0,
+        -h_a + toes_half.z + TOES_GROUND_CLEARANCE - mtp.z,
+    );
+    let toes_def = BodyDef {
+        segment: Segment::Toes,
+        side,
+        inertia: box_inertia(m_toes, toes_com - mtp, toes_half * 2.0),
+        length: l_toes,
+        collision: vec![boxed(toes_center_in_toes, toes_half)],
+    };
+    (foot_def, toes_def)
+}
 
+/// One leg (side sign `s`: +1 left, −1 right) on the pelvis: thigh, shank, foot, toes,
+/// and its sole frame.
+fn add_leg(
+    b: &mut Builder,
+    dim: &Dimensions,
+    foot: &FootGeometry,
+    pelvis: usize,
+    side: Side,
+    s: f64,
+) {
+    let (tab, morph, z) = (dim.tab, &dim.morph, Vector3::z());
+    let (l_th, l_sh) = (dim.l_th, dim.l_sh);
+    let hip = Vector3::new(0.0, s * HIP_HALF_SPACING * dim.h, dim.z_midh());
+    let thigh_def = dim.limb(Segment::Thigh, side, &tab.thigh, l_th, l_th);
+    let thigh = b.add_joint(&LEG_JOINTS[0], side, pelvis, hip, thigh_def, morph);
+    let shank_def = dim.limb(Segment::Shank, side, &tab.shank, l_sh, l_sh);
+    let shank = b.add_joint(&LEG_JOINTS[1], side, thigh, -z * l_th, shank_def, morph);
+    let (foot_def, toes_def) = foot_and_toes(dim, foot, side);
+    let foot_body = b.add_joint(&LEG_JOINTS[2], side, shank, -z * l_sh, foot_def, morph);
+    b.add_joint(&LEG_JOINTS[3], side, foot_body, foot.mtp, toes_def, morph);
+    let c = foot.sole_center;
+    b.add_frame(
+        &format!("{}sole", side.prefix()),
+        foot_body,
+        t(c.x, c.y, c.z),
+    );
+}
+
+/// The model of the built tree, with the neutral configuration of the joints and the
+/// pelvis at the world origin (identity orientation).
+fn assemble(b: Builder, dim: &Dimensions, foot: &FootGeometry) -> Model {
     let mut neutral = vec![0.0; 7];
     neutral[6] = 1.0; // identity quaternion (x, y, z, w)
     neutral.extend_from_slice(&b.neutral);
-    let mut model = Model {
+    let morph = &dim.morph;
+    Model {
         name: format!(
             "wsm_human_{}_{:.2}m_bmi{:.1}",
             match morph.sex {
                 crate::Sex::Male => "male",
                 crate::Sex::Female => "female",
             },
-            h,
+            dim.h,
             morph.bmi
         ),
         morphology: Some(*morph),
@@ -622,25 +692,46 @@ pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
         gravity: Vector3::new(0.0, 0.0, -9.81),
         neutral: DVector::from_vec(neutral),
         sole: Some(SoleGeometry {
-            length: x_mtp - x_heel,
-            width: foot_w,
+            length: foot.x_mtp - foot.x_heel,
+            width: foot.width,
         }),
-    };
-    // Stand the N-pose on the ground: soles at z = 0, feet midpoint under the pelvis origin.
-    let mut data = Data::new(&model);
-    forward_kinematics(&model, &mut data, &model.neutral);
+    }
+}
+
+/// Stands the N-pose on the ground: soles at z = 0, feet midpoint under the pelvis origin
+/// (moves the pelvis of the neutral configuration).
+fn stand_on_ground(model: &mut Model) {
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, &model.neutral);
     let l = model.frame_id("left_sole").expect("left_sole");
     let r = model.frame_id("right_sole").expect("right_sole");
-    let pl = crate::algorithms::kinematics::frame_placement(&model, &data, l)
-        .translation
-        .vector;
-    let pr = crate::algorithms::kinematics::frame_placement(&model, &data, r)
-        .translation
-        .vector;
+    let pl = frame_placement(model, &data, l).translation.vector;
+    let pr = frame_placement(model, &data, r).translation.vector;
     let mid = (pl + pr) * 0.5;
     model.neutral[0] = -mid.x;
     model.neutral[1] = -mid.y;
     model.neutral[2] = -mid.z;
+}
+
+/// Builds the scaled 21-body, 46-DoF human of a morphology, standing in the N-pose with
+/// both soles flat on the ground plane z = 0 at the world origin (feet midpoint under the
+/// pelvis).
+pub fn build_human(morph: &Morphology) -> Result<Model, MorphologyError> {
+    morph.validate()?;
+    let dim = Dimensions::new(morph);
+    let foot = FootGeometry::new(&dim);
+    let mut b = Builder::default();
+    let pelvis = add_pelvis(&mut b, &dim);
+    let thorax = add_trunk(&mut b, &dim, pelvis);
+    add_neck_and_head(&mut b, &dim, thorax);
+    for (side, s) in [(Side::Left, 1.0), (Side::Right, -1.0)] {
+        add_arm(&mut b, &dim, thorax, side, s);
+    }
+    for (side, s) in [(Side::Left, 1.0), (Side::Right, -1.0)] {
+        add_leg(&mut b, &dim, &foot, pelvis, side, s);
+    }
+    let mut model = assemble(b, &dim, &foot);
+    stand_on_ground(&mut model);
     debug_assert!(model.check().is_ok(), "{:?}", model.check());
     Ok(model)
 }

@@ -211,11 +211,8 @@ fn transformed(i: &Inertia, by: &Isometry3<f64>) -> Inertia {
     }
 }
 
-/// Reads a floating-base tree of revolute and fixed joints from URDF text.
-pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
-    let robot = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Parse(e.to_string()))?;
-    let link_by_name: HashMap<&str, &urdf_rs::Link> =
-        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+/// The one root link of the tree (the link that is no joint's child).
+fn single_root(robot: &Robot) -> Result<&urdf_rs::Link, UrdfError> {
     let is_child: std::collections::HashSet<&str> =
         robot.joints.iter().map(|j| j.child.link.as_str()).collect();
     let roots: Vec<&urdf_rs::Link> = robot
@@ -229,6 +226,11 @@ pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
             roots.len()
         )));
     }
+    Ok(roots[0])
+}
+
+/// A model of the root link alone (link 0 and its frame), named after the robot.
+fn root_model(robot: &Robot, root: &urdf_rs::Link) -> Model {
     let mut model = Model {
         name: robot.name.clone(),
         morphology: None,
@@ -242,30 +244,105 @@ pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
         sole: None,
     };
     model.links.push(Link {
-        name: roots[0].name.clone(),
+        name: root.name.clone(),
         parent: None,
         placement: Isometry3::identity(),
         axis: Vector3::z(),
-        inertia: link_inertia(roots[0]),
+        inertia: link_inertia(root),
         dof: None,
     });
     model.frames.push(Frame {
-        name: roots[0].name.clone(),
+        name: root.name.clone(),
         link: 0,
         placement: Isometry3::identity(),
     });
-    // Depth-first pre-order, children in file order (as Pinocchio's parser): a stack of
-    // (joint, model link of its parent, placement of the parent URDF link in that link).
-    let children = |name: &str, mlink: usize, offset: Isometry3<f64>| {
-        robot
-            .joints
-            .iter()
-            .filter(|j| j.parent.link == name)
-            .rev()
-            .map(move |j| (j, mlink, offset))
-            .collect::<Vec<_>>()
+    model
+}
+
+/// One entry of the depth-first stack: a joint, the model link of its parent, and the
+/// placement of the parent URDF link in that model link.
+type Pending<'a> = (&'a urdf_rs::Joint, usize, Isometry3<f64>);
+
+/// The joints whose parent is the URDF link `name`, in reverse file order (so that
+/// popping them from a stack visits them in file order).
+fn child_joints<'a>(
+    robot: &'a Robot,
+    name: &str,
+    mlink: usize,
+    offset: Isometry3<f64>,
+) -> Vec<Pending<'a>> {
+    robot
+        .joints
+        .iter()
+        .filter(|j| j.parent.link == name)
+        .rev()
+        .map(move |j| (j, mlink, offset))
+        .collect::<Vec<_>>()
+}
+
+/// Merges the child of a fixed joint into model link `mlink`: its mass properties are
+/// added to the link's, and it becomes a frame at `placement`.
+fn merge_fixed(model: &mut Model, child: &urdf_rs::Link, mlink: usize, placement: Isometry3<f64>) {
+    let inertia = transformed(&link_inertia(child), &placement);
+    model.links[mlink].inertia = model.links[mlink].inertia.combine(&inertia);
+    model.frames.push(Frame {
+        name: child.name.clone(),
+        link: mlink,
+        placement,
+    });
+}
+
+/// Adds the child of a revolute or continuous joint as a new link with its DoF and body
+/// frame; returns the new link.
+fn add_revolute(
+    model: &mut Model,
+    j: &urdf_rs::Joint,
+    child: &urdf_rs::Link,
+    mlink: usize,
+    placement: Isometry3<f64>,
+) -> usize {
+    let id = model.links.len();
+    let d = model.dofs.len();
+    let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+    let (lower, upper) = if j.joint_type == JointType::Continuous {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    } else {
+        (j.limit.lower, j.limit.upper)
     };
-    let mut stack = children(&roots[0].name, 0, Isometry3::identity());
+    model.links.push(Link {
+        name: child.name.clone(),
+        parent: Some(mlink),
+        placement,
+        axis: a.normalize(),
+        inertia: link_inertia(child),
+        dof: Some(d),
+    });
+    model.dofs.push(Dof {
+        name: j.name.clone(),
+        link: id,
+        joint: d,
+        idx_q: 7 + d,
+        idx_v: 6 + d,
+        lower,
+        upper,
+        velocity_max: j.limit.velocity,
+        tau_max: j.limit.effort,
+        region: None,
+    });
+    model.frames.push(Frame {
+        name: child.name.clone(),
+        link: id,
+        placement: Isometry3::identity(),
+    });
+    id
+}
+
+/// Walks the tree below the root depth-first, pre-order, children in file order (as
+/// Pinocchio's parser), adding a link per revolute joint and merging fixed ones.
+fn add_tree(model: &mut Model, robot: &Robot, root: &urdf_rs::Link) -> Result<(), UrdfError> {
+    let link_by_name: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let mut stack = child_joints(robot, &root.name, 0, Isometry3::identity());
     while let Some((j, mlink, offset)) = stack.pop() {
         let child = *link_by_name.get(j.child.link.as_str()).ok_or_else(|| {
             UrdfError::Unsupported(format!(
@@ -276,50 +353,12 @@ pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
         let placement = offset * iso(&j.origin);
         match j.joint_type {
             JointType::Fixed => {
-                let inertia = transformed(&link_inertia(child), &placement);
-                model.links[mlink].inertia = model.links[mlink].inertia.combine(&inertia);
-                model.frames.push(Frame {
-                    name: child.name.clone(),
-                    link: mlink,
-                    placement,
-                });
-                stack.extend(children(&child.name, mlink, placement));
+                merge_fixed(model, child, mlink, placement);
+                stack.extend(child_joints(robot, &child.name, mlink, placement));
             }
             JointType::Revolute | JointType::Continuous => {
-                let id = model.links.len();
-                let d = model.dofs.len();
-                let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
-                let (lower, upper) = if j.joint_type == JointType::Continuous {
-                    (f64::NEG_INFINITY, f64::INFINITY)
-                } else {
-                    (j.limit.lower, j.limit.upper)
-                };
-                model.links.push(Link {
-                    name: child.name.clone(),
-                    parent: Some(mlink),
-                    placement,
-                    axis: a.normalize(),
-                    inertia: link_inertia(child),
-                    dof: Some(d),
-                });
-                model.dofs.push(Dof {
-                    name: j.name.clone(),
-                    link: id,
-                    joint: d,
-                    idx_q: 7 + d,
-                    idx_v: 6 + d,
-                    lower,
-                    upper,
-                    velocity_max: j.limit.velocity,
-                    tau_max: j.limit.effort,
-                    region: None,
-                });
-                model.frames.push(Frame {
-                    name: child.name.clone(),
-                    link: id,
-                    placement: Isometry3::identity(),
-                });
-                stack.extend(children(&child.name, id, Isometry3::identity()));
+                let id = add_revolute(model, j, child, mlink, placement);
+                stack.extend(child_joints(robot, &child.name, id, Isometry3::identity()));
             }
             _ => {
                 return Err(UrdfError::Unsupported(format!(
@@ -329,6 +368,15 @@ pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
             }
         }
     }
+    Ok(())
+}
+
+/// Reads a floating-base tree of revolute and fixed joints from URDF text.
+pub fn from_urdf(text: &str) -> Result<Model, UrdfError> {
+    let robot = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Parse(e.to_string()))?;
+    let root = single_root(&robot)?;
+    let mut model = root_model(&robot, root);
+    add_tree(&mut model, &robot, root)?;
     // Depth-first order from a stack is already parents-before-children.
     for (i, l) in model.links.iter().enumerate() {
         if l.inertia.mass > 0.0 {

@@ -4,40 +4,87 @@
 //! Run: `cargo run --release -p wbc --example step_timing [name filter]`.
 
 use clarabel::solver::DefaultSettings;
-use dhm::{Data, Morphology, Sex, build_human, compute_all_terms};
+use dhm::{Data, Model, Morphology, Sex, build_human, compute_all_terms};
 use nalgebra::{DVector, Vector3};
 use std::time::Instant;
-use wbc::{AnyQp, ClarabelQp, ContactPlant, Controller, ControllerParams, MinJerk, QpMethod};
+use wbc::{
+    AnyQp, ClarabelQp, ContactPlant, Controller, ControllerParams, MinJerk, QpMethod, StepOutput,
+};
 
 const DT: f64 = 0.002;
+/// Timed steps per variant.
+const ROUNDS: usize = 2000;
 
-fn main() {
-    let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
-    let mut data = Data::new(&model);
-    let mut q = model.neutral.clone();
-    let mut v = DVector::zeros(model.nv());
-    compute_all_terms(&model, &mut data, &q, &v);
-    let mut plant = ContactPlant::new(&model, DT).unwrap();
-    plant.fix_feet_here(&model, &data);
-    let mut driver = Controller::new(&model, ControllerParams::default()).unwrap();
-    let grip = model.frame_id("right_grip").unwrap();
-    let start = dhm::frame_placement(&model, &data, grip);
-    let mut end = start;
-    end.translation.vector += Vector3::new(0.35, 0.0, 0.10);
-    let traj = MinJerk {
-        start,
-        end,
-        duration: 1.5,
-    };
-    driver.set_gaze_target(Some(end.translation.vector));
-    for i in 0..375 {
-        driver.set_hand_reference(Some(traj.sample(i as f64 * DT)));
+/// The mid-reach state every variant steps from.
+struct MidReach {
+    model: Model,
+    data: Data,
+    q: DVector<f64>,
+    v: DVector<f64>,
+    /// The controller that drove the reach (its foot anchors are shared).
+    driver: Controller,
+    traj: MinJerk,
+}
+
+impl MidReach {
+    /// Drives the human with the default controller and the rigid-contact plant 0.75 s
+    /// into a 1.5 s reach 35 cm ahead and 10 cm up, gaze on the target.
+    fn new() -> Self {
+        let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
+        let mut data = Data::new(&model);
+        let mut q = model.neutral.clone();
+        let mut v = DVector::zeros(model.nv());
         compute_all_terms(&model, &mut data, &q, &v);
-        let out = driver.step(&model, &data, &q, &v).expect("step");
-        plant.step(&model, &data, &mut q, &mut v, &out.tau).unwrap();
+        let mut plant = ContactPlant::new(&model, DT).unwrap();
+        plant.fix_feet_here(&model, &data);
+        let mut driver = Controller::new(&model, ControllerParams::default()).unwrap();
+        let grip = model.frame_id("right_grip").unwrap();
+        let start = dhm::frame_placement(&model, &data, grip);
+        let mut end = start;
+        end.translation.vector += Vector3::new(0.35, 0.0, 0.10);
+        let traj = MinJerk {
+            start,
+            end,
+            duration: 1.5,
+        };
+        driver.set_gaze_target(Some(end.translation.vector));
+        for i in 0..375 {
+            driver.set_hand_reference(Some(traj.sample(i as f64 * DT)));
+            compute_all_terms(&model, &mut data, &q, &v);
+            let out = driver.step(&model, &data, &q, &v).expect("step");
+            plant.step(&model, &data, &mut q, &mut v, &out.tau).unwrap();
+        }
+        compute_all_terms(&model, &mut data, &q, &v);
+        MidReach {
+            model,
+            data,
+            q,
+            v,
+            driver,
+            traj,
+        }
     }
-    compute_all_terms(&model, &mut data, &q, &v);
-    let base = DefaultSettings::<f64> {
+
+    /// A controller with solver `s` set up like the driver at mid-reach.
+    fn controller(&self, s: AnyQp) -> Controller {
+        let mut c = Controller::with_solver(&self.model, ControllerParams::default(), s).unwrap();
+        for f in wbc::Foot::BOTH {
+            c.set_foot_placement(f, self.driver.foot_placement(f).unwrap());
+        }
+        c.set_gaze_target(Some(self.traj.end.translation.vector));
+        c.set_hand_reference(Some(self.traj.sample(0.75)));
+        c
+    }
+
+    /// One step of `c` at the mid-reach state.
+    fn step(&self, c: &mut Controller) -> Result<StepOutput, wbc::WbcError> {
+        c.step(&self.model, &self.data, &self.q, &self.v)
+    }
+}
+
+/// The committed Clarabel settings.
+fn base_settings() -> DefaultSettings<f64> {
+    DefaultSettings::<f64> {
         verbose: false,
         max_iter: 50,
         tol_feas: 1e-7,
@@ -45,7 +92,11 @@ fn main() {
         tol_gap_rel: 1e-7,
         iterative_refinement_enable: false,
         ..DefaultSettings::default()
-    };
+    }
+}
+
+/// The solver variants: Clarabel with the committed settings first (the reference).
+fn variants(base: &DefaultSettings<f64>) -> Vec<(&'static str, AnyQp)> {
     let clar = |f: &dyn Fn(&mut DefaultSettings<f64>)| {
         let mut s = base.clone();
         f(&mut s);
@@ -53,7 +104,7 @@ fn main() {
     };
     let mut params = ControllerParams::default();
     params.solver.method = QpMethod::DualActiveSet;
-    let variants: Vec<(&str, AnyQp)> = vec![
+    vec![
         ("clarabel (committed settings)", clar(&|_| {})),
         (
             "clarabel tol 1e-6",
@@ -77,102 +128,128 @@ fn main() {
             clar(&|s| s.equilibrate_enable = false),
         ),
         ("dual active set (reduced)", AnyQp::new(&params.solver)),
-    ];
-    let filter = std::env::args().nth(1).unwrap_or_default();
-    let mut ctrls: Vec<(&str, Controller)> = variants
-        .into_iter()
-        .filter(|(name, _)| name.contains(&filter) || name.starts_with("clarabel (committed"))
-        .map(|(name, s)| {
-            let mut c = Controller::with_solver(&model, ControllerParams::default(), s).unwrap();
-            for f in wbc::Foot::BOTH {
-                c.set_foot_placement(f, driver.foot_placement(f).unwrap());
-            }
-            c.set_gaze_target(Some(end.translation.vector));
-            c.set_hand_reference(Some(traj.sample(0.75)));
-            (name, c)
-        })
-        .collect();
-    let reference = ctrls[0].1.step(&model, &data, &q, &v).expect("reference");
-    let rounds = 2000;
-    let mut times: Vec<Vec<[f64; 3]>> = vec![Vec::new(); ctrls.len()];
-    let mut info = vec![(0u32, 0.0f64, String::new()); ctrls.len()];
-    for _ in 0..rounds {
+    ]
+}
+
+/// Timings and last outcome of one variant.
+#[derive(Clone, Default)]
+struct Samples {
+    /// [wall, assembly, solve] per successful step [ms].
+    times: Vec<[f64; 3]>,
+    iterations: u32,
+    /// |Δτ|/|τ| against the reference.
+    tau_error: f64,
+    error: String,
+}
+
+/// Steps every controller `ROUNDS` times, round robin.
+fn time_rounds(
+    state: &MidReach,
+    ctrls: &mut [(&str, Controller)],
+    reference: &StepOutput,
+) -> Vec<Samples> {
+    let mut samples = vec![Samples::default(); ctrls.len()];
+    for _ in 0..ROUNDS {
         for (k, (_, c)) in ctrls.iter_mut().enumerate() {
             let t0 = Instant::now();
-            let r = c.step(&model, &data, &q, &v);
+            let r = state.step(c);
             let wall = t0.elapsed().as_secs_f64() * 1e3;
+            let s = &mut samples[k];
             match r {
                 Ok(out) => {
-                    times[k].push([wall, out.timing.assembly * 1e3, out.timing.solve * 1e3]);
-                    info[k].0 = out.iterations;
-                    info[k].1 = (&out.tau - &reference.tau).amax() / reference.tau.amax();
+                    s.times
+                        .push([wall, out.timing.assembly * 1e3, out.timing.solve * 1e3]);
+                    s.iterations = out.iterations;
+                    s.tau_error = (&out.tau - &reference.tau).amax() / reference.tau.amax();
                 }
-                Err(e) => info[k].2 = format!("{e}"),
+                Err(e) => s.error = format!("{e}"),
             }
         }
     }
-    // Objectives of the reference (Clarabel) and dual active-set solutions on the reduced QP.
-    if let Some((_, gi)) = ctrls.iter_mut().find(|(n, _)| n.starts_with("dual")) {
-        let out = gi.step(&model, &data, &q, &v).unwrap();
-        let p = gi.last_qp().unwrap().reduced.clone().unwrap();
-        let y = |o: &wbc::StepOutput| {
-            let mut y: Vec<f64> = o.dv.iter().copied().collect();
-            for w in o.wrenches.iter().flatten() {
-                y.extend(w.iter());
-            }
-            y
-        };
-        let mut tight = base.clone();
-        tight.tol_feas = 1e-10;
-        tight.tol_gap_abs = 1e-10;
-        tight.tol_gap_rel = 1e-10;
-        tight.iterative_refinement_enable = true;
-        let mut ct = Controller::with_solver(
-            &model,
-            ControllerParams::default(),
-            AnyQp::Clarabel(Box::new(ClarabelQp::with_clarabel_settings(tight))),
-        )
-        .unwrap();
-        for f in wbc::Foot::BOTH {
-            ct.set_foot_placement(f, driver.foot_placement(f).unwrap());
-        }
-        ct.set_gaze_target(Some(end.translation.vector));
-        ct.set_hand_reference(Some(traj.sample(0.75)));
-        let tight_out = ct.step(&model, &data, &q, &v).unwrap();
-        for (name, o) in [
-            ("clarabel 1e-7", &reference),
-            ("clarabel 1e-10+IR", &tight_out),
-            ("dual active set", &out),
-        ] {
-            let (obj, viol) = (p.objective(&y(o)), p.max_violation(&y(o)));
-            println!("{name:20} reduced objective {obj:.12e}  max violation {viol:.1e}");
-        }
-    }
-    let med = |xs: &mut Vec<f64>| {
-        xs.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        if xs.is_empty() {
-            f64::NAN
-        } else {
-            xs[xs.len() / 2]
-        }
+    samples
+}
+
+/// Objectives of the reference (Clarabel), a tight Clarabel and the dual active-set
+/// solutions on the reduced QP.
+fn print_objectives(
+    state: &MidReach,
+    ctrls: &mut [(&str, Controller)],
+    reference: &StepOutput,
+    base: &DefaultSettings<f64>,
+) {
+    let Some((_, gi)) = ctrls.iter_mut().find(|(n, _)| n.starts_with("dual")) else {
+        return;
     };
-    for (k, (name, c)) in ctrls.iter().enumerate() {
-        let mut w: Vec<f64> = times[k].iter().map(|t| t[0]).collect();
-        let mut a: Vec<f64> = times[k].iter().map(|t| t[1]).collect();
-        let mut s: Vec<f64> = times[k].iter().map(|t| t[2]).collect();
+    let out = state.step(gi).unwrap();
+    let p = gi.last_qp().unwrap().reduced.clone().unwrap();
+    let y = |o: &StepOutput| {
+        let mut y: Vec<f64> = o.dv.iter().copied().collect();
+        for w in o.wrenches.iter().flatten() {
+            y.extend(w.iter());
+        }
+        y
+    };
+    let mut tight = base.clone();
+    tight.tol_feas = 1e-10;
+    tight.tol_gap_abs = 1e-10;
+    tight.tol_gap_rel = 1e-10;
+    tight.iterative_refinement_enable = true;
+    let mut ct = state.controller(AnyQp::Clarabel(Box::new(
+        ClarabelQp::with_clarabel_settings(tight),
+    )));
+    let tight_out = state.step(&mut ct).unwrap();
+    for (name, o) in [
+        ("clarabel 1e-7", reference),
+        ("clarabel 1e-10+IR", &tight_out),
+        ("dual active set", &out),
+    ] {
+        let (obj, viol) = (p.objective(&y(o)), p.max_violation(&y(o)));
+        println!("{name:20} reduced objective {obj:.12e}  max violation {viol:.1e}");
+    }
+}
+
+/// Median of a sample (NaN when empty).
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    if xs.is_empty() {
+        f64::NAN
+    } else {
+        xs[xs.len() / 2]
+    }
+}
+
+/// One line per variant: median wall, assembly and solve times, iterations, τ error.
+fn print_medians(ctrls: &[(&str, Controller)], samples: &[Samples]) {
+    for ((name, c), s) in ctrls.iter().zip(samples) {
+        let column = |i: usize| median(s.times.iter().map(|t| t[i]).collect());
         let qp = c.last_qp().unwrap();
         println!(
-            "{name:34} full {:.3} ms  assembly {:.3}  solve {:.3}  iters {:3}  |Δτ|/|τ| {:.1e}  ok {}/{rounds} {}  (n {}, eq {}, ineq {})",
-            med(&mut w),
-            med(&mut a),
-            med(&mut s),
-            info[k].0,
-            info[k].1,
-            times[k].len(),
-            info[k].2,
+            "{name:34} full {:.3} ms  assembly {:.3}  solve {:.3}  iters {:3}  |Δτ|/|τ| {:.1e}  ok {}/{ROUNDS} {}  (n {}, eq {}, ineq {})",
+            column(0),
+            column(1),
+            column(2),
+            s.iterations,
+            s.tau_error,
+            s.times.len(),
+            s.error,
             qp.n,
             qp.n_eq,
             qp.n_ineq
         );
     }
+}
+
+fn main() {
+    let state = MidReach::new();
+    let base = base_settings();
+    let filter = std::env::args().nth(1).unwrap_or_default();
+    let mut ctrls: Vec<(&str, Controller)> = variants(&base)
+        .into_iter()
+        .filter(|(name, _)| name.contains(&filter) || name.starts_with("clarabel (committed"))
+        .map(|(name, s)| (name, state.controller(s)))
+        .collect();
+    let reference = state.step(&mut ctrls[0].1).expect("reference");
+    let samples = time_rounds(&state, &mut ctrls, &reference);
+    print_objectives(&state, &mut ctrls, &reference, &base);
+    print_medians(&ctrls, &samples);
 }

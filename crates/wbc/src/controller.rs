@@ -14,12 +14,10 @@ use crate::formulation::{Formulation, Terms};
 use crate::params::ControllerParams;
 use crate::reference::{Foot, HandReference};
 use crate::solver::{AnyQp, QpProblem, QpSolver, SolveStatus};
-use crate::tasks::com::{ComTask, com_target, support_extent};
-use crate::tasks::gaze::GazeTask;
-use crate::tasks::hand::HandTask;
+use crate::tasks::com::{com_target, support_extent};
 use crate::tasks::posture::PostureTask;
 use crate::tasks::torque::TorqueTask;
-use crate::tasks::{TaskErrors, frame_support};
+use crate::tasks::{RowTasks, TaskErrors};
 
 /// Relative tolerance of the wrench-constraint output check.
 pub const OUTPUT_TOLERANCE: f64 = 1e-6;
@@ -73,10 +71,12 @@ struct ContactState {
     anchor: Option<Isometry3<f64>>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What the QP's structure depends on: the active feet, and the rows and column support
+/// of every row task.
+#[derive(Debug, Clone, PartialEq, Eq)]
 struct Structure {
     active: [bool; 2],
-    hand_link: usize,
+    tasks: Vec<(usize, Vec<usize>)>,
 }
 
 /// The TSID-style QP whole-body controller ([method §5](../../../docs/method.md#5-the-qp-whole-body-controller)).
@@ -101,9 +101,7 @@ struct Structure {
 /// ```
 pub struct Controller<S: QpSolver = AnyQp> {
     params: ControllerParams,
-    hand: HandTask,
-    gaze: GazeTask,
-    com: ComTask,
+    tasks: RowTasks,
     posture: PostureTask,
     torque: TorqueTask,
     contacts: [ContactState; 2],
@@ -140,39 +138,21 @@ impl<S: QpSolver> Controller<S> {
         params: ControllerParams,
         solver: S,
     ) -> Result<Self, WbcError> {
-        let frame = |name: &str| {
-            model
-                .frame_id(name)
-                .ok_or_else(|| WbcError::UnknownFrame(name.to_string()))
-        };
         let sole = model
             .sole
             .ok_or_else(|| WbcError::Model("no sole geometry".into()))?;
         let contact = |foot: Foot| -> Result<ContactState, WbcError> {
+            let name = foot.sole_frame();
             Ok(ContactState {
-                frame: frame(foot.sole_frame())?,
+                frame: model
+                    .frame_id(name)
+                    .ok_or_else(|| WbcError::UnknownFrame(name.to_string()))?,
                 active: true,
                 anchor: None,
             })
         };
         let mut c = Controller {
-            hand: HandTask {
-                frame: frame("right_grip")?,
-                gain: 0.0,
-                weight: 0.0,
-                reference: None,
-                max_feedback: (f64::INFINITY, f64::INFINITY),
-            },
-            gaze: GazeTask {
-                frame: frame("gaze")?,
-                gain: 0.0,
-                weight: 0.0,
-                target: None,
-            },
-            com: ComTask {
-                gain: 0.0,
-                weight: 0.0,
-            },
+            tasks: RowTasks::new(model)?,
             posture: PostureTask::new(model, 0.0, [0.0; 5]),
             torque: TorqueTask { weight: 0.0 },
             contacts: [contact(Foot::Left)?, contact(Foot::Right)?],
@@ -202,13 +182,9 @@ impl<S: QpSolver> Controller<S> {
     /// Replaces the parameters (gains, weights, bounds). Solver settings take effect at
     /// the next structure change (the solver method is fixed at construction).
     pub fn set_params(&mut self, p: ControllerParams) {
-        self.hand.gain = p.hand_gain;
-        self.hand.weight = p.hand_weight;
-        self.hand.max_feedback = (p.hand_max_linear_feedback, p.hand_max_angular_feedback);
-        self.gaze.gain = p.head_gain;
-        self.gaze.weight = p.head_weight;
-        self.com.gain = p.com_gain;
-        self.com.weight = p.com_weight;
+        for task in self.tasks.list_mut() {
+            task.set_params(&p);
+        }
         self.posture.gain = p.posture_gain;
         self.posture.weights = [
             p.torso_posture_weight,
@@ -223,14 +199,14 @@ impl<S: QpSolver> Controller<S> {
 
     /// Sets the hand reference for this step (`None` turns the hand task off).
     pub fn set_hand_reference(&mut self, r: Option<HandReference>) {
-        self.hand.reference = r;
+        self.tasks.hand.reference = r;
     }
 
     /// Moves the hand task to another frame (e.g. the tool tip added with
     /// `Model::add_frame` after the grasp). The QP is rebuilt if the frame is on another
     /// body.
     pub fn set_hand_frame(&mut self, model: &Model, name: &str) -> Result<(), WbcError> {
-        self.hand.frame = model
+        self.tasks.hand.frame = model
             .frame_id(name)
             .ok_or_else(|| WbcError::UnknownFrame(name.to_string()))?;
         Ok(())
@@ -238,12 +214,12 @@ impl<S: QpSolver> Controller<S> {
 
     /// The frame the hand task controls.
     pub fn hand_frame(&self) -> FrameId {
-        self.hand.frame
+        self.tasks.hand.frame
     }
 
     /// Sets the point the gaze axis should aim at (`None` turns the head task off).
     pub fn set_gaze_target(&mut self, target: Option<Vector3<f64>>) {
-        self.gaze.target = target;
+        self.tasks.gaze.target = target;
     }
 
     /// Sets the normalised CoM x reference (−1 heel, 0 centre, +1 toe).
@@ -413,24 +389,18 @@ impl<S: QpSolver> Controller<S> {
         Ok(out)
     }
 
+    /// Rebuilds the formulation when the structure (active feet, task rows and supports)
+    /// changed.
     fn ensure_structure(&mut self, model: &Model, data: &Data) {
+        let tasks = self.tasks.list();
         let s = Structure {
             active: [self.contacts[0].active, self.contacts[1].active],
-            hand_link: model.frames[self.hand.frame].link,
+            tasks: tasks.iter().map(|t| (t.rows(), t.support(model))).collect(),
         };
-        if self.structure == Some(s) && self.formulation.is_some() {
+        if self.structure.as_ref() == Some(&s) && self.formulation.is_some() {
             return;
         }
-        let nv = model.nv();
-        let terms = Terms::new(
-            nv,
-            model.n_actuated(),
-            [
-                frame_support(model, self.hand.frame),
-                frame_support(model, self.gaze.frame),
-                (0..nv).collect(),
-            ],
-        );
+        let terms = Terms::new(model, &tasks);
         self.formulation = Some(Formulation::new(
             model,
             s.active,
@@ -443,6 +413,8 @@ impl<S: QpSolver> Controller<S> {
         self.needs_setup = true;
     }
 
+    /// Computes every task and constraint term of the step into `self.terms`; returns the
+    /// position-level task errors.
     fn compute_terms(
         &mut self,
         model: &Model,
@@ -450,17 +422,37 @@ impl<S: QpSolver> Controller<S> {
         q: &DVector<f64>,
         v: &DVector<f64>,
     ) -> TaskErrors {
-        let p = &self.params;
-        let Some(t) = self.terms.as_mut() else {
-            return TaskErrors::default();
-        };
         let mut errors = TaskErrors::default();
-        // Contacts.
+        if self.terms.is_none() {
+            return errors;
+        }
+        let anchors = self.contact_terms(model, data);
+        self.tasks.com.target = com_target(
+            self.params.com_x_ref,
+            support_extent(&anchors, self.sole_half),
+        ) + self.com_offset;
+        if let Some(t) = self.terms.as_mut() {
+            for (task, rows) in self.tasks.list().into_iter().zip(&mut t.tasks) {
+                task.fill(model, data, &mut self.jac, rows, &mut errors);
+            }
+        }
+        errors.posture = self.diagonal_terms(model, q, v);
+        self.bound_terms(model, q, v);
+        errors
+    }
+
+    /// Contact Jacobians, accelerations and wrench constraints of the active feet (a foot
+    /// without an anchor is anchored where it is); returns the anchors of the active feet.
+    fn contact_terms(&mut self, model: &Model, data: &Data) -> Vec<Isometry3<f64>> {
+        let p = &self.params;
+        let mut anchors = Vec::with_capacity(2);
+        let Some(t) = self.terms.as_mut() else {
+            return anchors;
+        };
         let (hl, hw) = (
             self.sole_half.0 * p.contact.cop_margin,
             self.sole_half.1 * p.contact.cop_margin,
         );
-        let mut anchors = Vec::with_capacity(2);
         for (k, c) in self.contacts.iter_mut().enumerate() {
             if !c.active {
                 continue;
@@ -476,16 +468,17 @@ impl<S: QpSolver> Controller<S> {
             let rot = x.rotation.to_rotation_matrix();
             (t.wrench_g[k], t.wrench_rhs[k]) = wrench_constraints(rot.matrix(), hl, hw, &p.contact);
         }
-        // Row tasks.
-        let [hand, gaze, com] = &mut t.tasks;
-        (errors.hand_position, errors.hand_orientation) =
-            self.hand.compute(model, data, &mut self.jac, hand);
-        errors.gaze_angle = self.gaze.compute(model, data, &mut self.jac, gaze);
-        let target =
-            com_target(p.com_x_ref, support_extent(&anchors, self.sole_half)) + self.com_offset;
-        errors.com_position = self.com.compute(data, &target, com);
-        // Posture, torque, regularisation (diagonal).
-        errors.posture = self.posture.desired(q, v, &mut self.a_post);
+        anchors
+    }
+
+    /// Posture, torque and regularisation terms (diagonal of P, and q); returns the RMS
+    /// postural angle error per group.
+    fn diagonal_terms(&mut self, model: &Model, q: &DVector<f64>, v: &DVector<f64>) -> [f64; 5] {
+        let p = &self.params;
+        let errors = self.posture.desired(q, v, &mut self.a_post);
+        let Some(t) = self.terms.as_mut() else {
+            return errors;
+        };
         let reg = p.regularization.acceleration;
         t.p_dv[..6].fill(reg);
         t.q_dv[..6].fill(0.0);
@@ -495,8 +488,18 @@ impl<S: QpSolver> Controller<S> {
             t.q_dv[6 + j] = -w * self.a_post[j];
         }
         t.p_f = p.regularization.force;
-        // Bounds.
-        let b = &p.bounds;
+        for (j, d) in model.dofs.iter().enumerate() {
+            t.p_tau[j] = self.torque.diagonal(d.tau_max);
+        }
+        errors
+    }
+
+    /// Torque bounds and joint-acceleration bounds (locked DoFs held still).
+    fn bound_terms(&mut self, model: &Model, q: &DVector<f64>, v: &DVector<f64>) {
+        let b = &self.params.bounds;
+        let Some(t) = self.terms.as_mut() else {
+            return;
+        };
         for (j, d) in model.dofs.iter().enumerate() {
             let jb = JointBounds {
                 vmax: d.velocity_max * b.velocity_limit_scale,
@@ -504,7 +507,6 @@ impl<S: QpSolver> Controller<S> {
                 brake: b.viability_deceleration,
                 dt: b.dt,
             };
-            t.p_tau[j] = self.torque.diagonal(d.tau_max);
             t.tau_max[j] = d.tau_max * b.torque_limit_scale;
             let (lb, ub) = if self.locked.get(j).copied().unwrap_or(false) {
                 let a = -v[d.idx_v] / b.dt;
@@ -515,7 +517,6 @@ impl<S: QpSolver> Controller<S> {
             t.acc_lb[j] = lb;
             t.acc_ub[j] = ub;
         }
-        errors
     }
 
     /// Extracts, polishes and checks the solution.
@@ -573,9 +574,9 @@ impl<S: QpSolver> Controller<S> {
         let dynamics_residual = res.amax();
         // Acceleration-level task errors of the returned ν̇.
         let dvs = dv.as_slice();
-        errors.hand_acceleration = t.tasks[0].residual(dvs);
-        errors.gaze_acceleration = t.tasks[1].residual(dvs);
-        errors.com_acceleration = t.tasks[2].residual(dvs);
+        for (task, rows) in self.tasks.list().into_iter().zip(&t.tasks) {
+            task.record_residual(rows.residual(dvs), &mut errors);
+        }
         let mut sq = [0.0; 5];
         let mut n = [0usize; 5];
         for j in 0..na {

@@ -104,6 +104,12 @@ fn slack(p: &ReducedQp, k: usize, y: &[f64]) -> f64 {
     }
 }
 
+/// Progress of a solve: the number of active constraints q and of active-set changes.
+struct Iterate {
+    q: usize,
+    iter: u32,
+}
+
 impl Default for DualActiveSetQp {
     fn default() -> Self {
         DualActiveSetQp::new(1000, 1e-9)
@@ -158,9 +164,35 @@ impl DualActiveSetQp {
         if self.n != n || self.is_active.len() != m {
             self.resize(p);
         }
-        // H = L Lᵀ; J = L⁻ᵀ; y = −H⁻¹ g.
-        let Some(chol) = p.h.clone().cholesky() else {
+        if !self.unconstrained_start(p) {
             return (SolveStatus::Failed, 0);
+        }
+        self.row_norms(p);
+        self.active.clear();
+        self.u.clear();
+        self.is_active.fill(false);
+        let mut it = Iterate { q: 0, iter: 0 };
+        if let Err(status) = self.add_equalities(p, &mut it) {
+            return (status, it.iter);
+        }
+        let n_eq_active = it.q;
+        while let Some(kp) = self.most_violated(p) {
+            if let Err(status) = self.add_inequality(p, kp, n_eq_active, &mut it) {
+                return (status, it.iter);
+            }
+        }
+        // Remember the active inequalities for the next step.
+        self.previous.clear();
+        self.previous.extend_from_slice(&self.active[n_eq_active..]);
+        (SolveStatus::Solved, it.iter)
+    }
+
+    /// H = L Lᵀ; J = L⁻ᵀ; y = −H⁻¹ g (the unconstrained minimiser). False when H is not
+    /// positive definite.
+    fn unconstrained_start(&mut self, p: &ReducedQp) -> bool {
+        let n = p.ny;
+        let Some(chol) = p.h.clone().cholesky() else {
+            return false;
         };
         let l = chol.l_dirty();
         // X = L⁻¹ column by column (forward substitution, column-oriented), J = Xᵀ.
@@ -187,7 +219,13 @@ impl DualActiveSetQp {
         for (y, v) in self.y.iter_mut().zip(y0.iter()) {
             *y = -v;
         }
-        // Row norms for scaled violations.
+        true
+    }
+
+    /// Row norms of the constraints, for scaled violations (1 for the bounds).
+    fn row_norms(&mut self, p: &ReducedQp) {
+        let n = p.ny;
+        let (ne, ni) = (p.n_eq(), p.n_in());
         for i in 0..ne {
             self.nrm[i] = norm(&p.ce[i * n..(i + 1) * n]).max(1e-300);
         }
@@ -195,13 +233,13 @@ impl DualActiveSetQp {
             self.nrm[ne + i] = norm(&p.ci[i * n..(i + 1) * n]).max(1e-300);
         }
         self.nrm[ne + ni..].fill(1.0);
-        self.active.clear();
-        self.u.clear();
-        self.is_active.fill(false);
-        let mut q = 0usize;
-        let mut iter = 0u32;
-        // Equalities first.
-        for k in 0..ne {
+    }
+
+    /// Adds every equality with a full step (an equality dependent on the active ones is
+    /// skipped when it holds, else the problem is infeasible).
+    fn add_equalities(&mut self, p: &ReducedQp, it: &mut Iterate) -> Result<(), SolveStatus> {
+        for k in 0..p.n_eq() {
+            let q = it.q;
             let b = constraint(p, k, &mut self.row);
             self.compute_d(q);
             let d2 = norm2(&self.d[q..]);
@@ -211,7 +249,7 @@ impl DualActiveSetQp {
                 if s.abs() <= self.tol * self.nrm[k] {
                     continue;
                 }
-                return (SolveStatus::PrimalInfeasible, iter);
+                return Err(SolveStatus::PrimalInfeasible);
             }
             self.compute_z(q);
             let zn = d2;
@@ -229,16 +267,31 @@ impl DualActiveSetQp {
             self.add(q);
             self.active.push(k);
             self.is_active[k] = true;
-            q += 1;
-            iter += 1;
+            it.q += 1;
+            it.iter += 1;
         }
-        let n_eq_active = q;
-        // Inequalities.
-        loop {
-            // Choose the constraint to add.
-            let mut best = usize::MAX;
-            let mut worst = -self.tol;
-            for &k in &self.previous {
+        Ok(())
+    }
+
+    /// The inactive inequality to add next: the most violated (scaled, beyond the
+    /// tolerance) among the previous step's active set, else among all; `None` when none
+    /// is violated (the iterate is optimal).
+    fn most_violated(&self, p: &ReducedQp) -> Option<usize> {
+        let ne = p.n_eq();
+        let m = self.is_active.len();
+        let mut best = usize::MAX;
+        let mut worst = -self.tol;
+        for &k in &self.previous {
+            if !self.is_active[k] {
+                let v = slack(p, k, &self.y) / self.nrm[k];
+                if v < worst {
+                    worst = v;
+                    best = k;
+                }
+            }
+        }
+        if best == usize::MAX {
+            for k in ne..m {
                 if !self.is_active[k] {
                     let v = slack(p, k, &self.y) / self.nrm[k];
                     if v < worst {
@@ -247,87 +300,82 @@ impl DualActiveSetQp {
                     }
                 }
             }
-            if best == usize::MAX {
-                for k in ne..m {
-                    if !self.is_active[k] {
-                        let v = slack(p, k, &self.y) / self.nrm[k];
-                        if v < worst {
-                            worst = v;
-                            best = k;
-                        }
-                    }
-                }
-            }
-            if best == usize::MAX {
-                break;
-            }
-            let kp = best;
-            let b = constraint(p, kp, &mut self.row);
-            let mut up = 0.0; // multiplier of the constraint being added
-            loop {
-                if iter >= self.max_iter {
-                    return (SolveStatus::MaxIterations, iter);
-                }
-                iter += 1;
-                self.compute_d(q);
-                let d2 = norm2(&self.d[q..]);
-                let dn = norm2(&self.d);
-                let dependent = d2 <= DEPENDENCE * DEPENDENCE * dn;
-                if !dependent {
-                    self.compute_z(q);
-                }
-                if q > 0 {
-                    self.compute_r(q);
-                }
-                // Partial (dual) step length.
-                let mut t1 = f64::INFINITY;
-                let mut drop = usize::MAX;
-                for l in n_eq_active..q {
-                    if self.rr[l] > 0.0 {
-                        let t = self.u[l] / self.rr[l];
-                        if t < t1 {
-                            t1 = t;
-                            drop = l;
-                        }
-                    }
-                }
-                let s = dotv(&self.row, &self.y) - b;
-                // Full (primal) step length.
-                let t2 = if dependent { f64::INFINITY } else { -s / d2 };
-                let t = t1.min(t2);
-                if !t.is_finite() {
-                    return (SolveStatus::PrimalInfeasible, iter);
-                }
-                if !dependent {
-                    for (y, z) in self.y.iter_mut().zip(&self.z) {
-                        *y += t * z;
-                    }
-                }
-                for l in 0..q {
-                    self.u[l] -= t * self.rr[l];
-                }
-                up += t;
-                if t2 <= t1 {
-                    // Full step: add the constraint.
-                    self.u.push(up);
-                    self.add(q);
-                    self.active.push(kp);
-                    self.is_active[kp] = true;
-                    q += 1;
-                    break;
-                }
-                // Partial step: drop the blocking constraint and retry.
-                self.remove(drop, q);
-                let k = self.active.remove(drop);
-                self.u.remove(drop);
-                self.is_active[k] = false;
-                q -= 1;
-            }
         }
-        // Remember the active inequalities for the next step.
-        self.previous.clear();
-        self.previous.extend_from_slice(&self.active[n_eq_active..]);
-        (SolveStatus::Solved, iter)
+        (best != usize::MAX).then_some(best)
+    }
+
+    /// Adds violated inequality `kp`: steps along the primal and dual directions, dropping
+    /// each active inequality (never an equality, the first `n_eq_active`) whose
+    /// multiplier reaches zero first, until the full step adds `kp`.
+    fn add_inequality(
+        &mut self,
+        p: &ReducedQp,
+        kp: usize,
+        n_eq_active: usize,
+        it: &mut Iterate,
+    ) -> Result<(), SolveStatus> {
+        let b = constraint(p, kp, &mut self.row);
+        let mut up = 0.0; // multiplier of the constraint being added
+        loop {
+            if it.iter >= self.max_iter {
+                return Err(SolveStatus::MaxIterations);
+            }
+            it.iter += 1;
+            let q = it.q;
+            self.compute_d(q);
+            let d2 = norm2(&self.d[q..]);
+            let dn = norm2(&self.d);
+            let dependent = d2 <= DEPENDENCE * DEPENDENCE * dn;
+            if !dependent {
+                self.compute_z(q);
+            }
+            if q > 0 {
+                self.compute_r(q);
+            }
+            // Partial (dual) step length.
+            let mut t1 = f64::INFINITY;
+            let mut drop = usize::MAX;
+            for l in n_eq_active..q {
+                if self.rr[l] > 0.0 {
+                    let t = self.u[l] / self.rr[l];
+                    if t < t1 {
+                        t1 = t;
+                        drop = l;
+                    }
+                }
+            }
+            let s = dotv(&self.row, &self.y) - b;
+            // Full (primal) step length.
+            let t2 = if dependent { f64::INFINITY } else { -s / d2 };
+            let t = t1.min(t2);
+            if !t.is_finite() {
+                return Err(SolveStatus::PrimalInfeasible);
+            }
+            if !dependent {
+                for (y, z) in self.y.iter_mut().zip(&self.z) {
+                    *y += t * z;
+                }
+            }
+            for l in 0..q {
+                self.u[l] -= t * self.rr[l];
+            }
+            up += t;
+            if t2 <= t1 {
+                // Full step: add the constraint.
+                self.u.push(up);
+                self.add(q);
+                self.active.push(kp);
+                self.is_active[kp] = true;
+                it.q += 1;
+                return Ok(());
+            }
+            // Partial step: drop the blocking constraint and retry.
+            self.remove(drop, q);
+            let k = self.active.remove(drop);
+            self.u.remove(drop);
+            self.is_active[k] = false;
+            it.q -= 1;
+        }
     }
 
     /// d = Jᵀ n (n = self.row), using the row's nonzeros when it is sparse.

@@ -25,10 +25,7 @@ use crate::constraints::dynamics::mass_matrix_support;
 use crate::reduced::ReducedQp;
 use crate::solver::QpProblem;
 use crate::sparse::{CscPattern, PatternRecorder, Sink, ValueWriter};
-use crate::tasks::TaskRows;
-
-/// Rows of the slack tasks, in order: hand, gaze, CoM.
-pub const TASK_ROWS: [usize; 3] = [6, 2, 2];
+use crate::tasks::{RowTask, TaskRows};
 
 /// Index layout of the QP's variables and rows.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,11 +61,12 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// Layout for a model size and a set of active feet.
-    pub fn new(nv: usize, na: usize, active: [bool; 2]) -> Self {
+    /// Layout for a model size, a set of active feet and the row tasks' blocks (one
+    /// slack per row, in task order).
+    pub fn new(nv: usize, na: usize, active: [bool; 2], tasks: &[TaskRows]) -> Self {
         let feet: Vec<usize> = (0..2).filter(|&k| active[k]).collect();
         let nc = feet.len();
-        let n_slack: usize = TASK_ROWS.iter().sum();
+        let n_slack: usize = tasks.iter().map(TaskRows::rows).sum();
         let c_tau = nv;
         let c_f = c_tau + na;
         let c_s = c_f + 6 * nc;
@@ -108,8 +106,9 @@ pub struct Terms {
     pub wrench_g: [SMatrix<f64, WRENCH_ROWS, 6>; 2],
     /// Wrench inequality right-hand side per foot.
     pub wrench_rhs: [SVector<f64, WRENCH_ROWS>; 2],
-    /// Row tasks: hand, gaze, CoM.
-    pub tasks: [TaskRows; 3],
+    /// Row tasks' blocks, in the order of the controller's list
+    /// ([`crate::tasks::RowTasks::list`]).
+    pub tasks: Vec<TaskRows>,
     /// Lower joint-acceleration bounds (na).
     pub acc_lb: Vec<f64>,
     /// Upper joint-acceleration bounds (na).
@@ -127,19 +126,15 @@ pub struct Terms {
 }
 
 impl Terms {
-    /// Zeroed terms with the supports of the row tasks.
-    pub fn new(nv: usize, na: usize, task_cols: [Vec<usize>; 3]) -> Self {
-        let [h, g, c] = task_cols;
+    /// Zeroed terms with a block per row task (its rows and support).
+    pub fn new(model: &Model, tasks: &[&dyn RowTask]) -> Self {
+        let (nv, na) = (model.nv(), model.n_actuated());
         Terms {
             contact_jac: [Matrix6xX::zeros(nv), Matrix6xX::zeros(nv)],
             contact_rhs: [Vector6::zeros(); 2],
             wrench_g: [SMatrix::zeros(); 2],
             wrench_rhs: [SVector::zeros(); 2],
-            tasks: [
-                TaskRows::new(TASK_ROWS[0], nv, h),
-                TaskRows::new(TASK_ROWS[1], nv, g),
-                TaskRows::new(TASK_ROWS[2], nv, c),
-            ],
+            tasks: tasks.iter().map(|&t| TaskRows::of(t, model)).collect(),
             acc_lb: vec![0.0; na],
             acc_ub: vec![0.0; na],
             tau_max: vec![1.0; na],
@@ -181,7 +176,7 @@ impl Formulation {
         mass: &DMatrix<f64>,
         reduced: bool,
     ) -> Self {
-        let layout = Layout::new(model.nv(), model.n_actuated(), active);
+        let layout = Layout::new(model.nv(), model.n_actuated(), active, &terms.tasks);
         let foot_support = [
             crate::tasks::frame_support(model, model.frame_id("left_sole").unwrap_or(0)),
             crate::tasks::frame_support(model, model.frame_id("right_sole").unwrap_or(0)),
@@ -266,137 +261,34 @@ impl Formulation {
         self.b = vec![0.0; na * ny];
     }
 
-    /// Writes the current values of the reduced problem (see [`crate::reduced`]).
+    /// Writes the current values of the reduced problem (see [`crate::reduced`]): B, then
+    /// the cost, the equalities, the inequalities and the recovery map.
     fn fill_reduced(&mut self, data: &Data, t: &Terms) {
         let ny = self.ny();
         let Some(r) = self.qp.reduced.as_mut() else {
             return;
         };
-        let l = &self.layout;
-        let (nv, na) = (l.nv, l.na);
-        let mass = &data.mass_matrix;
-        let b = &mut self.b;
-        // B = [M_a | −J_c,aᵀ] on its support.
-        for k in 0..na {
-            let row = &mut b[k * ny..(k + 1) * ny];
-            for &c in &self.b_support[k] {
-                row[c] = if c < nv {
-                    mass[(6 + k, c)]
-                } else {
-                    let slot = (c - nv) / 6;
-                    -t.contact_jac[l.feet[slot]][((c - nv) % 6, 6 + k)]
-                };
-            }
-        }
-        // Cost.
-        let h = &mut r.h;
-        h.fill(0.0);
-        r.g.fill(0.0);
-        for j in 0..nv {
-            h[(j, j)] = t.p_dv[j];
-            r.g[j] = t.q_dv[j];
-        }
-        for j in nv..ny {
-            h[(j, j)] = t.p_f;
-        }
-        for k in 0..na {
-            let w = t.p_tau[k];
-            let row = &b[k * ny..(k + 1) * ny];
-            let sup = &self.b_support[k];
-            let ha = data.bias[6 + k];
-            // Lower triangle only (the Cholesky factorisation reads no more).
-            for (p, &c) in sup.iter().enumerate() {
-                let wc = w * row[c];
-                r.g[c] += wc * ha;
-                let col = &mut h.as_mut_slice()[c * ny..(c + 1) * ny];
-                for &a in &sup[p..] {
-                    col[a] += wc * row[a];
-                }
-            }
-        }
-        for task in &t.tasks {
-            let w = task.weight;
-            if w == 0.0 {
-                continue;
-            }
-            for i in 0..task.rows() {
-                for (p, &c) in task.cols.iter().enumerate() {
-                    let wc = w * task.jac[(i, c)];
-                    r.g[c] -= wc * task.target[i];
-                    let col = &mut h.as_mut_slice()[c * ny..(c + 1) * ny];
-                    for &a in &task.cols[p..] {
-                        col[a] += wc * task.jac[(i, a)];
-                    }
-                }
-            }
-        }
-        // Equalities: floating-base dynamics rows, then contacts.
-        r.ce.fill(0.0);
-        for i in 0..6 {
-            let row = &mut r.ce[i * ny..(i + 1) * ny];
-            for (j, v) in row[..nv].iter_mut().enumerate() {
-                *v = mass[(i, j)];
-            }
-            for (slot, &foot) in l.feet.iter().enumerate() {
-                for k in 0..6 {
-                    row[nv + 6 * slot + k] = -t.contact_jac[foot][(k, i)];
-                }
-            }
-            r.de[i] = -data.bias[i];
-        }
-        for (slot, &foot) in l.feet.iter().enumerate() {
-            for k in 0..6 {
-                let e = 6 + 6 * slot + k;
-                let row = &mut r.ce[e * ny..(e + 1) * ny];
-                for &c in &self.foot_support[foot] {
-                    row[c] = t.contact_jac[foot][(k, c)];
-                }
-                r.de[e] = t.contact_rhs[foot][k];
-            }
-        }
-        // Inequalities: wrenches, then ±τ.
-        let nc = l.feet.len();
-        for (slot, &foot) in l.feet.iter().enumerate() {
-            for k in 0..WRENCH_ROWS {
-                let e = WRENCH_ROWS * slot + k;
-                let row = &mut r.ci[e * ny..(e + 1) * ny];
-                for c in 0..6 {
-                    row[nv + 6 * slot + c] = t.wrench_g[foot][(k, c)];
-                }
-                r.di[e] = t.wrench_rhs[foot][k];
-            }
-        }
-        let r0 = WRENCH_ROWS * nc;
-        for k in 0..na {
-            let src = &b[k * ny..(k + 1) * ny];
-            let ha = data.bias[6 + k];
-            let (e1, e2) = (r0 + 2 * k, r0 + 2 * k + 1);
-            r.ci[e1 * ny..(e1 + 1) * ny].copy_from_slice(src);
-            for (o, v) in r.ci[e2 * ny..(e2 + 1) * ny].iter_mut().zip(src) {
-                *o = -v;
-            }
-            r.di[e1] = t.tau_max[k] - ha;
-            r.di[e2] = t.tau_max[k] + ha;
-            r.bounds[k] = (6 + k, t.acc_lb[k], t.acc_ub[k]);
-        }
-        // Recovery: τ = B y + h_a, slacks s = J ν̇ − target.
-        for k in 0..na {
-            let src = &b[k * ny..(k + 1) * ny];
-            for &c in &self.b_support[k] {
-                r.rec_mat[(l.c_tau + k, c)] = src[c];
-            }
-            r.rec_off[l.c_tau + k] = data.bias[6 + k];
-        }
-        let mut row = 0;
-        for task in &t.tasks {
-            for i in 0..task.rows() {
-                for &c in &task.cols {
-                    r.rec_mat[(l.c_s + row + i, c)] = task.jac[(i, c)];
-                }
-                r.rec_off[l.c_s + row + i] = -task.target[i];
-            }
-            row += task.rows();
-        }
+        fill_b(
+            &mut self.b,
+            &self.b_support,
+            &self.layout,
+            ny,
+            &data.mass_matrix,
+            t,
+        );
+        let src = ReducedSources {
+            layout: &self.layout,
+            foot_support: &self.foot_support,
+            b_support: &self.b_support,
+            b: &self.b,
+            ny,
+            data,
+            t,
+        };
+        src.cost(r);
+        src.equalities(r);
+        src.inequalities(r);
+        src.recovery(r);
     }
 
     /// Emits every entry of A (structure-dependent order only).
@@ -514,5 +406,185 @@ impl Formulation {
         qp.p_diag[l.c_tau..l.c_f].copy_from_slice(&t.p_tau);
         qp.p_diag[l.c_f..l.c_s].fill(t.p_f);
         self.fill_reduced(data, t);
+    }
+}
+
+/// B = [M_a | −J_c,aᵀ] (row-major, na × ny) on its support.
+fn fill_b(
+    b: &mut [f64],
+    b_support: &[Vec<usize>],
+    l: &Layout,
+    ny: usize,
+    mass: &DMatrix<f64>,
+    t: &Terms,
+) {
+    let nv = l.nv;
+    for k in 0..l.na {
+        let row = &mut b[k * ny..(k + 1) * ny];
+        for &c in &b_support[k] {
+            row[c] = if c < nv {
+                mass[(6 + k, c)]
+            } else {
+                let slot = (c - nv) / 6;
+                -t.contact_jac[l.feet[slot]][((c - nv) % 6, 6 + k)]
+            };
+        }
+    }
+}
+
+/// What the reduced problem is written from: the structure, B, and the step's terms.
+struct ReducedSources<'a> {
+    layout: &'a Layout,
+    foot_support: &'a [Vec<usize>; 2],
+    b_support: &'a [Vec<usize>],
+    /// B, row-major (na × ny), already filled ([`fill_b`]).
+    b: &'a [f64],
+    ny: usize,
+    data: &'a Data,
+    t: &'a Terms,
+}
+
+impl ReducedSources<'_> {
+    /// Row k of B.
+    fn b_row(&self, k: usize) -> &[f64] {
+        &self.b[k * self.ny..(k + 1) * self.ny]
+    }
+
+    /// H and g: the diagonal terms, then the torque terms BᵀWB (τ = B y + h_a), then the
+    /// row tasks JᵀwJ (lower triangle of H only: the Cholesky factorisation reads no more).
+    fn cost(&self, r: &mut ReducedQp) {
+        let (l, t, ny) = (self.layout, self.t, self.ny);
+        let nv = l.nv;
+        r.h.fill(0.0);
+        r.g.fill(0.0);
+        for j in 0..nv {
+            r.h[(j, j)] = t.p_dv[j];
+            r.g[j] = t.q_dv[j];
+        }
+        for j in nv..ny {
+            r.h[(j, j)] = t.p_f;
+        }
+        self.torque_cost(r);
+        self.task_cost(r);
+    }
+
+    /// Σ_k w_k (B_k y + h_a,k)² into H and g.
+    fn torque_cost(&self, r: &mut ReducedQp) {
+        let ny = self.ny;
+        for k in 0..self.layout.na {
+            let w = self.t.p_tau[k];
+            let row = self.b_row(k);
+            let sup = &self.b_support[k];
+            let ha = self.data.bias[6 + k];
+            for (p, &c) in sup.iter().enumerate() {
+                let wc = w * row[c];
+                r.g[c] += wc * ha;
+                let col = &mut r.h.as_mut_slice()[c * ny..(c + 1) * ny];
+                for &a in &sup[p..] {
+                    col[a] += wc * row[a];
+                }
+            }
+        }
+    }
+
+    /// Σ_tasks w ‖J ν̇ − target‖² into H and g.
+    fn task_cost(&self, r: &mut ReducedQp) {
+        let ny = self.ny;
+        for task in &self.t.tasks {
+            let w = task.weight;
+            if w == 0.0 {
+                continue;
+            }
+            for i in 0..task.rows() {
+                for (p, &c) in task.cols.iter().enumerate() {
+                    let wc = w * task.jac[(i, c)];
+                    r.g[c] -= wc * task.target[i];
+                    let col = &mut r.h.as_mut_slice()[c * ny..(c + 1) * ny];
+                    for &a in &task.cols[p..] {
+                        col[a] += wc * task.jac[(i, a)];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Equalities: the 6 floating-base dynamics rows, then the contacts.
+    fn equalities(&self, r: &mut ReducedQp) {
+        let (l, t, ny, data) = (self.layout, self.t, self.ny, self.data);
+        let (nv, mass) = (l.nv, &data.mass_matrix);
+        r.ce.fill(0.0);
+        for i in 0..6 {
+            let row = &mut r.ce[i * ny..(i + 1) * ny];
+            for (j, v) in row[..nv].iter_mut().enumerate() {
+                *v = mass[(i, j)];
+            }
+            for (slot, &foot) in l.feet.iter().enumerate() {
+                for k in 0..6 {
+                    row[nv + 6 * slot + k] = -t.contact_jac[foot][(k, i)];
+                }
+            }
+            r.de[i] = -data.bias[i];
+        }
+        for (slot, &foot) in l.feet.iter().enumerate() {
+            for k in 0..6 {
+                let e = 6 + 6 * slot + k;
+                let row = &mut r.ce[e * ny..(e + 1) * ny];
+                for &c in &self.foot_support[foot] {
+                    row[c] = t.contact_jac[foot][(k, c)];
+                }
+                r.de[e] = t.contact_rhs[foot][k];
+            }
+        }
+    }
+
+    /// Inequalities: wrenches, then ±τ (as ±(B y + h_a) ≤ τ_max); the acceleration bounds.
+    fn inequalities(&self, r: &mut ReducedQp) {
+        let (l, t, ny) = (self.layout, self.t, self.ny);
+        let nv = l.nv;
+        for (slot, &foot) in l.feet.iter().enumerate() {
+            for k in 0..WRENCH_ROWS {
+                let e = WRENCH_ROWS * slot + k;
+                let row = &mut r.ci[e * ny..(e + 1) * ny];
+                for c in 0..6 {
+                    row[nv + 6 * slot + c] = t.wrench_g[foot][(k, c)];
+                }
+                r.di[e] = t.wrench_rhs[foot][k];
+            }
+        }
+        let r0 = WRENCH_ROWS * l.feet.len();
+        for k in 0..l.na {
+            let src = self.b_row(k);
+            let ha = self.data.bias[6 + k];
+            let (e1, e2) = (r0 + 2 * k, r0 + 2 * k + 1);
+            r.ci[e1 * ny..(e1 + 1) * ny].copy_from_slice(src);
+            for (o, v) in r.ci[e2 * ny..(e2 + 1) * ny].iter_mut().zip(src) {
+                *o = -v;
+            }
+            r.di[e1] = t.tau_max[k] - ha;
+            r.di[e2] = t.tau_max[k] + ha;
+            r.bounds[k] = (6 + k, t.acc_lb[k], t.acc_ub[k]);
+        }
+    }
+
+    /// Recovery of x from y: τ = B y + h_a, slacks s = J ν̇ − target.
+    fn recovery(&self, r: &mut ReducedQp) {
+        let l = self.layout;
+        for k in 0..l.na {
+            let src = self.b_row(k);
+            for &c in &self.b_support[k] {
+                r.rec_mat[(l.c_tau + k, c)] = src[c];
+            }
+            r.rec_off[l.c_tau + k] = self.data.bias[6 + k];
+        }
+        let mut row = 0;
+        for task in &self.t.tasks {
+            for i in 0..task.rows() {
+                for &c in &task.cols {
+                    r.rec_mat[(l.c_s + row + i, c)] = task.jac[(i, c)];
+                }
+                r.rec_off[l.c_s + row + i] = -task.target[i];
+            }
+            row += task.rows();
+        }
     }
 }

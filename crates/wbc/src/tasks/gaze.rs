@@ -5,7 +5,8 @@
 use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
 use nalgebra::{Matrix6xX, Vector3};
 
-use super::{TaskRows, kd_of};
+use super::{RowTask, TaskErrors, TaskRows, frame_support, kd_of};
+use crate::params::ControllerParams;
 
 /// The gaze task: frame, gain, weight, target.
 #[derive(Debug, Clone)]
@@ -65,5 +66,47 @@ impl GazeTask {
         }
         out.weight = self.weight;
         axis.cross(&d).norm().atan2(axis.dot(&d))
+    }
+}
+
+impl RowTask for GazeTask {
+    fn name(&self) -> &'static str {
+        "gaze"
+    }
+
+    fn rows(&self) -> usize {
+        2
+    }
+
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn gain(&self) -> f64 {
+        self.gain
+    }
+
+    fn set_params(&mut self, p: &ControllerParams) {
+        self.gain = p.head_gain;
+        self.weight = p.head_weight;
+    }
+
+    fn support(&self, model: &Model) -> Vec<usize> {
+        frame_support(model, self.frame)
+    }
+
+    fn fill(
+        &self,
+        model: &Model,
+        data: &Data,
+        jac: &mut Matrix6xX<f64>,
+        out: &mut TaskRows,
+        errors: &mut TaskErrors,
+    ) {
+        errors.gaze_angle = self.compute(model, data, jac, out);
+    }
+
+    fn record_residual(&self, residual: f64, errors: &mut TaskErrors) {
+        errors.gaze_acceleration = residual;
     }
 }

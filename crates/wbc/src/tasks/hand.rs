@@ -4,7 +4,8 @@
 use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
 use nalgebra::{Matrix6xX, Vector6};
 
-use super::{TaskRows, kd_of};
+use super::{RowTask, TaskErrors, TaskRows, frame_support, kd_of};
+use crate::params::ControllerParams;
 use crate::reference::HandReference;
 
 /// The hand task: frame, gain Kp (Kd = 2√Kp), weight and reference.
@@ -58,5 +59,48 @@ impl HandTask {
         out.target.copy_from(&(a_star - drift));
         out.weight = self.weight;
         (ep.norm(), er.norm())
+    }
+}
+
+impl RowTask for HandTask {
+    fn name(&self) -> &'static str {
+        "hand"
+    }
+
+    fn rows(&self) -> usize {
+        6
+    }
+
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn gain(&self) -> f64 {
+        self.gain
+    }
+
+    fn set_params(&mut self, p: &ControllerParams) {
+        self.gain = p.hand_gain;
+        self.weight = p.hand_weight;
+        self.max_feedback = (p.hand_max_linear_feedback, p.hand_max_angular_feedback);
+    }
+
+    fn support(&self, model: &Model) -> Vec<usize> {
+        frame_support(model, self.frame)
+    }
+
+    fn fill(
+        &self,
+        model: &Model,
+        data: &Data,
+        jac: &mut Matrix6xX<f64>,
+        out: &mut TaskRows,
+        errors: &mut TaskErrors,
+    ) {
+        (errors.hand_position, errors.hand_orientation) = self.compute(model, data, jac, out);
+    }
+
+    fn record_residual(&self, residual: f64, errors: &mut TaskErrors) {
+        errors.hand_acceleration = residual;
     }
 }

@@ -1,8 +1,11 @@
 //! Tasks: each turns (Model, Data, reference, gains) into a weighted least-squares term
 //! on the QP variables, with desired accelerations a* = a_ref + Kp·e + Kd·ė, Kd = 2√Kp.
 //!
-//! * Row tasks ([`hand`], [`gaze`], [`com`]) fill a [`TaskRows`] block `w‖J ν̇ + J̇ν − a*‖²`
-//!   (one QP slack per row keeps the QP's P diagonal).
+//! * Row tasks ([`hand`], [`gaze`], [`com`]) implement [`RowTask`]: each says its name,
+//!   rows, weight, gain and column support, and fills a [`TaskRows`] block
+//!   `w‖J ν̇ + J̇ν − a*‖²` (one QP slack per row keeps the QP's P diagonal). [`RowTasks`]
+//!   is the controller's list of them; the layout, the formulation and the controller
+//!   iterate over it.
 //! * Diagonal tasks ([`posture`], [`torque`]) add directly to the diagonal of P and to q.
 
 pub mod com;
@@ -11,9 +14,15 @@ pub mod hand;
 pub mod posture;
 pub mod torque;
 
-use dhm::{FrameId, Model};
-use nalgebra::{DMatrix, DVector};
+use dhm::{Data, FrameId, Model};
+use nalgebra::{DMatrix, DVector, Matrix6xX, Vector2};
 use serde::{Deserialize, Serialize};
+
+use crate::error::WbcError;
+use crate::params::ControllerParams;
+use com::ComTask;
+use gaze::GazeTask;
+use hand::HandTask;
 
 /// Derivative gain of a critically damped task: Kd = 2√Kp.
 #[inline]
@@ -24,6 +33,8 @@ pub fn kd_of(kp: f64) -> f64 {
 /// A block of task rows `w ‖J ν̇ − target‖²`, with `target = a* − J̇ν`.
 #[derive(Debug, Clone)]
 pub struct TaskRows {
+    /// Name of the task that fills the block ([`RowTask::name`]).
+    pub name: &'static str,
     /// Weight w (0 disables the task without changing the QP's structure).
     pub weight: f64,
     /// Task Jacobian, rows × nv.
@@ -36,13 +47,19 @@ pub struct TaskRows {
 
 impl TaskRows {
     /// A zero block of `rows` rows over `nv` columns with the given support.
-    pub fn new(rows: usize, nv: usize, cols: Vec<usize>) -> Self {
+    pub fn new(name: &'static str, rows: usize, nv: usize, cols: Vec<usize>) -> Self {
         TaskRows {
+            name,
             weight: 0.0,
             jac: DMatrix::zeros(rows, nv),
             target: DVector::zeros(rows),
             cols,
         }
+    }
+
+    /// The zero block of a task: its name, rows and support for `model`.
+    pub fn of(task: &dyn RowTask, model: &Model) -> Self {
+        TaskRows::new(task.name(), task.rows(), model.nv(), task.support(model))
     }
 
     /// Number of rows.
@@ -61,6 +78,95 @@ impl TaskRows {
             s += a * a;
         }
         s.sqrt()
+    }
+}
+
+/// A task that yields rows `w ‖J ν̇ − (a* − J̇ν)‖²` of the QP's objective, as TSID's tasks
+/// each yield a constraint object. The formulation gives every row a slack, so the rows
+/// of any number of tasks keep P diagonal; a task with weight 0 is off without changing
+/// the QP's structure.
+pub trait RowTask {
+    /// Name, e.g. `"hand"`.
+    fn name(&self) -> &'static str;
+    /// Number of rows (part of the QP's structure).
+    fn rows(&self) -> usize;
+    /// Weight w.
+    fn weight(&self) -> f64;
+    /// Proportional gain Kp [1/s²] (Kd = 2√Kp).
+    fn gain(&self) -> f64;
+    /// Takes its weight, gain and settings from the controller's parameters.
+    fn set_params(&mut self, p: &ControllerParams);
+    /// Columns of ν̇ its Jacobian can touch, ascending (part of the QP's structure: the
+    /// QP is rebuilt when it changes).
+    fn support(&self, model: &Model) -> Vec<usize>;
+    /// Fills `out` at the state of `data`: the Jacobian on `out.cols`, the target a* − J̇ν
+    /// and the weight (0, with zero rows, when the task is off); writes its position-level
+    /// errors into `errors`. `jac` is a 6 × nv scratch.
+    fn fill(
+        &self,
+        model: &Model,
+        data: &Data,
+        jac: &mut Matrix6xX<f64>,
+        out: &mut TaskRows,
+        errors: &mut TaskErrors,
+    );
+    /// Writes the acceleration residual ‖J ν̇ − target‖ of the returned ν̇ into `errors`.
+    fn record_residual(&self, residual: f64, errors: &mut TaskErrors);
+}
+
+/// Number of row tasks in [`RowTasks`].
+pub const N_ROW_TASKS: usize = 3;
+
+/// The row tasks of the controller, in the order of their rows in the QP.
+#[derive(Debug, Clone)]
+pub struct RowTasks {
+    /// 6D hand task.
+    pub hand: HandTask,
+    /// Gaze (head orientation) task, 2 rows.
+    pub gaze: GazeTask,
+    /// Horizontal CoM task, 2 rows.
+    pub com: ComTask,
+}
+
+impl RowTasks {
+    /// The tasks, off (zero gains and weights, no references): the hand on `right_grip`,
+    /// the gaze on `gaze`.
+    pub fn new(model: &Model) -> Result<Self, WbcError> {
+        let frame = |name: &str| {
+            model
+                .frame_id(name)
+                .ok_or_else(|| WbcError::UnknownFrame(name.to_string()))
+        };
+        Ok(RowTasks {
+            hand: HandTask {
+                frame: frame("right_grip")?,
+                gain: 0.0,
+                weight: 0.0,
+                reference: None,
+                max_feedback: (f64::INFINITY, f64::INFINITY),
+            },
+            gaze: GazeTask {
+                frame: frame("gaze")?,
+                gain: 0.0,
+                weight: 0.0,
+                target: None,
+            },
+            com: ComTask {
+                gain: 0.0,
+                weight: 0.0,
+                target: Vector2::zeros(),
+            },
+        })
+    }
+
+    /// The tasks in QP order.
+    pub fn list(&self) -> [&dyn RowTask; N_ROW_TASKS] {
+        [&self.hand, &self.gaze, &self.com]
+    }
+
+    /// The tasks in QP order, mutable.
+    pub fn list_mut(&mut self) -> [&mut dyn RowTask; N_ROW_TASKS] {
+        [&mut self.hand, &mut self.gaze, &mut self.com]
     }
 }
 
