@@ -313,27 +313,32 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
     if !run.state.finished {
         return Ok(());
     }
+    reference_from_run(&dir, &args.out)
+}
+
+/// `wsm reference --from-run DIR --out FILE`: the reference rows of a run directory as its
+/// checkpoint stands (elites, their genomes and the evaluations spent per morphology
+/// according to `evaluations.csv`), finished or not.
+pub fn reference_from_run(dir: &Path, out: &Path) -> Result<(), String> {
+    let campaign = wsm_core::campaign::load(dir)?;
+    let state = &campaign.state;
     let evals = wsm_core::outputs::read_evaluations_csv(&dir.join(wsm_core::campaign::EVALUATIONS))
         .map_err(|e| e.to_string())?;
-    let n_tasks = run.evaluator.morphologies().len();
-    let mut per_task = vec![0u64; n_tasks];
-    for e in &evals {
+    let results = wsm_core::campaign::results(&campaign);
+    let mut per_task = vec![0u64; results.morphologies.len()];
+    // Rows past the checkpoint belong to evaluations a resume would redo.
+    for e in evals.iter().filter(|e| e.evaluation <= state.evaluations) {
         if let Some(c) = per_task.get_mut(e.task) {
             *c += 1;
         }
     }
-    let archive = wsm_core::mtme::Optimizer::archive(&run.state.optimizer);
-    let genomes: Vec<Option<Vec<f64>>> = archive
+    let genomes: Vec<Option<Vec<f64>>> = wsm_core::mtme::Optimizer::archive(&state.optimizer)
         .elites()
         .iter()
         .map(|e| e.as_ref().map(|e| e.genome.clone()))
         .collect();
-    let rows = wsm_core::reference::reference_rows(
-        &wsm_core::campaign::results(&run),
-        &genomes,
-        &per_task,
-    );
-    wsm_core::reference::write_reference_csv(&rows, &args.out).map_err(|e| e.to_string())?;
+    let rows = wsm_core::reference::reference_rows(&results, &genomes, &per_task);
+    wsm_core::reference::write_reference_csv(&rows, out).map_err(|e| e.to_string())?;
     for r in &rows {
         println!(
             "  {:.3} m, BMI {:>4.1}: {:<11} f_suit {:.4} ({} evaluations)",
@@ -344,7 +349,17 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
             r.evaluations
         );
     }
-    println!("reference verdicts written to {}", args.out.display());
+    let finished = if state.finished {
+        "finished"
+    } else {
+        "not finished"
+    };
+    println!(
+        "reference verdicts written to {} ({} of {} evaluations, {finished})",
+        out.display(),
+        state.evaluations,
+        state.budget
+    );
     Ok(())
 }
 

@@ -108,6 +108,10 @@ enum Command {
         /// Continue the search of this run directory, then write --out.
         #[arg(long, conflicts_with_all = ["scenario", "run_dir", "init_from", "set"])]
         resume: Option<PathBuf>,
+        /// Write --out from this run directory as it stands (any campaign, finished or
+        /// not: its elites and the evaluations spent so far), without evaluating.
+        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["scenario", "run_dir", "init_from", "set", "resume"])]
+        from_run: Option<PathBuf>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -207,6 +211,11 @@ fn run(cli: Cli) -> Result<(), String> {
             overrides: commands::parse_overrides(&set)?,
         }),
         Command::Reference {
+            out,
+            from_run: Some(dir),
+            ..
+        } => commands::reference_from_run(&dir, &out),
+        Command::Reference {
             scenario,
             out,
             run_dir,
@@ -217,6 +226,7 @@ fn run(cli: Cli) -> Result<(), String> {
             threads,
             init_from,
             resume,
+            from_run: None,
             quiet,
             set,
         } => commands::reference(commands::ReferenceArgs {

@@ -183,12 +183,15 @@ pub struct Replay {
     pub f_suit: f64,
 }
 
-/// Re-evaluates the behaviour of `row` on its morphology (the scenario's sex).
+/// Re-evaluates the behaviour of `row` on its morphology (the scenario's sex), to its
+/// end as the reference search did (no early stop of an inaccurate behaviour).
 pub fn replay(scenario: &Scenario, row: &ReferenceRow) -> Result<Replay, String> {
     let morph = dhm::Morphology::new(row.height_m, row.bmi, scenario.population.sex)
         .map_err(|e| e.to_string())?;
-    let params = params_from_genome(scenario, &row.genome);
-    let o = evaluate(scenario, &morph, &params, EvalOptions::default())?;
+    let mut scenario = scenario.clone();
+    scenario.simulation.stop_when_infeasible = false;
+    let params = params_from_genome(&scenario, &row.genome);
+    let o = evaluate(&scenario, &morph, &params, EvalOptions::default())?;
     let feasible = o.costs.c_perf && o.ended.is_none();
     Ok(Replay {
         verdict: Status::of(feasible, o.ended.is_some(), false),

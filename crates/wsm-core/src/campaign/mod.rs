@@ -402,6 +402,22 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     })
 }
 
+/// The campaign of run directory `dir` as its checkpoint holds it, without evaluating
+/// (finished or not): its scenario, archive, log and evaluation count, consistent with
+/// each other (unlike `archive.json`, which is written after every batch and may be newer).
+pub fn load(dir: &Path) -> Result<Campaign, String> {
+    let scenario =
+        Scenario::from_resolved_file(&dir.join(RESOLVED_SCENARIO)).map_err(|e| e.to_string())?;
+    let state: CampaignState<CampaignOptimizer> =
+        mtme::load_checkpoint(&checkpoint_path(dir)).map_err(|e| e.to_string())?;
+    check_fingerprint(&state, &scenario, dir)?;
+    Ok(Campaign {
+        evaluator: ActivityEvaluator::new(scenario),
+        state,
+        wall_time: 0.0,
+    })
+}
+
 /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
 /// had never stopped.
 pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, String> {
