@@ -47,6 +47,6 @@ pub use params::{
     RegularizationSettings, SolverSettings,
 };
 pub use plant::{ContactPlant, PlantState};
-pub use reference::{Foot, HandReference, MinJerk};
+pub use reference::{Foot, HandReference, MinJerk, min_jerk_pose, min_jerk_profile};
 pub use solver::{AnyQp, ClarabelQp, QpProblem, QpSolver, SolveStatus};
 pub use tasks::TaskErrors;

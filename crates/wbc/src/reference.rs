@@ -1,7 +1,7 @@
 //! References the activity sets every step: the hand pose with its velocity and
 //! acceleration (e.g. from [`MinJerk`]), the gaze target, and which foot is which.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// One of the two feet.
@@ -57,9 +57,52 @@ impl HandReference {
     }
 }
 
-/// Minimum-jerk interpolation between two poses over `duration` seconds: the position
-/// follows p₀ + (p₁ − p₀)·s(t), the orientation the geodesic R₀·exp(s(t)·log(R₀ᵀR₁)), with
-/// s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (zero velocity and acceleration at both ends).
+/// Normalised minimum-jerk profile (Flash & Hogan 1985) s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ and its
+/// first two time derivatives at time `t` [s] of a motion of `duration` seconds started at
+/// t = 0: (s, ṡ, s̈). Clamped outside [0, duration]; a motion of zero duration is done.
+pub fn min_jerk_profile(t: f64, duration: f64) -> (f64, f64, f64) {
+    if duration <= 0.0 || t >= duration {
+        return (1.0, 0.0, 0.0);
+    }
+    if t <= 0.0 {
+        return (0.0, 0.0, 0.0);
+    }
+    let x = t / duration;
+    let s = x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+    let ds = 30.0 * x * x * (1.0 - x) * (1.0 - x) / duration;
+    let dds = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / (duration * duration);
+    (s, ds, dds)
+}
+
+/// Minimum-jerk motion from pose `start` to pose `end` at time `t` of a motion of
+/// `duration` seconds: the position on the straight line p₀ + (p₁ − p₀)·s(t), the
+/// orientation on the geodesic R₀·exp(s(t)·log(R₀ᵀR₁)) ([`min_jerk_profile`]); velocities
+/// and accelerations in world axes, zero at both ends.
+pub fn min_jerk_pose(
+    start: &Isometry3<f64>,
+    end: &Isometry3<f64>,
+    t: f64,
+    duration: f64,
+) -> HandReference {
+    let (s, ds, dds) = min_jerk_profile(t, duration);
+    let (pa, ra) = (&start.translation.vector, &start.rotation);
+    let (pb, rb) = (&end.translation.vector, &end.rotation);
+    let dp = pb - pa;
+    let w_body = (ra.inverse() * rb).scaled_axis();
+    let w_world = ra * w_body;
+    let p = pa + dp * s;
+    let r = ra * UnitQuaternion::from_scaled_axis(w_body * s);
+    let (v, a) = (dp * ds, dp * dds);
+    let (om, al) = (w_world * ds, w_world * dds);
+    HandReference {
+        pose: Isometry3::from_parts(Translation3::from(p), r),
+        velocity: Vector6::new(v.x, v.y, v.z, om.x, om.y, om.z),
+        acceleration: Vector6::new(a.x, a.y, a.z, al.x, al.y, al.z),
+    }
+}
+
+/// Minimum-jerk interpolation between two poses over `duration` seconds
+/// ([`min_jerk_pose`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MinJerk {
     /// Start pose.
@@ -73,24 +116,7 @@ pub struct MinJerk {
 impl MinJerk {
     /// Reference at time `t` [s] from the start (clamped to [0, duration]).
     pub fn sample(&self, t: f64) -> HandReference {
-        let d = self.duration.max(1e-9);
-        let tau = (t / d).clamp(0.0, 1.0);
-        let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-        let sd = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / d;
-        let sdd = 60.0 * tau * (1.0 - 2.0 * tau) * (1.0 - tau) / (d * d);
-        let dp: Vector3<f64> = self.end.translation.vector - self.start.translation.vector;
-        let r0 = self.start.rotation;
-        // Rotation from start to end as a world-frame rotation vector: R₁ = exp(w)·R₀.
-        let w = (self.end.rotation * r0.inverse()).scaled_axis();
-        let p = self.start.translation.vector + dp * s;
-        let r = UnitQuaternion::from_scaled_axis(w * s) * r0;
-        let (v, a) = (dp * sd, dp * sdd);
-        let (om, al) = (w * sd, w * sdd);
-        HandReference {
-            pose: Isometry3::from_parts(Translation3::from(p), r),
-            velocity: Vector6::new(v.x, v.y, v.z, om.x, om.y, om.z),
-            acceleration: Vector6::new(a.x, a.y, a.z, al.x, al.y, al.z),
-        }
+        min_jerk_pose(&self.start, &self.end, t, self.duration)
     }
 }
 
@@ -125,5 +151,23 @@ mod tests {
         assert!((w_fd - c.velocity.fixed_rows::<3>(3)).norm() < 1e-6);
         let a_fd = (p.velocity - m.velocity) / (2.0 * h);
         assert!((a_fd - c.acceleration).norm() < 1e-5);
+    }
+
+    #[test]
+    fn profile_boundary_conditions_and_derivatives() {
+        let d = 2.0;
+        assert_eq!(min_jerk_profile(0.0, d), (0.0, 0.0, 0.0));
+        assert_eq!(min_jerk_profile(d, d), (1.0, 0.0, 0.0));
+        let (s, _, _) = min_jerk_profile(1.0, d);
+        assert!((s - 0.5).abs() < 1e-15);
+        let h = 1e-6;
+        for t in [0.3, 0.9, 1.7] {
+            let (s0, ds, dds) = min_jerk_profile(t, d);
+            let (sp, dsp, _) = min_jerk_profile(t + h, d);
+            let (sm, dsm, _) = min_jerk_profile(t - h, d);
+            assert!(((sp - sm) / (2.0 * h) - ds).abs() < 1e-8);
+            assert!(((dsp - dsm) / (2.0 * h) - dds).abs() < 1e-6);
+            assert!((0.0..=1.0).contains(&s0));
+        }
     }
 }

@@ -7,9 +7,9 @@ use std::time::Instant;
 use dhm::{
     Data, Model, Morphology, build_human, compute_all_terms, frame_placement, update_velocity_terms,
 };
-use nalgebra::{DVector, Isometry3, Vector3, Vector6};
+use nalgebra::{DVector, Isometry3, Vector3};
 use serde::{Deserialize, Serialize};
-use wbc::{Controller, ControllerParams, Foot, HandReference};
+use wbc::{Controller, ControllerParams, Foot};
 
 use super::analysis::{back_flexion_deg, com_margin, joint_effort, lumbar_dofs};
 use super::costs::{CostAccumulator, Costs, Termination};
@@ -244,9 +244,40 @@ impl Soles {
     }
 }
 
+/// The human standing in place in its workstation, before the controller starts.
+struct Stance {
+    /// Sole placements (left, right) of the behaviour.
+    feet: (Isometry3<f64>, Isometry3<f64>),
+    /// The standing configuration.
+    q0: DVector<f64>,
+    /// The physics world with the human at q0.
+    physics: PhysicsHuman,
+    /// Locked DoFs (indices into the model's DoFs).
+    locked: Vec<usize>,
+    /// Index of the conveyor among the workstation objects.
+    conveyor: usize,
+}
+
+/// The controller of a behaviour for a stance: feet placed, DoFs locked, posture target.
+fn controller_for(
+    model: &Model,
+    params: &ControllerParams,
+    stance: &Stance,
+) -> Result<Controller, Ended> {
+    let mut ctrl = Controller::new(model, params.clone())
+        .map_err(|e| end(Termination::ControllerFailure, 0.0, e.to_string()))?;
+    ctrl.set_locked_dofs(&stance.locked);
+    ctrl.set_foot_placement(Foot::Left, stance.feet.0);
+    ctrl.set_foot_placement(Foot::Right, stance.feet.1);
+    // Postural target: the N-pose as reached by stepping into place (legs as placed).
+    ctrl.set_posture_target(stance.q0.rows(7, model.n_actuated()).into_owned());
+    Ok(ctrl)
+}
+
 impl Run<'_> {
-    /// Runs the activity; Ok(simulated time) when it completes.
-    fn simulate(&mut self, model: Model, params: &ControllerParams) -> Result<f64, Ended> {
+    /// Places the feet, builds the physics world at the standing configuration and locks
+    /// the scenario's locked DoFs.
+    fn stand(&self, model: &Model, params: &ControllerParams) -> Result<Stance, Ended> {
         let s = self.scenario;
         let (left, right) = feet_placements(
             s,
@@ -255,7 +286,7 @@ impl Run<'_> {
             params.feet_x_root,
             params.feet_y_root,
         );
-        let q0 = standing_configuration(&model, &left, &right).ok_or_else(|| {
+        let q0 = standing_configuration(model, &left, &right).ok_or_else(|| {
             end(
                 Termination::Fall,
                 0.0,
@@ -264,7 +295,7 @@ impl Run<'_> {
         })?;
         let v0 = DVector::zeros(model.nv());
         let mut physics = add_workstation(
-            WorldBuilder::new(&model, s.simulation.physics.clone()).state(&q0, &v0),
+            WorldBuilder::new(model, s.simulation.physics.clone()).state(&q0, &v0),
             s,
         )
         .build()
@@ -285,8 +316,21 @@ impl Run<'_> {
         let conveyor = physics
             .object_id("conveyor")
             .expect("the workstation has a conveyor");
-        // The statue settles on its soft contacts before the controller takes over.
-        let pelvis_z0 = q0[2];
+        Ok(Stance {
+            feet: (left, right),
+            q0,
+            physics,
+            locked,
+            conveyor,
+        })
+    }
+
+    /// The statue settles on its soft contacts (joints held) before the controller takes
+    /// over; the physics clock then restarts at 0.
+    fn settle(&mut self, stance: &mut Stance) -> Result<(), Ended> {
+        let s = self.scenario;
+        let pelvis_z0 = stance.q0[2];
+        let physics = &mut stance.physics;
         physics.hold_joints(true);
         let settle_steps = (s.simulation.contact_settle / s.simulation.physics.dt).round() as usize;
         for _ in 0..settle_steps {
@@ -294,21 +338,26 @@ impl Run<'_> {
             let stepped = physics.step();
             self.timing.physics += tp.elapsed().as_secs_f64();
             stepped.map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
-            self.check_safety(&physics, conveyor, pelvis_z0, 0.0, 0.0)?;
+            self.check_safety(physics, stance.conveyor, pelvis_z0, 0.0, 0.0)?;
         }
         physics.hold_joints(false);
         physics.set_time(0.0);
+        Ok(())
+    }
+
+    /// Runs the activity; Ok(simulated time) when it completes.
+    fn simulate(&mut self, model: Model, params: &ControllerParams) -> Result<f64, Ended> {
+        let s = self.scenario;
+        let mut stance = self.stand(&model, params)?;
+        self.settle(&mut stance)?;
+        let (q0, v0) = (stance.q0.clone(), DVector::zeros(model.nv()));
+        let (left, right) = stance.feet;
+        let (conveyor, pelvis_z0) = (stance.conveyor, q0[2]);
         // The controller's model; after the grasp it carries the tool and its tip frame.
         let mut ctrl_model = model.clone();
         let mut data = Data::new(&ctrl_model);
-        let mut ctrl = Controller::new(&ctrl_model, params.clone())
-            .map_err(|e| end(Termination::ControllerFailure, 0.0, e.to_string()))?;
-        ctrl.set_locked_dofs(&locked);
-        ctrl.set_foot_placement(Foot::Left, left);
-        ctrl.set_foot_placement(Foot::Right, right);
-        // Postural target: the N-pose as reached by stepping into place (legs as placed).
-        let posture: DVector<f64> = q0.rows(7, model.n_actuated()).into_owned();
-        ctrl.set_posture_target(posture);
+        let mut ctrl = controller_for(&ctrl_model, params, &stance)?;
+        let mut physics = stance.physics;
         compute_all_terms(&model, &mut data, &q0, &v0);
         // The CoM moves from where it stands to its reference during settle + reach.
         let sole = model.sole.expect("the human has soles");
@@ -361,33 +410,14 @@ impl Run<'_> {
             } else {
                 compute_all_terms(&ctrl_model, &mut data, &q, &v);
             }
-            let (frame, r) = timeline.reference(t);
-            let reference = HandReference {
-                pose: Isometry3::from_parts(r.position.into(), r.orientation),
-                velocity: Vector6::new(
-                    r.velocity.x,
-                    r.velocity.y,
-                    r.velocity.z,
-                    r.angular_velocity.x,
-                    r.angular_velocity.y,
-                    r.angular_velocity.z,
-                ),
-                acceleration: Vector6::new(
-                    r.acceleration.x,
-                    r.acceleration.y,
-                    r.acceleration.z,
-                    r.angular_acceleration.x,
-                    r.angular_acceleration.y,
-                    r.angular_acceleration.z,
-                ),
-            };
+            let (frame, reference) = timeline.reference(t);
             debug_assert!(grasped || frame == ControlledFrame::Grip);
             ctrl.set_hand_reference(Some(reference));
-            let (sc, _, _) = super::min_jerk::profile(t, com_shift);
+            let (sc, _, _) = wbc::min_jerk_profile(t, com_shift);
             ctrl.set_com_x_ref(com_x0 + (params.com_x_ref - com_x0) * sc);
             if grasped {
                 let (sg, _, _) =
-                    super::min_jerk::profile(t - timeline.grasp_time, s.timeline.approach);
+                    wbc::min_jerk_profile(t - timeline.grasp_time, s.timeline.approach);
                 ctrl.set_com_offset(com_jump * (1.0 - sg));
             }
             ctrl.set_gaze_target(Some(timeline.gaze_target(t, &gaze_start)));
@@ -417,7 +447,7 @@ impl Run<'_> {
             self.acc.add_effort(&self.effort);
             let hand_frame = ctrl.hand_frame();
             let pose = frame_placement(&ctrl_model, &data, hand_frame);
-            let tracking = (pose.translation.vector - r.position).norm();
+            let tracking = (pose.translation.vector - reference.pose.translation.vector).norm();
             if let (Phase::Hold(_), Some((_, target, rot))) =
                 (timeline.phase(t), timeline.hold_target(t))
             {

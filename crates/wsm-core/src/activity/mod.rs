@@ -5,7 +5,6 @@ pub mod analysis;
 pub mod costs;
 pub mod diagnostics;
 pub mod evaluate;
-pub mod min_jerk;
 pub mod series;
 pub mod stance;
 pub mod timeline;

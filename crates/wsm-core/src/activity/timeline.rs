@@ -1,9 +1,9 @@
 //! The activity's timeline: phases and the hand / tool-tip reference at any time.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
-use super::min_jerk::{PoseRef, interpolate};
 use crate::scenario::Scenario;
+use wbc::{HandReference, min_jerk_pose, min_jerk_profile};
 
 /// Which frame the hand task controls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -199,24 +199,15 @@ impl Timeline {
     }
 
     /// The controlled frame and its reference at time t.
-    pub fn reference(&self, t: f64) -> (ControlledFrame, PoseRef) {
-        let s = match self.segment(t) {
-            Some(s) => s,
-            None => {
-                let last = self.segments.last().expect("a timeline has segments");
-                return (last.frame, PoseRef::fixed(last.to.0, last.to.1));
-            }
+    pub fn reference(&self, t: f64) -> (ControlledFrame, HandReference) {
+        let pose = |p: &(Vector3<f64>, UnitQuaternion<f64>)| Isometry3::from_parts(p.0.into(), p.1);
+        let Some(s) = self.segment(t) else {
+            let last = self.segments.last().expect("a timeline has segments");
+            return (last.frame, HandReference::hold(pose(&last.to)));
         };
         (
             s.frame,
-            interpolate(
-                &s.from.0,
-                &s.from.1,
-                &s.to.0,
-                &s.to.1,
-                t - s.start,
-                s.duration,
-            ),
+            min_jerk_pose(&pose(&s.from), &pose(&s.to), t - s.start, s.duration),
         )
     }
 
@@ -231,7 +222,7 @@ impl Timeline {
         };
         let from = if k == 0 { *start } else { self.gaze[k - 1].1 };
         let (t0, to) = self.gaze[k];
-        let (s, _, _) = super::min_jerk::profile(t - t0, self.gaze_shift);
+        let (s, _, _) = min_jerk_profile(t - t0, self.gaze_shift);
         from + (to - from) * s
     }
 

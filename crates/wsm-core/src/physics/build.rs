@@ -1,16 +1,18 @@
 //! [`WorldBuilder`]: the human from a `dhm::Model` as a free-floating Rapier multibody, the
 //! ground plane and the workstation objects.
 
-use dhm::{CollisionShape, Data, Inertia, Model, Shape, forward_kinematics};
+use dhm::{CollisionShape, Data, Inertia, Model, Segment, Shape, Side, forward_kinematics};
 use nalgebra::{
     DVector, Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
 };
 use rapier3d_f64::dynamics::{
-    GenericJointBuilder, IntegrationParameters, JointAxesMask, MassProperties, RigidBodyBuilder,
-    SpringCoefficients,
+    GenericJoint, GenericJointBuilder, IntegrationParameters, JointAxesMask, MassProperties,
+    RigidBodyBuilder, SpringCoefficients,
 };
-use rapier3d_f64::geometry::{ColliderBuilder, Group, InteractionGroups, InteractionTestMode};
-use rapier3d_f64::prelude::PhysicsWorld;
+use rapier3d_f64::geometry::{
+    ColliderBuilder, ColliderHandle, Group, InteractionGroups, InteractionTestMode,
+};
+use rapier3d_f64::prelude::{MultibodyIndex, PhysicsWorld};
 
 use crate::physics::error::PhysicsError;
 use crate::physics::human::{LinkKind, PhysicsHuman, RapierLink, ToolBody, WorldObject};
@@ -165,238 +167,30 @@ impl<'a> WorldBuilder<'a> {
     /// Builds the world, sets the initial state and runs one zero-dt step (Rapier applies
     /// additional mass properties at the first pipeline step).
     pub fn build(self) -> Result<PhysicsHuman, PhysicsError> {
-        self.settings
-            .validate()
-            .map_err(PhysicsError::InvalidSettings)?;
-        let model = self.model;
-        model.check().map_err(PhysicsError::InvalidModel)?;
-        if model.links[0].inertia.com.norm() > 1e-12 {
-            return Err(PhysicsError::InvalidModel(
-                "the root (pelvis) frame must sit at its centre of mass".into(),
-            ));
-        }
-        if self.q0.len() != model.nq() || self.v0.len() != model.nv() {
-            return Err(PhysicsError::InvalidInput(
-                "initial state has the wrong size".into(),
-            ));
-        }
-        let s = &self.settings;
+        self.check()?;
+        let (model, s) = (self.model, &self.settings);
         let mut world = PhysicsWorld::new();
         world.gravity = convert::vec(&model.gravity);
         world.integration_parameters = integration_parameters(s);
-
         let ground = world.colliders.insert(
             ColliderBuilder::halfspace(Unit::new_unchecked(rapier3d_f64::math::Vector::Z))
                 .friction(s.friction)
                 .collision_groups(groups(GROUND_GROUP, HUMAN_GROUP | TOOL_GROUP)),
         );
-        let mut objects = Vec::new();
-        for b in &self.statics {
-            let e = b.half_extents;
-            let sensor = b.kind == BoxKind::Sensor;
-            let filter = if b.kind == BoxKind::ToolSupport {
-                TOOL_GROUP
-            } else {
-                HUMAN_GROUP | TOOL_GROUP
-            };
-            let member = if b.kind == BoxKind::Solid {
-                STATIC_GROUP
-            } else {
-                PANEL_GROUP
-            };
-            let collider = world.colliders.insert(
-                ColliderBuilder::cuboid(e.x, e.y, e.z)
-                    .position(convert::pose(&b.pose))
-                    .sensor(sensor)
-                    .friction(s.friction)
-                    .collision_groups(groups(member, filter)),
-            );
-            objects.push(WorldObject {
-                name: b.name.clone(),
-                collider,
-                sensor,
-            });
-        }
-
-        // Link poses of the initial configuration (bodies are created there).
-        let mut data = Data::new(model);
-        forward_kinematics(model, &mut data, &self.q0);
-        let link_pose = |l: usize| {
-            Isometry3::from_parts(
-                Translation3::from(data.pos[l]),
-                UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
-                    data.rot[l],
-                )),
-            )
-        };
-
-        let spherical = spherical_joints(model, s);
-        let mut links: Vec<RapierLink> = Vec::new();
-        let mut link_of_dhm: Vec<Option<usize>> = vec![None; model.links.len()];
-        for (l, mlink) in model.links.iter().enumerate() {
-            let kind = if l == 0 {
-                LinkKind::Root
-            } else {
-                let dof = mlink.dof.expect("non-root links have a DoF");
-                let joint = model.dofs[dof].joint;
-                match spherical.get(joint).copied().flatten() {
-                    Some(dofs) if dofs[2] == dof => LinkKind::Spherical {
-                        dofs,
-                        axes: dofs.map(|d| model.links[model.dofs[d].link].axis),
-                    },
-                    Some(_) => continue, // intermediate link of a spherical joint
-                    None => LinkKind::Revolute {
-                        dof,
-                        axis: mlink.axis,
-                    },
-                }
-            };
-            // The joint's first dhm link (placement, parent) and the body's own link.
-            let first = match kind {
-                LinkKind::Spherical { dofs, .. } => model.dofs[dofs[0]].link,
-                _ => l,
-            };
-            let placement = model.links[first].placement;
-            let parent = model.links[first]
-                .parent
-                .map(|p| link_of_dhm[p].expect("parents come first"));
-            let body = world.bodies.insert(
-                RigidBodyBuilder::dynamic()
-                    .pose(convert::pose(&link_pose(l)))
-                    .additional_mass_properties(mass_properties(&mlink.inertia))
-                    .can_sleep(false),
-            );
-            if let Some(p) = parent {
-                let joint = match kind {
-                    LinkKind::Revolute { axis, .. } => {
-                        let ra = rotation_from_x(&axis);
-                        GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
-                            .local_frame1(convert::pose(&(placement * ra)))
-                            .local_frame2(convert::pose(&Isometry3::from_parts(
-                                Translation3::identity(),
-                                ra,
-                            )))
-                    }
-                    _ => GenericJointBuilder::new(JointAxesMask::LOCKED_SPHERICAL_AXES)
-                        .local_frame1(convert::pose(&placement)),
-                }
-                .contacts_enabled(false)
-                .build();
-                world
-                    .multibody_joints
-                    .insert(links[p].body, body, joint, true)
-                    .ok_or_else(|| PhysicsError::InvalidModel(format!("cannot joint link {l}")))?;
-            }
-            link_of_dhm[l] = Some(links.len());
-            links.push(RapierLink {
-                body,
-                dhm_link: l,
-                parent,
-                kind,
-                joint_rotation: placement.rotation,
-                mb_link: 0,
-                assembly: 0,
-            });
-        }
-
-        // Colliders of the bodies.
-        let mut human_colliders = Vec::new();
-        let mut body_link = Vec::new();
-        for (bi, b) in model.bodies.iter().enumerate() {
-            let r = link_of_dhm[b.link].ok_or_else(|| {
-                PhysicsError::InvalidModel(format!("body {} has no link", b.name))
-            })?;
-            body_link.push(r);
-            for cs in &b.collision {
-                let builder = collider_builder(cs)
-                    .density(0.0)
-                    .friction(s.friction)
-                    .collision_groups(groups(
-                        HUMAN_GROUP,
-                        GROUND_GROUP | STATIC_GROUP | PANEL_GROUP,
-                    ));
-                let h =
-                    world
-                        .colliders
-                        .insert_with_parent(builder, links[r].body, &mut world.bodies);
-                human_colliders.push((h, bi));
-            }
-        }
-        let feet = ["left_", "right_"].map(|side| {
-            model
-                .bodies
-                .iter()
-                .enumerate()
-                .filter(|(_, b)| {
-                    b.name.starts_with(side)
-                        && (b.name.ends_with("foot") || b.name.ends_with("toes"))
-                })
-                .map(|(i, _)| i)
-                .collect::<Vec<_>>()
-        });
-
-        let tool = match &self.tool {
-            None => None,
-            Some(t) => {
-                let body = world.bodies.insert(
-                    RigidBodyBuilder::dynamic()
-                        .pose(convert::pose(&t.pose))
-                        .additional_mass_properties(mass_properties(&t.inertia))
-                        .can_sleep(false),
-                );
-                let colliders = t
-                    .shapes
-                    .iter()
-                    .map(|cs| {
-                        let b = collider_builder(cs)
-                            .density(0.0)
-                            .friction(s.friction)
-                            .collision_groups(groups(
-                                TOOL_GROUP,
-                                GROUND_GROUP | STATIC_GROUP | PANEL_GROUP,
-                            ));
-                        world
-                            .colliders
-                            .insert_with_parent(b, body, &mut world.bodies)
-                    })
-                    .collect();
-                Some(ToolBody {
-                    name: t.name.clone(),
-                    body,
-                    colliders,
-                    attached_to: None,
-                })
-            }
-        };
-
-        let mb = world
-            .multibody_joints
-            .rigid_body_link(links[0].body)
-            .ok_or_else(|| PhysicsError::InvalidModel("the model has no joint".into()))?
-            .multibody;
-        {
-            let m = world
-                .multibody_joints
-                .get_multibody_mut(mb)
-                .expect("the human multibody exists");
-            m.set_self_contacts_enabled(false);
-            for link in links.iter_mut() {
-                let id = world
-                    .multibody_joints
-                    .rigid_body_link(link.body)
-                    .expect("every link is in the multibody")
-                    .id;
-                link.mb_link = id;
-            }
-        }
-        let m = world
-            .multibody_joints
-            .get_multibody(mb)
-            .expect("the human multibody exists");
-        for link in links.iter_mut() {
-            link.assembly = m.link(link.mb_link).expect("link exists").assembly_id();
-        }
-
+        let objects = self
+            .statics
+            .iter()
+            .map(|b| add_static(&mut world, b, s.friction))
+            .collect();
+        let (mut links, link_of_dhm) = add_links(&mut world, model, &self.q0, s)?;
+        let (body_link, human_colliders) =
+            add_human_colliders(&mut world, model, &links, &link_of_dhm, s.friction)?;
+        let feet = [Side::Left, Side::Right].map(|side| feet_bodies(model, side));
+        let tool = self
+            .tool
+            .as_ref()
+            .map(|t| add_tool(&mut world, t, s.friction));
+        let mb = multibody_ids(&mut world, &mut links)?;
         let mut human = PhysicsHuman {
             world,
             settings: self.settings.clone(),
@@ -426,6 +220,263 @@ impl<'a> WorldBuilder<'a> {
         human.zero_damping();
         Ok(human)
     }
+
+    /// The settings, the model and the initial state are usable.
+    fn check(&self) -> Result<(), PhysicsError> {
+        self.settings
+            .validate()
+            .map_err(PhysicsError::InvalidSettings)?;
+        let model = self.model;
+        model.check().map_err(PhysicsError::InvalidModel)?;
+        if model.links[0].inertia.com.norm() > 1e-12 {
+            return Err(PhysicsError::InvalidModel(
+                "the root (pelvis) frame must sit at its centre of mass".into(),
+            ));
+        }
+        if self.q0.len() != model.nq() || self.v0.len() != model.nv() {
+            return Err(PhysicsError::InvalidInput(
+                "initial state has the wrong size".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Adds one static box of the workstation (solid, tool support or sensor).
+fn add_static(world: &mut PhysicsWorld, b: &StaticBox, friction: f64) -> WorldObject {
+    let e = b.half_extents;
+    let sensor = b.kind == BoxKind::Sensor;
+    let filter = if b.kind == BoxKind::ToolSupport {
+        TOOL_GROUP
+    } else {
+        HUMAN_GROUP | TOOL_GROUP
+    };
+    let member = if b.kind == BoxKind::Solid {
+        STATIC_GROUP
+    } else {
+        PANEL_GROUP
+    };
+    let collider = world.colliders.insert(
+        ColliderBuilder::cuboid(e.x, e.y, e.z)
+            .position(convert::pose(&b.pose))
+            .sensor(sensor)
+            .friction(friction)
+            .collision_groups(groups(member, filter)),
+    );
+    WorldObject {
+        name: b.name.clone(),
+        collider,
+        sensor,
+    }
+}
+
+/// Kind of the Rapier link carrying dhm link `l`, or `None` for an intermediate link of a
+/// spherical joint (merged into the joint's last link).
+fn link_kind(model: &Model, spherical: &[Option<[usize; 3]>], l: usize) -> Option<LinkKind> {
+    if l == 0 {
+        return Some(LinkKind::Root);
+    }
+    let mlink = &model.links[l];
+    let dof = mlink.dof.expect("non-root links have a DoF");
+    let joint = model.dofs[dof].joint;
+    match spherical.get(joint).copied().flatten() {
+        Some(dofs) if dofs[2] == dof => Some(LinkKind::Spherical {
+            dofs,
+            axes: dofs.map(|d| model.links[model.dofs[d].link].axis),
+        }),
+        Some(_) => None,
+        None => Some(LinkKind::Revolute {
+            dof,
+            axis: mlink.axis,
+        }),
+    }
+}
+
+/// The multibody joint of a link of `kind` placed at `placement` in its parent.
+fn joint_of(kind: &LinkKind, placement: &Isometry3<f64>) -> GenericJoint {
+    match kind {
+        LinkKind::Revolute { axis, .. } => {
+            let ra = rotation_from_x(axis);
+            GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                .local_frame1(convert::pose(&(placement * ra)))
+                .local_frame2(convert::pose(&Isometry3::from_parts(
+                    Translation3::identity(),
+                    ra,
+                )))
+        }
+        _ => GenericJointBuilder::new(JointAxesMask::LOCKED_SPHERICAL_AXES)
+            .local_frame1(convert::pose(placement)),
+    }
+    .contacts_enabled(false)
+    .build()
+}
+
+/// One Rapier body per dhm link (spherical joints merged), posed at configuration `q0`
+/// and jointed to its parent; returns the links and the Rapier link of each dhm link.
+#[allow(clippy::type_complexity)]
+fn add_links(
+    world: &mut PhysicsWorld,
+    model: &Model,
+    q0: &DVector<f64>,
+    s: &PhysicsSettings,
+) -> Result<(Vec<RapierLink>, Vec<Option<usize>>), PhysicsError> {
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q0);
+    let link_pose = |l: usize| {
+        Isometry3::from_parts(
+            Translation3::from(data.pos[l]),
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(data.rot[l])),
+        )
+    };
+    let spherical = spherical_joints(model, s);
+    let mut links: Vec<RapierLink> = Vec::new();
+    let mut link_of_dhm: Vec<Option<usize>> = vec![None; model.links.len()];
+    for (l, mlink) in model.links.iter().enumerate() {
+        let Some(kind) = link_kind(model, &spherical, l) else {
+            continue;
+        };
+        // The joint's first dhm link (placement, parent) and the body's own link.
+        let first = match kind {
+            LinkKind::Spherical { dofs, .. } => model.dofs[dofs[0]].link,
+            _ => l,
+        };
+        let placement = model.links[first].placement;
+        let parent = model.links[first]
+            .parent
+            .map(|p| link_of_dhm[p].expect("parents come first"));
+        let body = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(convert::pose(&link_pose(l)))
+                .additional_mass_properties(mass_properties(&mlink.inertia))
+                .can_sleep(false),
+        );
+        if let Some(p) = parent {
+            world
+                .multibody_joints
+                .insert(links[p].body, body, joint_of(&kind, &placement), true)
+                .ok_or_else(|| PhysicsError::InvalidModel(format!("cannot joint link {l}")))?;
+        }
+        link_of_dhm[l] = Some(links.len());
+        links.push(RapierLink {
+            body,
+            dhm_link: l,
+            parent,
+            kind,
+            joint_rotation: placement.rotation,
+            mb_link: 0,
+            assembly: 0,
+        });
+    }
+    Ok((links, link_of_dhm))
+}
+
+/// The colliders of every body of the model, on its Rapier link; returns each body's
+/// Rapier link and the (collider, body) pairs.
+#[allow(clippy::type_complexity)]
+fn add_human_colliders(
+    world: &mut PhysicsWorld,
+    model: &Model,
+    links: &[RapierLink],
+    link_of_dhm: &[Option<usize>],
+    friction: f64,
+) -> Result<(Vec<usize>, Vec<(ColliderHandle, usize)>), PhysicsError> {
+    let mut human_colliders = Vec::new();
+    let mut body_link = Vec::new();
+    for (bi, b) in model.bodies.iter().enumerate() {
+        let r = link_of_dhm[b.link]
+            .ok_or_else(|| PhysicsError::InvalidModel(format!("body {} has no link", b.name)))?;
+        body_link.push(r);
+        for cs in &b.collision {
+            let builder = collider_builder(cs)
+                .density(0.0)
+                .friction(friction)
+                .collision_groups(groups(
+                    HUMAN_GROUP,
+                    GROUND_GROUP | STATIC_GROUP | PANEL_GROUP,
+                ));
+            let h = world
+                .colliders
+                .insert_with_parent(builder, links[r].body, &mut world.bodies);
+            human_colliders.push((h, bi));
+        }
+    }
+    Ok((body_link, human_colliders))
+}
+
+/// The bodies of one foot (the foot and toes segments of `side`), in body order.
+fn feet_bodies(model: &Model, side: Side) -> Vec<usize> {
+    model
+        .bodies
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.side == side && matches!(b.segment, Some(Segment::Foot | Segment::Toes)))
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// The free tool body and its colliders.
+fn add_tool(world: &mut PhysicsWorld, t: &ToolSpec, friction: f64) -> ToolBody {
+    let body = world.bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .pose(convert::pose(&t.pose))
+            .additional_mass_properties(mass_properties(&t.inertia))
+            .can_sleep(false),
+    );
+    let colliders = t
+        .shapes
+        .iter()
+        .map(|cs| {
+            let b = collider_builder(cs)
+                .density(0.0)
+                .friction(friction)
+                .collision_groups(groups(
+                    TOOL_GROUP,
+                    GROUND_GROUP | STATIC_GROUP | PANEL_GROUP,
+                ));
+            world
+                .colliders
+                .insert_with_parent(b, body, &mut world.bodies)
+        })
+        .collect();
+    ToolBody {
+        name: t.name.clone(),
+        body,
+        colliders,
+        attached_to: None,
+    }
+}
+
+/// The human multibody's handle, with self-contacts off, and each link's multibody link
+/// and assembly ids filled in.
+fn multibody_ids(
+    world: &mut PhysicsWorld,
+    links: &mut [RapierLink],
+) -> Result<MultibodyIndex, PhysicsError> {
+    let mb = world
+        .multibody_joints
+        .rigid_body_link(links[0].body)
+        .ok_or_else(|| PhysicsError::InvalidModel("the model has no joint".into()))?
+        .multibody;
+    world
+        .multibody_joints
+        .get_multibody_mut(mb)
+        .expect("the human multibody exists")
+        .set_self_contacts_enabled(false);
+    for link in links.iter_mut() {
+        link.mb_link = world
+            .multibody_joints
+            .rigid_body_link(link.body)
+            .expect("every link is in the multibody")
+            .id;
+    }
+    let m = world
+        .multibody_joints
+        .get_multibody(mb)
+        .expect("the human multibody exists");
+    for link in links.iter_mut() {
+        link.assembly = m.link(link.mb_link).expect("link exists").assembly_id();
+    }
+    Ok(mb)
 }
 
 /// Rapier integration parameters from the settings.
