@@ -185,6 +185,7 @@ fn at_least_one(text: &str) -> Result<u64, String> {
     }
 }
 
+// long: one match arm per subcommand, each only moving clap's fields into the command's arguments.
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Campaign {

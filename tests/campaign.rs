@@ -38,6 +38,7 @@ fn png_size(path: &Path) -> (u32, u32) {
 }
 
 #[test]
+// long: one small real campaign checked output by output (the run is the expensive part).
 fn a_small_real_campaign_writes_every_output() {
     let s = small_scenario();
     let config = CampaignConfig {

@@ -114,6 +114,7 @@ fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, Strin
 }
 
 #[test]
+// long: one campaign interrupted, failed and resumed, checked at each step.
 fn a_run_directory_that_fails_mid_campaign_loses_nothing() {
     let budget = 10;
     // The reference: the same campaign in a healthy directory. While it runs (read by this

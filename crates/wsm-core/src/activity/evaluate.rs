@@ -346,6 +346,8 @@ impl Run<'_> {
     }
 
     /// Runs the activity; Ok(simulated time) when it completes.
+    // long: the control loop, read as one sequence per step (state, references, controller,
+    // costs, physics, checks); its set-up steps are `stand`, `settle` and `controller_for`.
     fn simulate(&mut self, model: Model, params: &ControllerParams) -> Result<f64, Ended> {
         let s = self.scenario;
         let mut stance = self.stand(&model, params)?;

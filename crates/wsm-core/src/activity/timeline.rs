@@ -74,6 +74,7 @@ pub fn orientation_for_hole(axis: &Vector3<f64>, normal: &Vector3<f64>) -> UnitQ
 
 impl Timeline {
     /// Timeline for a worker whose grip starts at `grip_start` (world pose).
+    // long: one block per phase of the activity, in their order (docs/method.md §4.3).
     pub fn new(scenario: &Scenario, grip_start: (Vector3<f64>, UnitQuaternion<f64>)) -> Timeline {
         let tl = &scenario.timeline;
         let tool = &scenario.tool;

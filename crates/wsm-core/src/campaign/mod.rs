@@ -422,12 +422,9 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
 /// had never stopped.
 pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, String> {
     let start = Instant::now();
-    let scenario =
-        Scenario::from_resolved_file(&dir.join(RESOLVED_SCENARIO)).map_err(|e| e.to_string())?;
-    let state: CampaignState<CampaignOptimizer> =
-        mtme::load_checkpoint(&checkpoint_path(dir)).map_err(|e| e.to_string())?;
-    check_fingerprint(&state, &scenario, dir)?;
-    let evaluator = ActivityEvaluator::new(scenario);
+    let Campaign {
+        evaluator, state, ..
+    } = load(dir)?;
     // The evaluations past the checkpoint are regenerated exactly: drop their rows.
     outputs::truncate_evaluations(&dir.join(EVALUATIONS), state.evaluations)
         .map_err(|e| e.to_string())?;

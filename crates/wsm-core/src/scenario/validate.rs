@@ -88,6 +88,7 @@ impl Scenario {
         Ok(())
     }
 
+    // long: one check per geometric rule of the workstation, in the order of the file.
     fn check_workstation(&self) -> Check {
         let c = &self.conveyor;
         let p = &self.panel;
