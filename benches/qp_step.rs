@@ -6,10 +6,15 @@
 //!   QP assembly, solver update + solve, polishing and checks);
 //! * `qp_solve_only`: solver update + solve of the same assembled QP.
 //!
+//! The dual active set runs warm (the default: the previous step's active inequalities are
+//! tried first) and cold (`solver.warm_start = false`) side by side.
+//!
 //! Target ≤ 0.30 ms median for the full step. Besides criterion's estimates, a plain
 //! sampling loop prints the median and p95 (wall clock; check the machine's load), the
 //! breakdown and the iteration count (active-set changes / interior-point iterations),
-//! the two solvers interleaved in one run.
+//! the set-ups interleaved in one run; and the whole 1.5 s reach (750 steps from rest, the
+//! realistic case for a warm start: each step starts from the previous step's active set)
+//! timed warm and cold, interleaved, with the mean active-set changes per step.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dhm::{Data, Morphology, Sex, build_human, compute_all_terms};
@@ -28,7 +33,15 @@ struct MidReach {
     ctrl: Controller,
 }
 
-fn mid_reach(method: QpMethod) -> MidReach {
+fn params(method: QpMethod, warm: bool) -> ControllerParams {
+    let mut params = ControllerParams::default();
+    params.solver.method = method;
+    params.solver.warm_start = warm;
+    params
+}
+
+/// The whole reach from rest: (controller time of all steps [ms], mean iterations).
+fn reach(warm: bool) -> (f64, f64) {
     let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
     let mut data = Data::new(&model);
     let mut q = model.neutral.clone();
@@ -36,9 +49,42 @@ fn mid_reach(method: QpMethod) -> MidReach {
     compute_all_terms(&model, &mut data, &q, &v);
     let mut plant = ContactPlant::new(&model, DT).unwrap();
     plant.fix_feet_here(&model, &data);
-    let mut params = ControllerParams::default();
-    params.solver.method = method;
-    let mut ctrl = Controller::new(&model, params).unwrap();
+    let mut ctrl = Controller::new(&model, params(QpMethod::DualActiveSet, warm)).unwrap();
+    let grip = model.frame_id("right_grip").unwrap();
+    let start = dhm::frame_placement(&model, &data, grip);
+    let mut end = start;
+    end.translation.vector += Vector3::new(0.35, 0.0, 0.10);
+    let traj = MinJerk {
+        start,
+        end,
+        duration: 1.5,
+    };
+    ctrl.set_gaze_target(Some(end.translation.vector));
+    let (mut time, mut iters) = (0.0, 0u64);
+    let steps = 750;
+    for i in 0..steps {
+        ctrl.set_hand_reference(Some(traj.sample(i as f64 * DT)));
+        compute_all_terms(&model, &mut data, &q, &v);
+        let t0 = Instant::now();
+        let out = ctrl.step(&model, &data, &q, &v).expect("step");
+        time += t0.elapsed().as_secs_f64() * 1e3;
+        iters += u64::from(out.iterations);
+        plant
+            .step(&model, &data, &mut q, &mut v, &out.tau)
+            .expect("plant");
+    }
+    (time, iters as f64 / steps as f64)
+}
+
+fn mid_reach(method: QpMethod, warm: bool) -> MidReach {
+    let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
+    let mut data = Data::new(&model);
+    let mut q = model.neutral.clone();
+    let mut v = DVector::zeros(model.nv());
+    compute_all_terms(&model, &mut data, &q, &v);
+    let mut plant = ContactPlant::new(&model, DT).unwrap();
+    plant.fix_feet_here(&model, &data);
+    let mut ctrl = Controller::new(&model, params(method, warm)).unwrap();
     let grip = model.frame_id("right_grip").unwrap();
     let start = dhm::frame_placement(&model, &data, grip);
     let mut end = start;
@@ -138,11 +184,43 @@ fn report(setups: &mut [(&str, &mut MidReach)]) {
 }
 
 fn qp_step(c: &mut Criterion) {
-    let mut s = mid_reach(QpMethod::DualActiveSet);
-    let mut r = mid_reach(QpMethod::Clarabel);
-    report(&mut [("dual active set", &mut s), ("clarabel", &mut r)]);
+    let mut s = mid_reach(QpMethod::DualActiveSet, true);
+    let mut cold = mid_reach(QpMethod::DualActiveSet, false);
+    let mut r = mid_reach(QpMethod::Clarabel, true);
+    report(&mut [
+        ("dual active set, warm", &mut s),
+        ("dual active set, cold", &mut cold),
+        ("clarabel", &mut r),
+    ]);
+    let mut runs = [vec![], vec![]];
+    let mut mean_iters = [0.0; 2];
+    for _ in 0..5 {
+        for (k, warm) in [true, false].into_iter().enumerate() {
+            let (t, it) = reach(warm);
+            runs[k].push(t);
+            mean_iters[k] = it;
+        }
+    }
+    for (k, name) in ["warm", "cold"].into_iter().enumerate() {
+        let med = percentile(&mut runs[k], 0.5);
+        println!(
+            "qp_step: reach of 750 steps, {name}: controller {med:.1} ms median of 5 \
+             ({:.3} ms/step), {:.2} active-set changes per step",
+            med / 750.0,
+            mean_iters[k]
+        );
+    }
     c.bench_function("qp_full_step_1.75m_bmi24_mid_reach", |b| {
         b.iter(|| black_box(s.ctrl.step(&s.model, &s.data, &s.q, &s.v).is_ok()))
+    });
+    c.bench_function("qp_full_step_1.75m_bmi24_mid_reach_cold", |b| {
+        b.iter(|| {
+            black_box(
+                cold.ctrl
+                    .step(&cold.model, &cold.data, &cold.q, &cold.v)
+                    .is_ok(),
+            )
+        })
     });
     c.bench_function("qp_solve_only_1.75m_bmi24_mid_reach", |b| {
         b.iter(|| black_box(s.ctrl.resolve()))

@@ -36,6 +36,11 @@ pub struct DualActiveSetQp {
     /// overflow at a cost: 3 % of an evaluation). The entries rotated here are far from
     /// overflow; results differ in the last bits only. Default true.
     pub fast_rotations: bool,
+    /// Warm start: the constraint added next is the most violated among the previous
+    /// solve's active inequalities while any of them is violated (see the module docs).
+    /// Off, every solve starts cold from the most violated constraint overall. Default
+    /// true.
+    pub warm_start: bool,
     n: usize,
     j: Vec<f64>,
     r: Vec<f64>,
@@ -123,6 +128,7 @@ impl DualActiveSetQp {
             max_iter,
             tol,
             fast_rotations: true,
+            warm_start: true,
             n: 0,
             j: Vec::new(),
             r: Vec::new(),
@@ -176,6 +182,9 @@ impl DualActiveSetQp {
             return (status, it.iter);
         }
         let n_eq_active = it.q;
+        if !self.warm_start {
+            self.previous.clear();
+        }
         while let Some(kp) = self.most_violated(p) {
             if let Err(status) = self.add_inequality(p, kp, n_eq_active, &mut it) {
                 return (status, it.iter);

@@ -317,6 +317,10 @@ pub struct SolverSettings {
     /// Factor the mass matrix once per step, for the velocity estimate and the polishing
     /// of the solution, instead of twice (the same factor: same numbers). Default true.
     pub reuse_factorizations: bool,
+    /// Dual active set: try the previous step's active inequalities first
+    /// ([`crate::DualActiveSetQp::warm_start`]; the same optimum, a shorter path).
+    /// Default true.
+    pub warm_start: bool,
 }
 
 impl Default for SolverSettings {
@@ -331,6 +335,7 @@ impl Default for SolverSettings {
             iterative_refinement: false,
             fast_rotations: true,
             reuse_factorizations: true,
+            warm_start: true,
         }
     }
 }

@@ -224,6 +224,7 @@ impl AnyQp {
             QpMethod::DualActiveSet => {
                 let mut s = DualActiveSetQp::default();
                 s.fast_rotations = settings.fast_rotations;
+                s.warm_start = settings.warm_start;
                 AnyQp::DualActiveSet(Box::new(s))
             }
         }
