@@ -5,8 +5,9 @@
 # Python tests (API, argument checking, dynamics cross-checked against Pinocchio).
 #
 # Needs: a Rust toolchain, python3 (>= 3.9) with venv + pip, network access to crates.io
-# and PyPI. Creates (or reuses) the virtual environment .venv at the repository root and
-# builds into cargo's default target directory (target/, or $CARGO_TARGET_DIR if set).
+# and PyPI, and chromium (installed from Debian's packages when missing, as root).
+# Creates (or reuses) the virtual environment .venv at the repository root and builds into
+# cargo's default target directory (target/, or $CARGO_TARGET_DIR if set).
 #
 # Environment: PYTHON (interpreter for the venv, default python3), WSM_VENV (default .venv).
 # Exits non-zero if any step fails; both test suites run even if the first one fails.
@@ -43,6 +44,17 @@ fi
 PY=$VENV/bin/python
 step "installing the test requirements (tests/python/requirements.txt)"
 "$PY" -m pip install --quiet -r tests/python/requirements.txt
+
+# A headless browser for the report test (tests/python/test_report.py): Debian's chromium.
+if ! command -v chromium >/dev/null && ! command -v chromium-browser >/dev/null; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+        step "installing chromium (Debian) for the report test"
+        apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+            chromium >/dev/null || echo "warning: chromium could not be installed"
+    else
+        echo "warning: no chromium and no root apt-get: the report test will fail"
+    fi
+fi
 
 # --- Habits: formatting and lints ---------------------------------------------------------
 lint_rc=0

@@ -137,6 +137,15 @@ enum Command {
         #[arg(long, value_delimiter = ',', default_values_t = [100, 250, 500, 1000, 2000, 4000, 8000, 16000])]
         at: Vec<u64>,
     },
+    /// Write the campaign report of a run directory: one self-contained HTML file (map
+    /// with the numbers of every cell, curves, parameter maps, workstation, recordings).
+    Report {
+        /// Run directory.
+        run_dir: PathBuf,
+        /// The HTML file to write (default RUN_DIR/report.html).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Compare two campaigns on the same grid: side-by-side and difference maps, summary.
     Compare {
         /// Run directory A.
@@ -251,6 +260,12 @@ fn run(cli: Cli) -> Result<(), String> {
             at,
         } => commands::curves(&runs, &out, reference.as_deref(), &at),
         Command::Compare { run_a, run_b, out } => commands::compare(&run_a, &run_b, out.as_deref()),
+        Command::Report { run_dir, out } => {
+            let path = wsm_core::report::write_report(&run_dir, out.as_deref())
+                .map_err(|e| e.to_string())?;
+            println!("report written to {}", path.display());
+            Ok(())
+        }
         Command::Simulate {
             scenario,
             height,

@@ -80,6 +80,21 @@ fn a_small_real_campaign_writes_every_output() {
         );
     }
     assert!(files.len() >= 10);
+    // The report: one map cell per morphology, with its verdict as class, the three
+    // recordings linked, nothing fetched from elsewhere.
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert_eq!(html.matches("<rect class=\"cell ").count(), 4);
+    for m in &results(&campaign).morphologies {
+        let class = format!(
+            "<rect class=\"cell {}\"",
+            m.status.as_str().replace('_', "-")
+        );
+        assert!(html.contains(&class), "{class}");
+    }
+    for which in ["smallest", "largest", "middle"] {
+        assert!(html.contains(&format!("href=\"best_{which}.mcap\"")));
+    }
+    assert!(!html.contains("https://") && !html.contains("src=\"http"));
     // The resolved scenario reads back to the scenario as run.
     let resolved = Scenario::from_file(&dir.join("resolved_scenario.toml")).unwrap();
     assert_eq!(resolved.population, s.population);

@@ -23,5 +23,6 @@ pub mod outputs;
 pub mod physics;
 pub mod recording;
 pub mod reference;
+pub mod report;
 pub mod results;
 pub mod scenario;

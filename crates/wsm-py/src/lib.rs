@@ -78,6 +78,17 @@ fn colour_scale<'py>(py: Python<'py>, name: &str, n: usize) -> PyResult<Bound<'p
     PyArray2::from_vec2(py, &rows).map_err(|e| value_error(e.to_string()))
 }
 
+/// Writes the report of run directory `run_dir` (one self-contained HTML page: map with
+/// every cell's numbers, curves, parameter maps, workstation, recordings) to `out`
+/// (default `run_dir/report.html`); returns the path written.
+#[pyfunction]
+#[pyo3(signature = (run_dir, out = None))]
+fn write_report(run_dir: std::path::PathBuf, out: Option<std::path::PathBuf>) -> PyResult<String> {
+    wsm_core::report::write_report(&run_dir, out.as_deref())
+        .map(|p| p.to_string_lossy().to_string())
+        .map_err(|e| value_error(e.to_string()))
+}
+
 /// The `wsm._native` extension module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -95,6 +106,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(evaluation::evaluate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::run_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(colour_scale, m)?)?;
+    m.add_function(wrap_pyfunction!(write_report, m)?)?;
     m.add("PARAMETER_NAMES", wsm_core::wbc::OPTIMISED_NAMES.to_vec())?;
     m.add("ALGORITHMS", wsm_core::mtme::ALGORITHM_NAMES.to_vec())?;
     m.add("METADATA", evaluation::METADATA.to_vec())?;

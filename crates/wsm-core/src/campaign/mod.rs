@@ -385,7 +385,8 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     )
     .map_err(|e| e.to_string())?;
     let bar = progress_bar(config.progress, state.budget, 0);
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone());
+    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
+        .with_budget(state.budget);
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -429,7 +430,8 @@ pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, St
     outputs::truncate_evaluations(&dir.join(EVALUATIONS), state.evaluations)
         .map_err(|e| e.to_string())?;
     let bar = progress_bar(progress, state.budget, state.evaluations);
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone());
+    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
+        .with_budget(state.budget);
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -593,6 +595,15 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
             Ok(()) => files.push(path),
             Err(e) => failures.push(format!("{}: {e}", path.display())),
         }
+    }
+    let progress = crate::report::Progress {
+        evaluations: campaign.state.evaluations,
+        budget: Some(campaign.state.budget),
+        finished: campaign.state.finished,
+    };
+    match crate::report::write_run_report(&r, s, progress, dir) {
+        Ok(path) => files.push(path),
+        Err(e) => failures.push(format!("{}: {e}", crate::report::REPORT)),
     }
     WrittenOutputs { files, failures }
 }

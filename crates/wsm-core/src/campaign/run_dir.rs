@@ -233,6 +233,8 @@ pub struct RunWriter<'a> {
     bar: ProgressBar,
     pending: Vec<EvaluationRow>,
     parameter_names: Vec<String>,
+    /// The campaign's budget, shown in the report ([`RunWriter::with_budget`]).
+    budget: Option<u64>,
     /// Every failed write so far.
     pub failures: Vec<String>,
 }
@@ -252,8 +254,15 @@ impl<'a> RunWriter<'a> {
             bar,
             pending: Vec::new(),
             parameter_names: wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()).collect(),
+            budget: None,
             failures: Vec::new(),
         }
+    }
+
+    /// The same writer, with the campaign's budget for the report.
+    pub fn with_budget(mut self, budget: u64) -> Self {
+        self.budget = Some(budget);
+        self
     }
 
     fn report(&mut self, message: String) {
@@ -277,6 +286,19 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
         let (_, failures) = write_archive_outputs(&results, batch.log, &self.dir);
         for f in failures {
             self.report(f);
+        }
+        let progress = crate::report::Progress {
+            evaluations: batch.row.evaluations,
+            budget: self.budget,
+            finished: false,
+        };
+        if let Err(e) = crate::report::write_run_report(
+            &results,
+            self.evaluator.scenario(),
+            progress,
+            &self.dir,
+        ) {
+            self.report(format!("{}: {e}", crate::report::REPORT));
         }
         show_row(&self.bar, batch.row);
         ControlFlow::Continue(())

@@ -1,0 +1,277 @@
+//! The campaign report: one self-contained HTML file (inline SVG, CSS and JavaScript; no
+//! network, no external file) that a workstation designer opens in a browser or sends to a
+//! colleague. It holds the scenario and a drawing of its workstation, the suitability map
+//! (hovering a cell shows its morphology, verdict, termination, costs, errors and the ten
+//! parameters), the fail-rate and mean-f_suit curves, the parameter maps and links to the
+//! recordings of the best behaviours.
+//!
+//! A campaign rewrites `report.html` in its run directory after every batch and at the
+//! end; `wsm report RUN_DIR` writes it from any run directory.
+
+mod svg;
+
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+use crate::campaign::{RESOLVED_SCENARIO, read_run_dir};
+use crate::outputs::{OutputError, write_atomic};
+use crate::results::{CampaignResults, Status};
+use crate::scenario::Scenario;
+
+pub use svg::escape;
+
+/// The report's file name in a run directory.
+pub const REPORT: &str = "report.html";
+
+/// How far the campaign behind a report got.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Evaluations done.
+    pub evaluations: u64,
+    /// The budget, when known.
+    pub budget: Option<u64>,
+    /// Whether the budget was spent.
+    pub finished: bool,
+}
+
+const STYLE: &str = r#"
+body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 72em; color: #222; }
+h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 0.2em; }
+.summary { font-size: 1.05em; } .muted { color: #666; }
+figure { display: inline-block; margin: 0.5em 1em 0.5em 0; vertical-align: top; }
+figcaption { font-size: 0.85em; color: #555; text-align: center; }
+svg text { font-size: 11px; fill: #333; } svg .title { font-size: 12px; font-weight: 600; }
+.conveyor { fill: #c9c9c9; stroke: #777; } .panel { fill: #8c6d4f; stroke: #5a4430; }
+.tool_holder { fill: #9fb6cd; stroke: #5f7890; } .stance { fill: #e8f3e8; stroke: #6a9f6a; stroke-dasharray: 4 2; }
+.hole { fill: #d7301f; } .tool { fill: #1f5fd7; } .ground { stroke: #555; }
+.cell { stroke: #fff; stroke-width: 1; cursor: pointer; } .cell:hover, .cell.selected { stroke: #000; stroke-width: 2; }
+.frame { fill: none; stroke: #999; } .curve { fill: none; stroke: #1f5fd7; stroke-width: 2; } .point { fill: #1f5fd7; }
+#details { display: inline-block; vertical-align: top; min-width: 22em; margin-left: 1em; }
+#details table { border-collapse: collapse; } #details td { padding: 1px 8px; border-bottom: 1px solid #eee; }
+.legend span { display: inline-block; width: 1em; height: 1em; vertical-align: middle; margin: 0 0.3em 0 1em; }
+"#;
+
+const SCRIPT: &str = r#"
+(function () {
+  var data = JSON.parse(document.getElementById('wsm-data').textContent);
+  var details = document.getElementById('details');
+  function fmt(v) {
+    if (v === null || v === undefined || (typeof v === 'number' && !isFinite(v))) return '–';
+    return typeof v === 'number' ? String(Math.round(v * 1e4) / 1e4) : String(v);
+  }
+  function show(cell) {
+    var m = data.morphologies[Number(cell.getAttribute('data-index'))];
+    var rows = [['stature [m]', m.height_m], ['BMI', m.bmi], ['verdict', m.status],
+      ['termination', m.termination || 'none'], ['f_suit', m.f_suit], ['f_perf', m.f_perf],
+      ['f_ergo', m.f_ergo], ['ε_p [m]', m.eps_p], ['ε_r [deg]', m.eps_r],
+      ['arm/tool on belt [s]', m.belt_contact_time], ['found at evaluation', m.found_at]];
+    data.parameter_names.forEach(function (n, i) { rows.push([n, m.parameters[i]]); });
+    var table = document.createElement('table');
+    rows.forEach(function (r) {
+      var tr = table.insertRow(); tr.insertCell().textContent = r[0]; tr.insertCell().textContent = fmt(r[1]);
+    });
+    details.replaceChildren(table);
+    document.querySelectorAll('.cell.selected').forEach(function (c) { c.classList.remove('selected'); });
+    cell.classList.add('selected');
+  }
+  document.querySelectorAll('.cell').forEach(function (c) {
+    c.addEventListener('mouseenter', function () { show(c); });
+    c.addEventListener('click', function () { show(c); });
+  });
+})();
+"#;
+
+/// The morphology results as JSON for the page's script (non-finite numbers as `null`).
+fn data_json(r: &CampaignResults) -> String {
+    let v = serde_json::to_value(r).unwrap_or(serde_json::Value::Null);
+    // `</` cannot close the script element inside a JSON string.
+    v.to_string().replace("</", "<\\/")
+}
+
+/// The report's HTML for `results` of a campaign of `scenario`; `recordings` are file
+/// names (relative to the report) of MCAP recordings to link.
+pub fn report_html(
+    results: &CampaignResults,
+    scenario: &Scenario,
+    progress: Progress,
+    recordings: &[String],
+) -> String {
+    let counts = |s: Status| {
+        results
+            .morphologies
+            .iter()
+            .filter(|m| m.status == s)
+            .count()
+    };
+    let n = results.morphologies.len();
+    let mut h = String::new();
+    let title = format!("wsm report: {}", results.scenario);
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{STYLE}</style></head><body>",
+        svg::escape(&title)
+    );
+    let _ = write!(
+        h,
+        "<h1>{}</h1><p class=\"muted\">{}</p>",
+        svg::escape(&scenario.scenario.name),
+        svg::escape(&scenario.scenario.description)
+    );
+    let budget = progress
+        .budget
+        .map_or(String::new(), |b| format!(" of {b}"));
+    let state = if progress.finished {
+        "finished"
+    } else {
+        "running or stopped"
+    };
+    let _ = write!(
+        h,
+        "<p class=\"summary\" id=\"summary\"><b>{} of {n}</b> morphologies can do the job (suitable); {} inaccurate, {} terminated, {} not evaluated. Search: {}, {} evaluations{budget} ({state}).</p>",
+        counts(Status::Suitable),
+        counts(Status::Inaccurate),
+        counts(Status::Terminated),
+        counts(Status::NotEvaluated),
+        svg::escape(&results.algorithm),
+        progress.evaluations,
+    );
+    let _ = write!(
+        h,
+        "<section id=\"workstation\"><h2>Workstation</h2>{}<p class=\"muted\">Belt grey, panel brown, holes red, tool blue on its holder (light blue); dashed green: where the feet midpoint may stand (Table I ranges).</p></section>",
+        svg::workstation(scenario)
+    );
+    let _ = write!(
+        h,
+        "<section id=\"map\"><h2>Suitability map</h2><div class=\"legend\"><span style=\"background:#41ab5d\"></span>suitable (darker: more effort f_ergo)<span style=\"background:#ef3b2c\"></span>inaccurate (darker: farther from C_perf)<span style=\"background:#5f0c0c\"></span>terminated<span style=\"background:#afafaf\"></span>not evaluated</div>{}<div id=\"details\"><p class=\"muted\">Hover or click a cell for its numbers.</p></div><p class=\"muted\">A verdict is the best found with the evaluations spent, not a proof: a suitable cell is a behaviour that can be replayed; an inaccurate or terminated cell may still turn suitable with more search.</p></section>",
+        svg::suitability_map(results)
+    );
+    let fail: Vec<(f64, f64)> = results
+        .curve
+        .iter()
+        .map(|p| (p.evaluations as f64, p.fail_rate))
+        .collect();
+    let mean: Vec<(f64, f64)> = results
+        .curve
+        .iter()
+        .map(|p| (p.evaluations as f64, p.mean_f_suit))
+        .collect();
+    let _ = write!(
+        h,
+        "<section id=\"curves\"><h2>Convergence</h2>{}{}</section>",
+        svg::line_plot(
+            "fail-rate",
+            "fail rate (share of morphologies not suitable)",
+            "evaluations",
+            &fail,
+            Some((0.0, 1.0))
+        ),
+        svg::line_plot(
+            "mean-f-suit",
+            "mean f_suit over evaluated morphologies",
+            "evaluations",
+            &mean,
+            None
+        )
+    );
+    let _ = write!(
+        h,
+        "<section id=\"parameters\"><h2>Parameter maps</h2><p class=\"muted\">The best behaviour's value of each optimised parameter, per morphology (same layout as the map; dark blue: bottom of its range, yellow: top).</p>{}</section>",
+        svg::parameter_maps(results)
+    );
+    let _ = write!(h, "<section id=\"recordings\"><h2>Recordings</h2>");
+    if recordings.is_empty() {
+        let _ = write!(
+            h,
+            "<p class=\"muted\">No recording in this run directory (scenario key <code>campaign.record</code>).</p>"
+        );
+    } else {
+        let _ = write!(h, "<ul>");
+        for r in recordings {
+            let _ = write!(h, "<li><a href=\"{0}\">{0}</a></li>", svg::escape(r));
+        }
+        let _ = write!(
+            h,
+            "</ul><p class=\"muted\">MCAP files of the best behaviours: open one in Foxglove (app.foxglove.dev or the desktop app: Open local file), add a 3D panel with display frame <code>world</code>, and plot panels for the joint and cost series.</p>"
+        );
+    }
+    let _ = writeln!(
+        h,
+        "</section><script type=\"application/json\" id=\"wsm-data\">{}</script><script>{SCRIPT}</script></body></html>",
+        data_json(results)
+    );
+    h
+}
+
+/// The MCAP files of `dir`, by name.
+fn recordings(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().to_string())
+                .filter(|n| n.ends_with(".mcap"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// Writes the report of `results` (a campaign of `scenario` writing into `dir`) to
+/// `dir/report.html`, atomically.
+pub fn write_run_report(
+    results: &CampaignResults,
+    scenario: &Scenario,
+    progress: Progress,
+    dir: &Path,
+) -> Result<PathBuf, OutputError> {
+    let path = dir.join(REPORT);
+    let html = report_html(results, scenario, progress, &recordings(dir));
+    write_atomic(&path, html.as_bytes())?;
+    Ok(path)
+}
+
+/// Writes the report of run directory `dir` (its archive, scenario and checkpoint) to
+/// `out` (default `dir/report.html`); recordings are linked relative to `out`.
+pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputError> {
+    let run = read_run_dir(dir)?;
+    let toml = run.scenario_toml.ok_or_else(|| {
+        OutputError::Invalid(format!(
+            "{}: no {RESOLVED_SCENARIO} (not a run directory?)",
+            dir.display()
+        ))
+    })?;
+    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
+        .map_err(|e| OutputError::Invalid(format!("{}: {e}", dir.display())))?;
+    let progress = match &run.checkpoint {
+        Some(c) => Progress {
+            evaluations: c.evaluations,
+            budget: Some(c.budget),
+            finished: c.finished,
+        },
+        None => Progress {
+            evaluations: run.results.curve.last().map_or(0, |p| p.evaluations),
+            budget: None,
+            finished: false,
+        },
+    };
+    let out = out.map_or_else(|| dir.join(REPORT), Path::to_path_buf);
+    let base = out.parent().unwrap_or(Path::new("."));
+    let links: Vec<String> = recordings(dir)
+        .into_iter()
+        .map(|n| relative(&dir.join(&n), base))
+        .collect();
+    let html = report_html(&run.results, &scenario, progress, &links);
+    write_atomic(&out, html.as_bytes())?;
+    Ok(out)
+}
+
+/// `path` relative to `base` when it lies below it, else as given.
+fn relative(path: &Path, base: &Path) -> String {
+    let (p, b) = (
+        std::fs::canonicalize(path).unwrap_or(path.to_path_buf()),
+        std::fs::canonicalize(base).unwrap_or(base.to_path_buf()),
+    );
+    p.strip_prefix(&b)
+        .map(|r| r.to_string_lossy().to_string())
+        .unwrap_or_else(|_| path.to_string_lossy().to_string())
+}
