@@ -13,6 +13,7 @@ result is a suitability map.
   :class:`BatchResult`, what an optimiser's ``tell`` takes.
 * :func:`run_campaign` — a whole campaign, as ``wsm campaign``; the :class:`Campaign` has
   the :class:`Archive` (best behaviour per morphology), the log, ``save``/``load``.
+* :func:`write_report` — a run directory's ``report.html`` (one self-contained page).
 * :mod:`wsm.optimizers` — ask/tell optimisers (one per name of :data:`ALGORITHMS`) that
   reproduce :func:`run_campaign` exactly; :mod:`wsm.distributed` — the same campaign with
   the evaluations on a Dask cluster; :mod:`wsm.plot` — matplotlib figures.
@@ -45,6 +46,7 @@ from ._native import (
     EvaluationResult,
     ParameterSpace,
     Scenario,
+    write_report,
 )
 
 __all__ = [
@@ -65,6 +67,7 @@ __all__ = [
     "optimizers",
     "plot",
     "run_campaign",
+    "write_report",
 ]
 
 __version__: str = _native.__version__

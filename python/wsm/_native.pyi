@@ -377,6 +377,8 @@ def run_campaign(
     progress: bool = True,
 ) -> Campaign: ...
 
+def write_report(run_dir: _Path, out: Optional[_Path] = None) -> str: ...
+
 @final
 class TellReport:
     @property
