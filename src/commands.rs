@@ -363,6 +363,76 @@ pub fn reference_from_run(dir: &Path, out: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// `wsm sweep SCENARIO --set KEY=START:STOP:N [--set KEY=VALUE …]`.
+pub fn sweep(
+    scenario: &Path,
+    set: &[String],
+    evaluations: Option<u64>,
+    seed: Option<u64>,
+    threads: usize,
+    out: Option<PathBuf>,
+    progress: bool,
+) -> Result<(), String> {
+    use wsm_core::sweep;
+    let (axes, fixed): (Vec<&String>, Vec<&String>) = set.iter().partition(|s| sweep::is_axis(s));
+    let [axis] = axes.as_slice() else {
+        return Err(format!(
+            "--set: exactly one swept key KEY=START:STOP:N is needed, {} given",
+            axes.len()
+        ));
+    };
+    let axis = sweep::parse_axis(axis).map_err(|e| format!("--set {e}"))?;
+    let fixed: Vec<String> = fixed.into_iter().cloned().collect();
+    let spec = sweep::SweepSpec {
+        scenario: scenario.to_path_buf(),
+        axis,
+        overrides: parse_overrides(&fixed)?,
+        evaluations,
+        seed,
+    };
+    // Every value's scenario is validated before the first campaign runs.
+    for &v in &spec.axis.values {
+        sweep::scenario_at(&spec, v)?;
+    }
+    if let (_, Some(w)) = wsm_core::campaign::thread_count(threads) {
+        eprintln!("warning: {w}");
+    }
+    let out = out.unwrap_or_else(|| {
+        let stem = scenario
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scenario");
+        PathBuf::from("runs").join(format!("sweep-{stem}-{}", spec.axis.key))
+    });
+    let n = spec.axis.values.len();
+    let points = sweep::run_sweep(&spec, &out, threads, progress, |i, c, dir| {
+        let r = wsm_core::campaign::results(c);
+        println!(
+            "[{}/{n}] {} = {}: {} ({} evaluations, {})",
+            i + 1,
+            spec.axis.key,
+            spec.axis.values[i],
+            wsm_core::outputs::status_counts(&r).fail_text(),
+            c.state.evaluations,
+            dir.display()
+        );
+    })?;
+    let ok = sweep::all_suitable_values(&points);
+    match (ok.first(), ok.last()) {
+        (Some(lo), Some(hi)) => println!(
+            "every morphology can do the job at {} of {n} values ({} from {lo} to {hi})",
+            ok.len(),
+            spec.axis.key
+        ),
+        _ => println!("at none of the {n} values can every morphology do the job"),
+    }
+    if points.len() < n || points.last().is_some_and(|p| !p.finished) {
+        println!("the sweep stopped early; run the same command again to continue");
+    }
+    println!("sweep report {}", out.join("sweep.html").display());
+    Ok(())
+}
+
 /// `wsm compare RUN_A RUN_B`: side-by-side and difference maps and a text summary.
 pub fn compare(a: &Path, b: &Path, out: Option<&Path>) -> Result<(), String> {
     let read = |d: &Path| {

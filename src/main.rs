@@ -137,6 +137,38 @@ enum Command {
         #[arg(long, value_delimiter = ',', default_values_t = [100, 250, 500, 1000, 2000, 4000, 8000, 16000])]
         at: Vec<u64>,
     },
+    /// A design sweep: one campaign per value of a scenario key, each warm-started from
+    /// the previous value's archive, then the sweep report (fail rate against the value,
+    /// the values at which every morphology can do the job, the maps side by side).
+    /// Running the same sweep again continues it.
+    #[command(allow_negative_numbers = true)]
+    Sweep {
+        /// Scenario TOML (a bare name is looked up in assets/).
+        scenario: PathBuf,
+        /// The swept key as `KEY=START:STOP:N` (e.g. `conveyor.depth=0.60:1.00:5`), once;
+        /// other `KEY=VALUE` items override the scenario for every campaign.
+        #[arg(
+            long = "set",
+            value_name = "KEY=START:STOP:N | KEY=VALUE",
+            required = true
+        )]
+        set: Vec<String>,
+        /// Evaluations per campaign (default: the scenario's).
+        #[arg(long, value_parser = at_least_one)]
+        evaluations: Option<u64>,
+        /// RNG seed (default: the scenario's).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Evaluation threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Sweep directory (default runs/sweep-<scenario stem>-<key>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Write the campaign report of a run directory: one self-contained HTML file (map
     /// with the numbers of every cell, curves, parameter maps, workstation, recordings).
     Report {
@@ -260,6 +292,15 @@ fn run(cli: Cli) -> Result<(), String> {
             at,
         } => commands::curves(&runs, &out, reference.as_deref(), &at),
         Command::Compare { run_a, run_b, out } => commands::compare(&run_a, &run_b, out.as_deref()),
+        Command::Sweep {
+            scenario,
+            set,
+            evaluations,
+            seed,
+            threads,
+            out,
+            quiet,
+        } => commands::sweep(&scenario, &set, evaluations, seed, threads, out, !quiet),
         Command::Report { run_dir, out } => {
             let path = wsm_core::report::write_report(&run_dir, out.as_deref())
                 .map_err(|e| e.to_string())?;

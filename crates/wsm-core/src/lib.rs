@@ -26,3 +26,4 @@ pub mod reference;
 pub mod report;
 pub mod results;
 pub mod scenario;
+pub mod sweep;

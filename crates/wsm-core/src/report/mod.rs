@@ -20,6 +20,22 @@ use crate::scenario::Scenario;
 
 pub use svg::escape;
 
+/// The suitability map as inline SVG with its `<svg>` id (as in the report).
+pub fn svg_suitability_map(results: &CampaignResults, id: &str) -> String {
+    svg::suitability_map(results, id)
+}
+
+/// A line plot as inline SVG (as the report's curves), y over `y_range` when given.
+pub fn svg_line_plot(
+    id: &str,
+    title: &str,
+    xlabel: &str,
+    points: &[(f64, f64)],
+    y_range: Option<(f64, f64)>,
+) -> String {
+    svg::line_plot(id, title, xlabel, points, y_range)
+}
+
 /// The report's file name in a run directory.
 pub const REPORT: &str = "report.html";
 
@@ -143,7 +159,7 @@ pub fn report_html(
     let _ = write!(
         h,
         "<section id=\"map\"><h2>Suitability map</h2><div class=\"legend\"><span style=\"background:#41ab5d\"></span>suitable (darker: more effort f_ergo)<span style=\"background:#ef3b2c\"></span>inaccurate (darker: farther from C_perf)<span style=\"background:#5f0c0c\"></span>terminated<span style=\"background:#afafaf\"></span>not evaluated</div>{}<div id=\"details\"><p class=\"muted\">Hover or click a cell for its numbers.</p></div><p class=\"muted\">A verdict is the best found with the evaluations spent, not a proof: a suitable cell is a behaviour that can be replayed; an inaccurate or terminated cell may still turn suitable with more search.</p></section>",
-        svg::suitability_map(results)
+        svg::suitability_map(results, "suitability-map")
     );
     let fail: Vec<(f64, f64)> = results
         .curve

@@ -191,7 +191,7 @@ fn range_of(r: &CampaignResults, status: Status, f: fn(&MorphologyResult) -> f64
 /// The suitability map: heights as rows (tallest on top), BMIs as columns; each cell is a
 /// `rect.cell.<status>` with its morphology's numbers in `data-` attributes and a
 /// `<title>` tooltip.
-pub fn suitability_map(r: &CampaignResults) -> String {
+pub fn suitability_map(r: &CampaignResults, id: &str) -> String {
     let (nr, nc) = (r.heights.len(), r.bmis.len());
     let cell = (440.0 / nc.max(nr) as f64).clamp(24.0, 60.0);
     let (left, top) = (60.0, 10.0);
@@ -202,7 +202,7 @@ pub fn suitability_map(r: &CampaignResults) -> String {
     let perf = range_of(r, Status::Inaccurate, |m| m.f_perf);
     let ergo = range_of(r, Status::Suitable, |m| m.f_ergo);
     let mut out = format!(
-        r#"<svg id="suitability-map" xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}">"#
+        r#"<svg id="{id}" class="suitability-map" xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}">"#
     );
     for (i, m) in r.morphologies.iter().enumerate() {
         let (row, col) = (i / nc.max(1), i % nc.max(1));
