@@ -71,6 +71,10 @@ fn a_small_real_campaign_writes_every_output() {
         "best_smallest.mcap",
         "best_largest.mcap",
         "best_middle.mcap",
+        "best_smallest_series.csv",
+        "best_largest_series.csv",
+        "best_middle_series.csv",
+        "report.html",
     ] {
         let p = dir.join(name);
         assert!(p.is_file(), "{name} missing");
@@ -95,6 +99,20 @@ fn a_small_real_campaign_writes_every_output() {
         assert!(html.contains(&format!("href=\"best_{which}.mcap\"")));
     }
     assert!(!html.contains("https://") && !html.contains("src=\"http"));
+    // The time series of each recorded behaviour: as long as the activity it ran, the back
+    // flexion within anatomical bounds.
+    let series = std::fs::read_to_string(dir.join("best_middle_series.csv")).unwrap();
+    let mut lines = series.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,back_flexion_deg,com_margin_m,lumbar_flexion_torque_ratio,tracking_error_m,belt_force_n"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() > 10);
+    assert!(rows.iter().all(|r| r[1].abs() < 120.0 && r[2].abs() < 1.0));
+    assert!(html.contains("id=\"best_middle-back-flexion\""));
     // The resolved scenario reads back to the scenario as run.
     let resolved = Scenario::from_file(&dir.join("resolved_scenario.toml")).unwrap();
     assert_eq!(resolved.population, s.population);

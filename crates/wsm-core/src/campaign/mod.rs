@@ -592,7 +592,14 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
         recorded.push(task);
         let path = dir.join(format!("best_{which}.mcap"));
         match record_best(s, &ev.morphologies()[task], &elite.genome, &path) {
-            Ok(()) => files.push(path),
+            Ok(series) => {
+                files.push(path);
+                let csv = dir.join(crate::report::series_file(&format!("best_{which}")));
+                match crate::report::write_series_csv(&series, &csv) {
+                    Ok(()) => files.push(csv),
+                    Err(e) => failures.push(format!("{}: {e}", csv.display())),
+                }
+            }
             Err(e) => failures.push(format!("{}: {e}", path.display())),
         }
     }
@@ -608,15 +615,17 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
     WrittenOutputs { files, failures }
 }
 
-/// Re-evaluates `genome` on `morph` with its time series and writes the MCAP recording.
+/// Re-evaluates `genome` on `morph` with its time series and writes the MCAP recording;
+/// returns the time series.
 fn record_best(
     s: &Scenario,
     morph: &dhm::Morphology,
     genome: &[f64],
     path: &Path,
-) -> Result<(), String> {
+) -> Result<crate::activity::series::TimeSeries, String> {
     let params = params_from_genome(s, genome);
     crate::recording::evaluate_and_record(s, morph, &params, true, Some(path))
-        .map(|_| ())
-        .map_err(|e| e.to_string())
+        .map_err(|e| e.to_string())?
+        .series
+        .ok_or_else(|| "the evaluation kept no time series".to_string())
 }

@@ -13,6 +13,7 @@ mod svg;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
+use crate::activity::series::TimeSeries;
 use crate::campaign::{RESOLVED_SCENARIO, read_run_dir};
 use crate::outputs::{OutputError, write_atomic};
 use crate::results::{CampaignResults, Status};
@@ -111,6 +112,7 @@ pub fn report_html(
     scenario: &Scenario,
     progress: Progress,
     recordings: &[String],
+    series: &str,
 ) -> String {
     let counts = |s: Status| {
         results
@@ -194,7 +196,10 @@ pub fn report_html(
         "<section id=\"parameters\"><h2>Parameter maps</h2><p class=\"muted\">The best behaviour's value of each optimised parameter, per morphology (same layout as the map; dark blue: bottom of its range, yellow: top).</p>{}</section>",
         svg::parameter_maps(results)
     );
-    let _ = write!(h, "<section id=\"recordings\"><h2>Recordings</h2>");
+    let _ = write!(
+        h,
+        "<section id=\"recordings\"><h2>Best behaviours: time series and recordings</h2>{series}"
+    );
     if recordings.is_empty() {
         let _ = write!(
             h,
@@ -215,6 +220,105 @@ pub fn report_html(
         "</section><script type=\"application/json\" id=\"wsm-data\">{}</script><script>{SCRIPT}</script></body></html>",
         data_json(results)
     );
+    h
+}
+
+/// Columns of a best behaviour's series CSV ([`write_series_csv`]).
+pub const SERIES_COLUMNS: [&str; 6] = [
+    "t",
+    "back_flexion_deg",
+    "com_margin_m",
+    "lumbar_flexion_torque_ratio",
+    "tracking_error_m",
+    "belt_force_n",
+];
+
+/// The series CSV next to recording `stem.mcap`: `stem_series.csv`.
+pub fn series_file(stem: &str) -> String {
+    format!("{stem}_series.csv")
+}
+
+/// Writes the time series the report draws (back flexion, CoM margin, lumbar flexion
+/// torque / capacity, tracking error, belt force; [`SERIES_COLUMNS`]), atomically.
+pub fn write_series_csv(ts: &TimeSeries, path: &Path) -> Result<(), OutputError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(SERIES_COLUMNS)?;
+    for k in 0..ts.t.len() {
+        let at = |v: &[f64]| v.get(k).copied().unwrap_or(f64::NAN).to_string();
+        w.write_record([
+            ts.t[k].to_string(),
+            at(&ts.back_flexion),
+            at(&ts.com_margin),
+            ts.lumbar.get(k).map_or(f64::NAN, |l| l[0]).to_string(),
+            at(&ts.tracking_error),
+            at(&ts.belt_force),
+        ])?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| OutputError::Invalid(e.to_string()))?;
+    write_atomic(path, &bytes)
+}
+
+/// Reads a series CSV back: one column per [`SERIES_COLUMNS`] entry.
+fn read_series_csv(path: &Path) -> Option<Vec<Vec<f64>>> {
+    let mut r = csv::Reader::from_path(path).ok()?;
+    let mut cols = vec![Vec::new(); SERIES_COLUMNS.len()];
+    for rec in r.records() {
+        let rec = rec.ok()?;
+        for (c, v) in cols.iter_mut().zip(rec.iter()) {
+            c.push(v.parse().unwrap_or(f64::NAN));
+        }
+    }
+    Some(cols)
+}
+
+/// The time-series figures of the best behaviours recorded in `dir` (one row of plots
+/// per recording that has its series CSV).
+fn series_section(dir: &Path, recordings: &[String]) -> String {
+    let mut h = String::new();
+    for r in recordings {
+        let name = Path::new(r)
+            .file_name()
+            .map_or(r.clone(), |n| n.to_string_lossy().to_string());
+        let stem = name.trim_end_matches(".mcap");
+        let Some(cols) = read_series_csv(&dir.join(series_file(stem))) else {
+            continue;
+        };
+        let pts = |c: usize| -> Vec<(f64, f64)> {
+            cols[0]
+                .iter()
+                .copied()
+                .zip(cols[c].iter().copied())
+                .collect()
+        };
+        let _ = write!(
+            h,
+            "<div class=\"series\" data-recording=\"{0}\"><h3>{0}</h3>{1}{2}{3}</div>",
+            svg::escape(stem),
+            svg::line_plot(
+                &format!("{stem}-back-flexion"),
+                "back flexion [deg]",
+                "t [s]",
+                &pts(1),
+                None
+            ),
+            svg::line_plot(
+                &format!("{stem}-com-margin"),
+                "CoM margin to the front of the support [m]",
+                "t [s]",
+                &pts(2),
+                None
+            ),
+            svg::line_plot(
+                &format!("{stem}-lumbar"),
+                "lumbar flexion torque / capacity",
+                "t [s]",
+                &pts(3),
+                None
+            ),
+        );
+    }
     h
 }
 
@@ -241,7 +345,14 @@ pub fn write_run_report(
     dir: &Path,
 ) -> Result<PathBuf, OutputError> {
     let path = dir.join(REPORT);
-    let html = report_html(results, scenario, progress, &recordings(dir));
+    let rec = recordings(dir);
+    let html = report_html(
+        results,
+        scenario,
+        progress,
+        &rec,
+        &series_section(dir, &rec),
+    );
     write_atomic(&path, html.as_bytes())?;
     Ok(path)
 }
@@ -276,7 +387,8 @@ pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputErr
         .into_iter()
         .map(|n| relative(&dir.join(&n), base))
         .collect();
-    let html = report_html(&run.results, &scenario, progress, &links);
+    let series = series_section(dir, &recordings(dir));
+    let html = report_html(&run.results, &scenario, progress, &links, &series);
     write_atomic(&out, html.as_bytes())?;
     Ok(out)
 }
