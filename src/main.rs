@@ -170,11 +170,14 @@ enum Command {
         quiet: bool,
     },
     /// Write the campaign report of a run directory: one self-contained HTML file (map
-    /// with the numbers of every cell, curves, parameter maps, workstation, recordings).
+    /// with the numbers of every cell, curves, parameter maps, workstation, recordings);
+    /// with two run directories, their comparison.
     Report {
         /// Run directory.
         run_dir: PathBuf,
-        /// The HTML file to write (default RUN_DIR/report.html).
+        /// A second run directory on the same grid: write their comparison instead.
+        other: Option<PathBuf>,
+        /// The HTML file to write (default RUN_DIR/report.html, or OTHER/compare.html).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -301,9 +304,19 @@ fn run(cli: Cli) -> Result<(), String> {
             out,
             quiet,
         } => commands::sweep(&scenario, &set, evaluations, seed, threads, out, !quiet),
-        Command::Report { run_dir, out } => {
-            let path = wsm_core::report::write_report(&run_dir, out.as_deref())
-                .map_err(|e| e.to_string())?;
+        Command::Report {
+            run_dir,
+            other,
+            out,
+        } => {
+            let path = match other {
+                None => wsm_core::report::write_report(&run_dir, out.as_deref()),
+                Some(b) => {
+                    let out = out.unwrap_or_else(|| b.join("compare.html"));
+                    wsm_core::report::write_comparison_report(&run_dir, &b, &out)
+                }
+            }
+            .map_err(|e| e.to_string())?;
             println!("report written to {}", path.display());
             Ok(())
         }

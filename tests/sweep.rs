@@ -87,6 +87,21 @@ fn a_tiny_sweep_writes_its_report_warm_starts_and_continues() {
     assert!(html.contains("id=\"verdict\"") && html.contains("id=\"sweep-fail-rate\""));
     assert_eq!(html.matches("class=\"suitability-map\"").count(), 2);
     assert_eq!(html.matches("<rect class=\"cell ").count(), 8);
+    // `wsm report A B`: the two depths compared on one page, the differing verdicts listed.
+    let cmp = out.join("compare.html");
+    wsm_core::report::write_comparison_report(&points[0].dir, &points[1].dir, &cmp).unwrap();
+    let page = std::fs::read_to_string(&cmp).unwrap();
+    assert_eq!(page.matches("<rect class=\"cell ").count(), 8);
+    let differ = points[0]
+        .results
+        .morphologies
+        .iter()
+        .zip(&points[1].results.morphologies)
+        .filter(|(a, b)| a.status != b.status)
+        .count();
+    let table = &page[page.find("id=\"differences\"").unwrap()..];
+    let table = &table[..table.find("</table>").unwrap()];
+    assert_eq!(table.matches("<tr><td>").count(), differ);
     // The same sweep again: nothing evaluated, the same results.
     let before = std::fs::read(points[1].dir.join("evaluations.csv")).unwrap();
     let again = run_sweep(&spec, &out, 0, false, |_, _, _| {}).unwrap();

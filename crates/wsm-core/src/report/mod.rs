@@ -403,3 +403,65 @@ fn relative(path: &Path, base: &Path) -> String {
         .map(|r| r.to_string_lossy().to_string())
         .unwrap_or_else(|_| path.to_string_lossy().to_string())
 }
+
+/// The comparison of two run directories on the same grid as one self-contained HTML page
+/// (`wsm report RUN_A RUN_B`): the text summary of `wsm compare`, both maps side by side
+/// (hovering a cell shows both verdicts), the morphologies whose verdict differs, and both
+/// fail-rate curves. Written to `out`.
+pub fn write_comparison_report(a: &Path, b: &Path, out: &Path) -> Result<PathBuf, OutputError> {
+    let ra = read_run_dir(a)?.results;
+    let rb = read_run_dir(b)?.results;
+    let summary = crate::outputs::compare_summary(&ra, &rb)?;
+    let mut h = String::new();
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wsm comparison</title><style>{STYLE}</style></head><body><h1>Comparison</h1><pre id=\"summary\">{}</pre>",
+        svg::escape(&summary)
+    );
+    for (tag, dir, r) in [("A", a, &ra), ("B", b, &rb)] {
+        let _ = write!(
+            h,
+            "<figure><figcaption>{tag}: {} · {} ({})</figcaption>{}</figure>",
+            svg::escape(&r.scenario),
+            svg::escape(&r.algorithm),
+            svg::escape(&dir.display().to_string()),
+            svg::suitability_map(r, &format!("map-{tag}"))
+        );
+    }
+    let _ = write!(
+        h,
+        "<h2>Morphologies whose verdict differs</h2><table id=\"differences\"><tr><th>stature [m]</th><th>BMI</th><th>A</th><th>B</th><th>f_suit A</th><th>f_suit B</th></tr>"
+    );
+    for (x, y) in ra.morphologies.iter().zip(&rb.morphologies) {
+        if x.status != y.status {
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                svg::num(x.height_m),
+                svg::num(x.bmi),
+                x.status.as_str(),
+                y.status.as_str(),
+                svg::num(x.f_suit),
+                svg::num(y.f_suit)
+            );
+        }
+    }
+    h.push_str("</table><h2>Fail rate</h2>");
+    for (tag, r) in [("A", &ra), ("B", &rb)] {
+        let pts: Vec<(f64, f64)> = r
+            .curve
+            .iter()
+            .map(|p| (p.evaluations as f64, p.fail_rate))
+            .collect();
+        h.push_str(&svg::line_plot(
+            &format!("fail-rate-{tag}"),
+            &format!("{tag}: fail rate"),
+            "evaluations",
+            &pts,
+            Some((0.0, 1.0)),
+        ));
+    }
+    h.push_str("</body></html>\n");
+    write_atomic(out, h.as_bytes())?;
+    Ok(out.to_path_buf())
+}
