@@ -40,43 +40,10 @@ fn params(method: QpMethod, warm: bool) -> ControllerParams {
     params
 }
 
-/// The whole reach from rest: (controller time of all steps [ms], mean iterations).
-fn reach(warm: bool) -> (f64, f64) {
-    let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
-    let mut data = Data::new(&model);
-    let mut q = model.neutral.clone();
-    let mut v = DVector::zeros(model.nv());
-    compute_all_terms(&model, &mut data, &q, &v);
-    let mut plant = ContactPlant::new(&model, DT).unwrap();
-    plant.fix_feet_here(&model, &data);
-    let mut ctrl = Controller::new(&model, params(QpMethod::DualActiveSet, warm)).unwrap();
-    let grip = model.frame_id("right_grip").unwrap();
-    let start = dhm::frame_placement(&model, &data, grip);
-    let mut end = start;
-    end.translation.vector += Vector3::new(0.35, 0.0, 0.10);
-    let traj = MinJerk {
-        start,
-        end,
-        duration: 1.5,
-    };
-    ctrl.set_gaze_target(Some(end.translation.vector));
-    let (mut time, mut iters) = (0.0, 0u64);
-    let steps = 750;
-    for i in 0..steps {
-        ctrl.set_hand_reference(Some(traj.sample(i as f64 * DT)));
-        compute_all_terms(&model, &mut data, &q, &v);
-        let t0 = Instant::now();
-        let out = ctrl.step(&model, &data, &q, &v).expect("step");
-        time += t0.elapsed().as_secs_f64() * 1e3;
-        iters += u64::from(out.iterations);
-        plant
-            .step(&model, &data, &mut q, &mut v, &out.tau)
-            .expect("plant");
-    }
-    (time, iters as f64 / steps as f64)
-}
-
-fn mid_reach(method: QpMethod, warm: bool) -> MidReach {
+/// Runs `steps` control steps of the reach from rest (1.75 m / BMI 24 human, feet fixed
+/// by the contact plant); returns the state after them, the hand's trajectory, and the
+/// controller time of the steps [ms] and their active-set changes.
+fn reach(method: QpMethod, warm: bool, steps: usize) -> (MidReach, MinJerk, f64, u64) {
     let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
     let mut data = Data::new(&model);
     let mut q = model.neutral.clone();
@@ -95,23 +62,34 @@ fn mid_reach(method: QpMethod, warm: bool) -> MidReach {
         duration: 1.5,
     };
     ctrl.set_gaze_target(Some(end.translation.vector));
-    for i in 0..375 {
+    let (mut time, mut iters) = (0.0, 0u64);
+    for i in 0..steps {
         ctrl.set_hand_reference(Some(traj.sample(i as f64 * DT)));
         compute_all_terms(&model, &mut data, &q, &v);
+        let t0 = Instant::now();
         let out = ctrl.step(&model, &data, &q, &v).expect("step");
+        time += t0.elapsed().as_secs_f64() * 1e3;
+        iters += u64::from(out.iterations);
         plant
             .step(&model, &data, &mut q, &mut v, &out.tau)
             .expect("plant");
     }
-    ctrl.set_hand_reference(Some(traj.sample(0.75)));
-    compute_all_terms(&model, &mut data, &q, &v);
-    MidReach {
+    let state = MidReach {
         model,
         data,
         q,
         v,
         ctrl,
-    }
+    };
+    (state, traj, time, iters)
+}
+
+/// The state 0.75 s into the reach, with the reference of that instant set.
+fn mid_reach(method: QpMethod, warm: bool) -> MidReach {
+    let (mut s, traj, _, _) = reach(method, warm, 375);
+    s.ctrl.set_hand_reference(Some(traj.sample(0.75)));
+    compute_all_terms(&s.model, &mut s.data, &s.q, &s.v);
+    s
 }
 
 fn percentile(xs: &mut [f64], p: f64) -> f64 {
@@ -196,9 +174,9 @@ fn qp_step(c: &mut Criterion) {
     let mut mean_iters = [0.0; 2];
     for _ in 0..5 {
         for (k, warm) in [true, false].into_iter().enumerate() {
-            let (t, it) = reach(warm);
+            let (_, _, t, it) = reach(QpMethod::DualActiveSet, warm, 750);
             runs[k].push(t);
-            mean_iters[k] = it;
+            mean_iters[k] = it as f64 / 750.0;
         }
     }
     for (k, name) in ["warm", "cold"].into_iter().enumerate() {

@@ -106,7 +106,8 @@ fn data_json(r: &CampaignResults) -> String {
 }
 
 /// The report's HTML for `results` of a campaign of `scenario`; `recordings` are file
-/// names (relative to the report) of MCAP recordings to link.
+/// names (relative to the report) of MCAP recordings to link, `series` the HTML of their
+/// time-series figures.
 pub fn report_html(
     results: &CampaignResults,
     scenario: &Scenario,
@@ -114,6 +115,21 @@ pub fn report_html(
     recordings: &[String],
     series: &str,
 ) -> String {
+    let mut h = String::new();
+    header(&mut h, results, scenario, progress);
+    map_sections(&mut h, results, scenario);
+    curve_sections(&mut h, results);
+    recording_section(&mut h, recordings, series);
+    let _ = writeln!(
+        h,
+        "<script type=\"application/json\" id=\"wsm-data\">{}</script><script>{SCRIPT}</script></body></html>",
+        data_json(results)
+    );
+    h
+}
+
+/// Title, scenario and the summary line.
+fn header(h: &mut String, results: &CampaignResults, scenario: &Scenario, progress: Progress) {
     let counts = |s: Status| {
         results
             .morphologies
@@ -122,7 +138,6 @@ pub fn report_html(
             .count()
     };
     let n = results.morphologies.len();
-    let mut h = String::new();
     let title = format!("wsm report: {}", results.scenario);
     let _ = write!(
         h,
@@ -153,6 +168,10 @@ pub fn report_html(
         svg::escape(&results.algorithm),
         progress.evaluations,
     );
+}
+
+/// The workstation views and the suitability map with its details panel.
+fn map_sections(h: &mut String, results: &CampaignResults, scenario: &Scenario) {
     let _ = write!(
         h,
         "<section id=\"workstation\"><h2>Workstation</h2>{}<p class=\"muted\">Belt grey, panel brown, holes red, tool blue on its holder (light blue); dashed green: where the feet midpoint may stand (Table I ranges).</p></section>",
@@ -163,6 +182,10 @@ pub fn report_html(
         "<section id=\"map\"><h2>Suitability map</h2><div class=\"legend\"><span style=\"background:#41ab5d\"></span>suitable (darker: more effort f_ergo)<span style=\"background:#ef3b2c\"></span>inaccurate (darker: farther from C_perf)<span style=\"background:#5f0c0c\"></span>terminated<span style=\"background:#afafaf\"></span>not evaluated</div>{}<div id=\"details\"><p class=\"muted\">Hover or click a cell for its numbers.</p></div><p class=\"muted\">A verdict is the best found with the evaluations spent, not a proof: a suitable cell is a behaviour that can be replayed; an inaccurate or terminated cell may still turn suitable with more search.</p></section>",
         svg::suitability_map(results, "suitability-map")
     );
+}
+
+/// The convergence curves and the parameter maps.
+fn curve_sections(h: &mut String, results: &CampaignResults) {
     let fail: Vec<(f64, f64)> = results
         .curve
         .iter()
@@ -196,6 +219,10 @@ pub fn report_html(
         "<section id=\"parameters\"><h2>Parameter maps</h2><p class=\"muted\">The best behaviour's value of each optimised parameter, per morphology (same layout as the map; dark blue: bottom of its range, yellow: top).</p>{}</section>",
         svg::parameter_maps(results)
     );
+}
+
+/// The best behaviours' time series and the recording links.
+fn recording_section(h: &mut String, recordings: &[String], series: &str) {
     let _ = write!(
         h,
         "<section id=\"recordings\"><h2>Best behaviours: time series and recordings</h2>{series}"
@@ -215,12 +242,7 @@ pub fn report_html(
             "</ul><p class=\"muted\">MCAP files of the best behaviours: open one in Foxglove (app.foxglove.dev or the desktop app: Open local file), add a 3D panel with display frame <code>world</code>, and plot panels for the joint and cost series.</p>"
         );
     }
-    let _ = writeln!(
-        h,
-        "</section><script type=\"application/json\" id=\"wsm-data\">{}</script><script>{SCRIPT}</script></body></html>",
-        data_json(results)
-    );
-    h
+    h.push_str("</section>");
 }
 
 /// Columns of a best behaviour's series CSV ([`write_series_csv`]).
