@@ -105,13 +105,17 @@ fn a_small_real_campaign_writes_every_output() {
     let mut lines = series.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "t,back_flexion_deg,com_margin_m,lumbar_flexion_torque_ratio,tracking_error_m,belt_force_n"
+        "t,back_flexion_deg,com_margin_m,lumbar_flexion_torque_ratio,tracking_error_m,belt_force_n,reba"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
     assert!(rows.len() > 10);
     assert!(rows.iter().all(|r| r[1].abs() < 120.0 && r[2].abs() < 1.0));
+    // REBA of every sample within the method's 1–15, and standing at rest before the reach
+    // (the first sample) scores low.
+    assert!(rows.iter().all(|r| (1.0..=15.0).contains(&r[6])));
+    assert!(rows[0][6] <= 3.0, "REBA at rest {}", rows[0][6]);
     assert!(html.contains("id=\"best_middle-back-flexion\""));
     // The resolved scenario reads back to the scenario as run.
     let resolved = Scenario::from_file(&dir.join("resolved_scenario.toml")).unwrap();

@@ -158,7 +158,7 @@ def test_the_report_in_a_browser(run_dir):
         links = b.js("Array.from(document.querySelectorAll('#recordings a'))"
                      ".map(a => a.getAttribute('href'))")
         assert links == ["best_middle.mcap"] and (run_dir / links[0]).is_file()
-        for plot in ("back-flexion", "com-margin", "lumbar"):
+        for plot in ("back-flexion", "com-margin", "lumbar", "reba"):
             n = b.js(f"document.querySelectorAll('#best_middle-{plot} polyline').length")
             assert n == 1, plot
         summary = b.js("document.getElementById('summary').innerText")

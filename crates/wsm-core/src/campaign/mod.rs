@@ -595,7 +595,7 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
             Ok(series) => {
                 files.push(path);
                 let csv = dir.join(crate::report::series_file(&format!("best_{which}")));
-                match crate::report::write_series_csv(&series, &csv) {
+                match crate::report::write_series_csv(&series, s.tool.mass, &csv) {
                     Ok(()) => files.push(csv),
                     Err(e) => failures.push(format!("{}: {e}", csv.display())),
                 }

@@ -246,13 +246,14 @@ fn recording_section(h: &mut String, recordings: &[String], series: &str) {
 }
 
 /// Columns of a best behaviour's series CSV ([`write_series_csv`]).
-pub const SERIES_COLUMNS: [&str; 6] = [
+pub const SERIES_COLUMNS: [&str; 7] = [
     "t",
     "back_flexion_deg",
     "com_margin_m",
     "lumbar_flexion_torque_ratio",
     "tracking_error_m",
     "belt_force_n",
+    "reba",
 ];
 
 /// The series CSV next to recording `stem.mcap`: `stem_series.csv`.
@@ -261,8 +262,14 @@ pub fn series_file(stem: &str) -> String {
 }
 
 /// Writes the time series the report draws (back flexion, CoM margin, lumbar flexion
-/// torque / capacity, tracking error, belt force; [`SERIES_COLUMNS`]), atomically.
-pub fn write_series_csv(ts: &TimeSeries, path: &Path) -> Result<(), OutputError> {
+/// torque / capacity, tracking error, belt force, and the REBA score of each sample
+/// ([`crate::reba`]) with the tool's mass as load; [`SERIES_COLUMNS`]), atomically.
+pub fn write_series_csv(ts: &TimeSeries, tool_mass: f64, path: &Path) -> Result<(), OutputError> {
+    let task = crate::reba::RebaTask {
+        load_kg: tool_mass,
+        ..crate::reba::RebaTask::default()
+    };
+    let reba = crate::reba::reba_series(ts, &task);
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(SERIES_COLUMNS)?;
     for k in 0..ts.t.len() {
@@ -274,6 +281,7 @@ pub fn write_series_csv(ts: &TimeSeries, path: &Path) -> Result<(), OutputError>
             ts.lumbar.get(k).map_or(f64::NAN, |l| l[0]).to_string(),
             at(&ts.tracking_error),
             at(&ts.belt_force),
+            reba.get(k).map_or("NaN".to_string(), |r| r.to_string()),
         ])?;
     }
     let bytes = w
@@ -314,9 +322,15 @@ fn series_section(dir: &Path, recordings: &[String]) -> String {
                 .zip(cols[c].iter().copied())
                 .collect()
         };
+        let reba: Vec<u8> = cols[6]
+            .iter()
+            .filter(|v| v.is_finite())
+            .map(|&v| v as u8)
+            .collect();
+        let (peak, mean) = crate::reba::peak_and_mean(&cols[0], &reba);
         let _ = write!(
             h,
-            "<div class=\"series\" data-recording=\"{0}\"><h3>{0}</h3>{1}{2}{3}</div>",
+            "<div class=\"series\" data-recording=\"{0}\"><h3>{0}</h3><p class=\"reba\">REBA (Hignett &amp; McAtamney 2000, working arm, tool mass as load): peak {5}, time-weighted mean {6:.2}</p>{1}{2}{3}{4}</div>",
             svg::escape(stem),
             svg::line_plot(
                 &format!("{stem}-back-flexion"),
@@ -339,6 +353,15 @@ fn series_section(dir: &Path, recordings: &[String]) -> String {
                 &pts(3),
                 None
             ),
+            svg::line_plot(
+                &format!("{stem}-reba"),
+                "REBA score",
+                "t [s]",
+                &pts(6),
+                Some((1.0, 15.0))
+            ),
+            peak,
+            mean,
         );
     }
     h
