@@ -110,8 +110,9 @@ enum Command {
         resume: Option<PathBuf>,
         /// Write --out from this run directory as it stands (any campaign, finished or
         /// not: its elites and the evaluations spent so far), without evaluating.
+        /// Repeatable: each morphology then gets the best behaviour any run found.
         #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["scenario", "run_dir", "init_from", "set", "resume"])]
-        from_run: Option<PathBuf>,
+        from_run: Vec<PathBuf>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -255,11 +256,9 @@ fn run(cli: Cli) -> Result<(), String> {
             init_from,
             overrides: commands::parse_overrides(&set)?,
         }),
-        Command::Reference {
-            out,
-            from_run: Some(dir),
-            ..
-        } => commands::reference_from_run(&dir, &out),
+        Command::Reference { out, from_run, .. } if !from_run.is_empty() => {
+            commands::reference_from_runs(&from_run, &out)
+        }
         Command::Reference {
             scenario,
             out,
@@ -271,7 +270,7 @@ fn run(cli: Cli) -> Result<(), String> {
             threads,
             init_from,
             resume,
-            from_run: None,
+            from_run: _,
             quiet,
             set,
         } => commands::reference(commands::ReferenceArgs {
