@@ -100,6 +100,7 @@ fn body_part_bands() {
 /// (posture, task, expected trunk, neck, legs, upper arm, lower arm, wrist, REBA),
 /// the REBA worked by hand through tables A, B and C.
 #[test]
+// long: one table of 16 postures, each with its hand-worked scores.
 fn whole_assessments_equal_the_tables_worked_by_hand() {
     let n = neutral();
     let task = RebaTask::default();
