@@ -316,102 +316,13 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
     reference_from_runs(std::slice::from_ref(&dir), &args.out)
 }
 
-/// The reference rows of one run directory as its checkpoint stands (elites, their
-/// genomes and the evaluations spent per morphology according to `evaluations.csv`),
-/// its scenario, and a line saying how far it got.
-fn rows_of_run(
-    dir: &Path,
-) -> Result<(Vec<wsm_core::reference::ReferenceRow>, Scenario, String), String> {
-    let campaign = wsm_core::campaign::load(dir)?;
-    let state = &campaign.state;
-    let evals = wsm_core::outputs::read_evaluations_csv(&dir.join(wsm_core::campaign::EVALUATIONS))
-        .map_err(|e| e.to_string())?;
-    let results = wsm_core::campaign::results(&campaign);
-    let mut per_task = vec![0u64; results.morphologies.len()];
-    // Rows past the checkpoint belong to evaluations a resume would redo.
-    for e in evals.iter().filter(|e| e.evaluation <= state.evaluations) {
-        if let Some(c) = per_task.get_mut(e.task) {
-            *c += 1;
-        }
-    }
-    let genomes: Vec<Option<Vec<f64>>> = wsm_core::mtme::Optimizer::archive(&state.optimizer)
-        .elites()
-        .iter()
-        .map(|e| e.as_ref().map(|e| e.genome.clone()))
-        .collect();
-    let rows = wsm_core::reference::reference_rows(&results, &genomes, &per_task);
-    let finished = if state.finished {
-        "finished"
-    } else {
-        "not finished"
-    };
-    let line = format!(
-        "{}: {} of {} evaluations, {finished}",
-        dir.display(),
-        state.evaluations,
-        state.budget
-    );
-    Ok((rows, campaign.evaluator.scenario().clone(), line))
-}
-
-/// Whether two scenarios evaluate a behaviour the same way: equal but for the population,
-/// the campaign settings, the seeds and early stop.
-fn same_activity(a: &Scenario, b: &Scenario) -> bool {
-    let mut b = b.clone();
-    b.population = a.population.clone();
-    b.campaign = a.campaign.clone();
-    b.search.seeds = a.search.seeds.clone();
-    b.simulation.stop_when_infeasible = a.simulation.stop_when_infeasible;
-    *a == b
-}
-
 /// `wsm reference --from-run DIR [--from-run DIR …] --out FILE`: the reference rows of run
-/// directories as their checkpoints stand, finished or not. With several, each
-/// morphology's row is the best behaviour any of them found, and its evaluations the sum
-/// over them. A row from a run that stopped hopeless evaluations early
-/// (`simulation.stop_when_infeasible`) is taken only when suitable: its f_suit is then
-/// exact, while an early-stopped inaccurate one would not replay to the end.
+/// directories as their checkpoints stand ([`wsm_core::reference::merge_runs`]).
 pub fn reference_from_runs(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
-    let mut merged: Vec<wsm_core::reference::ReferenceRow> = Vec::new();
-    let mut first: Option<Scenario> = None;
-    for dir in dirs {
-        let (rows, scenario, line) = rows_of_run(dir)?;
+    let (merged, lines) = wsm_core::reference::merge_runs(dirs)?;
+    for line in &lines {
         println!("{line}");
-        match &first {
-            None => first = Some(scenario.clone()),
-            Some(f) if !same_activity(f, &scenario) => {
-                return Err(format!(
-                    "{}: its scenario differs from {}'s beyond the population and the campaign",
-                    dir.display(),
-                    dirs[0].display()
-                ));
-            }
-            Some(_) => {}
-        }
-        let early = scenario.simulation.stop_when_infeasible;
-        for r in rows {
-            let usable = !early || r.verdict == wsm_core::results::Status::Suitable;
-            let same = |m: &wsm_core::reference::ReferenceRow| {
-                (m.height_m - r.height_m).abs() < 1e-9 && (m.bmi - r.bmi).abs() < 1e-9
-            };
-            match merged.iter_mut().find(|m| same(m)) {
-                Some(m) => {
-                    let spent = m.evaluations + r.evaluations;
-                    if usable && r.f_suit < m.f_suit {
-                        *m = r;
-                    }
-                    m.evaluations = spent;
-                }
-                None if usable => merged.push(r),
-                None => {}
-            }
-        }
     }
-    merged.sort_by(|a, b| {
-        (a.height_m, a.bmi)
-            .partial_cmp(&(b.height_m, b.bmi))
-            .unwrap()
-    });
     wsm_core::reference::write_reference_csv(&merged, out).map_err(|e| e.to_string())?;
     for r in &merged {
         println!(

@@ -198,3 +198,101 @@ pub fn replay(scenario: &Scenario, row: &ReferenceRow) -> Result<Replay, String>
         f_suit: o.costs.f_suit,
     })
 }
+
+/// The reference rows of run directory `dir` as its checkpoint stands (elites, their
+/// genomes, and the evaluations spent per morphology according to `evaluations.csv` up to
+/// the checkpoint), its scenario, and a line saying how far it got.
+pub fn rows_of_run(dir: &Path) -> Result<(Vec<ReferenceRow>, Scenario, String), String> {
+    let campaign = crate::campaign::load(dir)?;
+    let state = &campaign.state;
+    let evals = crate::outputs::read_evaluations_csv(&dir.join(crate::campaign::EVALUATIONS))
+        .map_err(|e| e.to_string())?;
+    let results = crate::campaign::results(&campaign);
+    let mut per_task = vec![0u64; results.morphologies.len()];
+    // Rows past the checkpoint belong to evaluations a resume would redo.
+    for e in evals.iter().filter(|e| e.evaluation <= state.evaluations) {
+        if let Some(c) = per_task.get_mut(e.task) {
+            *c += 1;
+        }
+    }
+    let genomes: Vec<Option<Vec<f64>>> = mtme::Optimizer::archive(&state.optimizer)
+        .elites()
+        .iter()
+        .map(|e| e.as_ref().map(|e| e.genome.clone()))
+        .collect();
+    let rows = reference_rows(&results, &genomes, &per_task);
+    let line = format!(
+        "{}: {} of {} evaluations, {}",
+        dir.display(),
+        state.evaluations,
+        state.budget,
+        if state.finished {
+            "finished"
+        } else {
+            "not finished"
+        }
+    );
+    Ok((rows, campaign.evaluator.scenario().clone(), line))
+}
+
+/// Whether two scenarios evaluate a behaviour the same way: equal but for the population,
+/// the campaign settings, the seeds and early stop.
+fn same_activity(a: &Scenario, b: &Scenario) -> bool {
+    let mut b = b.clone();
+    b.population = a.population.clone();
+    b.campaign = a.campaign.clone();
+    b.search.seeds = a.search.seeds.clone();
+    b.simulation.stop_when_infeasible = a.simulation.stop_when_infeasible;
+    *a == b
+}
+
+/// The reference rows of several run directories of the same activity: per morphology,
+/// the best behaviour any of them found, with the evaluations summed over them. A row
+/// from a run that stopped hopeless evaluations early (`simulation.stop_when_infeasible`)
+/// is taken only when suitable: its f_suit is then exact, while an early-stopped
+/// inaccurate one would not replay to the end. Returns the rows (by height, then BMI) and
+/// one line per run ([`rows_of_run`]).
+pub fn merge_runs(dirs: &[std::path::PathBuf]) -> Result<(Vec<ReferenceRow>, Vec<String>), String> {
+    let mut merged: Vec<ReferenceRow> = Vec::new();
+    let mut lines = Vec::new();
+    let mut first: Option<Scenario> = None;
+    for dir in dirs {
+        let (rows, scenario, line) = rows_of_run(dir)?;
+        lines.push(line);
+        match &first {
+            None => first = Some(scenario.clone()),
+            Some(f) if !same_activity(f, &scenario) => {
+                return Err(format!(
+                    "{}: its scenario differs from {}'s beyond the population and the campaign",
+                    dir.display(),
+                    dirs[0].display()
+                ));
+            }
+            Some(_) => {}
+        }
+        let early = scenario.simulation.stop_when_infeasible;
+        for r in rows {
+            let usable = !early || r.verdict == Status::Suitable;
+            let same = |m: &ReferenceRow| {
+                (m.height_m - r.height_m).abs() < 1e-9 && (m.bmi - r.bmi).abs() < 1e-9
+            };
+            match merged.iter_mut().find(|m| same(m)) {
+                Some(m) => {
+                    let spent = m.evaluations + r.evaluations;
+                    if usable && r.f_suit < m.f_suit {
+                        *m = r;
+                    }
+                    m.evaluations = spent;
+                }
+                None if usable => merged.push(r),
+                None => {}
+            }
+        }
+    }
+    merged.sort_by(|a, b| {
+        a.height_m
+            .total_cmp(&b.height_m)
+            .then(a.bmi.total_cmp(&b.bmi))
+    });
+    Ok((merged, lines))
+}

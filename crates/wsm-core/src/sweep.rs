@@ -17,8 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::campaign::{self, Campaign, CampaignConfig};
 use crate::outputs::{OutputError, status_counts, write_atomic};
-use crate::report::{escape, svg_line_plot, svg_suitability_map};
-use crate::results::{CampaignResults, Status};
+use crate::report::{STYLE, escape, svg_line_plot, svg_suitability_map};
+use crate::results::CampaignResults;
 use crate::scenario::Scenario;
 
 /// The largest number of values of a sweep.
@@ -165,7 +165,8 @@ pub fn scenario_at(spec: &SweepSpec, value: f64) -> Result<Scenario, String> {
 }
 
 /// The campaign of value `i`: kept when finished, resumed when interrupted, else run,
-/// warm-started from `previous` (the run directory of value `i − 1`).
+/// warm-started from `previous` (the run directory of value `i − 1`). The flag says
+/// whether it evaluated anything now (its outputs are then to be written).
 fn campaign_of(
     spec: &SweepSpec,
     i: usize,
@@ -173,13 +174,13 @@ fn campaign_of(
     previous: Option<&Path>,
     threads: usize,
     progress: bool,
-) -> Result<Campaign, String> {
+) -> Result<(Campaign, bool), String> {
     if dir.join(campaign::CHECKPOINT).exists() {
         let c = campaign::load(dir)?;
         return if c.state.finished {
-            Ok(c)
+            Ok((c, false))
         } else {
-            campaign::resume(dir, threads, progress)
+            campaign::resume(dir, threads, progress).map(|c| (c, true))
         };
     }
     let scenario = scenario_at(spec, spec.axis.values[i])?;
@@ -193,7 +194,7 @@ fn campaign_of(
     config.threads = threads;
     config.progress = progress;
     config.init_from = previous.map(Path::to_path_buf);
-    campaign::run(scenario, &config, dir)
+    campaign::run(scenario, &config, dir).map(|c| (c, true))
 }
 
 /// Runs (or continues) the sweep `spec` in directory `out`, then writes `sweep.csv` and
@@ -210,10 +211,14 @@ pub fn run_sweep(
     let mut previous: Option<PathBuf> = None;
     for i in 0..spec.axis.values.len() {
         let dir = out.join(run_dir_name(i, &spec.axis));
-        let c = campaign_of(spec, i, &dir, previous.as_deref(), threads, progress)?;
-        let written = campaign::write_outputs(&c, &dir);
-        for f in &written.failures {
-            eprintln!("warning: output skipped: {f}");
+        let (c, ran) = campaign_of(spec, i, &dir, previous.as_deref(), threads, progress)?;
+        // A kept campaign's outputs are there already (the report is written last), so
+        // its recordings are not simulated again.
+        if ran || !dir.join(crate::report::REPORT).exists() {
+            let written = campaign::write_outputs(&c, &dir);
+            for f in &written.failures {
+                eprintln!("warning: output skipped: {f}");
+            }
         }
         if let Some(e) = &c.state.checkpoint_error {
             return Err(format!("{}: checkpoint not written: {e}", dir.display()));
@@ -237,15 +242,10 @@ pub fn run_sweep(
     Ok(points)
 }
 
-/// Fraction of the morphologies that are not suitable.
+/// Fraction of the morphologies that are not suitable (not evaluated ones included).
 pub fn fail_rate(r: &CampaignResults) -> f64 {
-    let n = r.morphologies.len().max(1);
-    let ok = r
-        .morphologies
-        .iter()
-        .filter(|m| m.status == Status::Suitable)
-        .count();
-    1.0 - ok as f64 / n as f64
+    let c = status_counts(r);
+    1.0 - c.suitable as f64 / c.total().max(1) as f64
 }
 
 /// The values at which every morphology can do the job (fail rate 0).
@@ -304,7 +304,7 @@ pub fn sweep_html(spec: &SweepSpec, points: &[SweepPoint]) -> String {
     let mut h = String::new();
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wsm sweep: {0}</title><style>body {{ font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 72em; }} figure {{ display: inline-block; margin: 0.5em; vertical-align: top; }} figcaption {{ text-align: center; }} td, th {{ padding: 2px 8px; border-bottom: 1px solid #ddd; }} svg text {{ font-size: 11px; }} .frame {{ fill: none; stroke: #999; }} .curve {{ fill: none; stroke: #1f5fd7; stroke-width: 2; }} .point {{ fill: #1f5fd7; }} .cell {{ stroke: #fff; }}</style></head><body><h1>Sweep of <code>{0}</code></h1>",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wsm sweep: {0}</title><style>{STYLE} td, th {{ padding: 2px 8px; border-bottom: 1px solid #ddd; }}</style></head><body><h1>Sweep of <code>{0}</code></h1>",
         escape(key)
     );
     let ok = all_suitable_values(points);

@@ -51,7 +51,8 @@ pub struct Progress {
     pub finished: bool,
 }
 
-const STYLE: &str = r#"
+/// The CSS of the report pages (the run report, comparisons and sweeps).
+pub const STYLE: &str = r#"
 body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 72em; color: #222; }
 h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 0.2em; }
 .summary { font-size: 1.05em; } .muted { color: #666; }
@@ -428,11 +429,9 @@ pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputErr
     };
     let out = out.map_or_else(|| dir.join(REPORT), Path::to_path_buf);
     let base = out.parent().unwrap_or(Path::new("."));
-    let links: Vec<String> = recordings(dir)
-        .into_iter()
-        .map(|n| relative(&dir.join(&n), base))
-        .collect();
-    let series = series_section(dir, &recordings(dir));
+    let rec = recordings(dir);
+    let links: Vec<String> = rec.iter().map(|n| relative(&dir.join(n), base)).collect();
+    let series = series_section(dir, &rec);
     let html = report_html(&run.results, &scenario, progress, &links, &series);
     write_atomic(&out, html.as_bytes())?;
     Ok(out)
