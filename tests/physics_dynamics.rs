@@ -38,23 +38,6 @@ fn check(joint_model: JointModel, v_scale: f64, dt: f64, tol: f64) {
             let mut tau = DVector::zeros(model.nv());
             tau.rows_mut(6, 46).copy_from(&tau_a);
             let a_dhm = forward_dynamics(&model, &mut data, &q, &v, &tau).unwrap();
-            if std::env::var("LOCKTOES").is_ok() {
-                let d = &a_rapier - &a_dhm;
-                let mut idx: Vec<usize> = (0..d.len()).collect();
-                idx.sort_by(|a, b| d[*b].abs().partial_cmp(&d[*a].abs()).unwrap());
-                for &j in &idx[..5] {
-                    eprintln!(
-                        "{} rapier {:.3} dhm {:.3}",
-                        if j < 6 {
-                            format!("root{j}")
-                        } else {
-                            model.dofs[j - 6].name.clone()
-                        },
-                        a_rapier[j],
-                        a_dhm[j]
-                    );
-                }
-            }
             let e = rel_error(&a_rapier, &a_dhm);
             worst = worst.max(e);
             assert!(

@@ -12,6 +12,7 @@ fn scenario(speedups: bool) -> Scenario {
     s.simulation.single_dynamics_pass = speedups;
     s.controller.solver.fast_rotations = speedups;
     s.controller.solver.reuse_factorizations = speedups;
+    s.simulation.physics.merge_locked_links = speedups;
     s
 }
 

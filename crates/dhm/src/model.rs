@@ -33,6 +33,17 @@ impl Inertia {
         }
     }
 
+    /// The same inertia expressed in another frame: `by` maps this inertia's frame into
+    /// the new one (centre of mass moved, rotational inertia rotated).
+    pub fn transformed(&self, by: &Isometry3<f64>) -> Inertia {
+        let r = by.rotation.to_rotation_matrix();
+        Inertia {
+            mass: self.mass,
+            com: by.transform_point(&nalgebra::Point3::from(self.com)).coords,
+            inertia: r.matrix() * self.inertia * r.matrix().transpose(),
+        }
+    }
+
     /// Sum of two inertias expressed in the same frame (parallel-axis theorem).
     pub fn combine(&self, other: &Inertia) -> Inertia {
         let m = self.mass + other.mass;

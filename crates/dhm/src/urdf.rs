@@ -202,15 +202,6 @@ fn link_inertia(l: &urdf_rs::Link) -> Inertia {
     }
 }
 
-fn transformed(i: &Inertia, by: &Isometry3<f64>) -> Inertia {
-    let r = by.rotation.to_rotation_matrix();
-    Inertia {
-        mass: i.mass,
-        com: by * nalgebra::Point3::from(i.com).coords,
-        inertia: r.matrix() * i.inertia * r.matrix().transpose(),
-    }
-}
-
 /// The one root link of the tree (the link that is no joint's child).
 fn single_root(robot: &Robot) -> Result<&urdf_rs::Link, UrdfError> {
     let is_child: std::collections::HashSet<&str> =
@@ -283,7 +274,7 @@ fn child_joints<'a>(
 /// Merges the child of a fixed joint into model link `mlink`: its mass properties are
 /// added to the link's, and it becomes a frame at `placement`.
 fn merge_fixed(model: &mut Model, child: &urdf_rs::Link, mlink: usize, placement: Isometry3<f64>) {
-    let inertia = transformed(&link_inertia(child), &placement);
+    let inertia = link_inertia(child).transformed(&placement);
     model.links[mlink].inertia = model.links[mlink].inertia.combine(&inertia);
     model.frames.push(Frame {
         name: child.name.clone(),

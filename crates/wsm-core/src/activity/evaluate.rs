@@ -305,12 +305,6 @@ impl Run<'_> {
             )
         })?;
         let v0 = DVector::zeros(model.nv());
-        let mut physics = add_workstation(
-            WorldBuilder::new(model, s.simulation.physics.clone()).state(&q0, &v0),
-            s,
-        )
-        .build()
-        .map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
         let locked =
             s.simulation
                 .locked_dofs
@@ -321,9 +315,14 @@ impl Run<'_> {
                     })
                 })
                 .collect::<Result<Vec<_>, _>>()?;
-        physics
-            .lock_dofs(&locked)
-            .map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
+        let physics = add_workstation(
+            WorldBuilder::new(model, s.simulation.physics.clone())
+                .state(&q0, &v0)
+                .lock(&locked),
+            s,
+        )
+        .build()
+        .map_err(|e| end(Termination::Numerical, 0.0, e.to_string()))?;
         let conveyor = physics
             .object_id("conveyor")
             .expect("the workstation has a conveyor");

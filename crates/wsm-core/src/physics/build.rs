@@ -90,6 +90,7 @@ pub struct WorldBuilder<'a> {
     v0: DVector<f64>,
     statics: Vec<StaticBox>,
     tool: Option<ToolSpec>,
+    locked: Vec<usize>,
 }
 
 impl<'a> WorldBuilder<'a> {
@@ -102,6 +103,7 @@ impl<'a> WorldBuilder<'a> {
             v0: DVector::zeros(model.nv()),
             statics: Vec::new(),
             tool: None,
+            locked: Vec::new(),
         }
     }
 
@@ -164,6 +166,17 @@ impl<'a> WorldBuilder<'a> {
         self
     }
 
+    /// Actuated DoFs (dhm indices) locked for the whole simulation at their initial angle:
+    /// they transmit every load rigidly and ignore their torques. With
+    /// [`PhysicsSettings::merge_locked_links`] (the default) each one's link is welded to its
+    /// parent's body: no Rapier link, the same dynamics, fewer links to assemble; otherwise
+    /// its joint is kinematic ([`PhysicsHuman::lock_dofs`]). Only DoFs simulated as their own
+    /// revolute joint can be locked (the toes, elbows, knees…).
+    pub fn lock(mut self, dofs: &[usize]) -> Self {
+        self.locked = dofs.to_vec();
+        self
+    }
+
     /// Builds the world, sets the initial state and runs one zero-dt step (Rapier applies
     /// additional mass properties at the first pipeline step).
     pub fn build(self) -> Result<PhysicsHuman, PhysicsError> {
@@ -182,9 +195,19 @@ impl<'a> WorldBuilder<'a> {
             .iter()
             .map(|b| add_static(&mut world, b, s.friction))
             .collect();
-        let (mut links, link_of_dhm) = add_links(&mut world, model, &self.q0, s)?;
+        let welded: &[usize] = if s.merge_locked_links {
+            &self.locked
+        } else {
+            &[]
+        };
+        let Links {
+            mut links,
+            link_of_dhm,
+            offset,
+            welded,
+        } = add_links(&mut world, model, &self.q0, welded, s)?;
         let (body_link, human_colliders) =
-            add_human_colliders(&mut world, model, &links, &link_of_dhm, s.friction)?;
+            add_human_colliders(&mut world, model, &links, &link_of_dhm, &offset, s.friction)?;
         let feet = [Side::Left, Side::Right].map(|side| feet_bodies(model, side));
         let tool = self
             .tool
@@ -197,12 +220,15 @@ impl<'a> WorldBuilder<'a> {
             mb,
             links,
             link_of_dhm,
+            link_offset: offset,
             body_link,
+            body_links: model.bodies.iter().map(|b| b.link).collect(),
             human_colliders,
             feet,
             body_names: model.bodies.iter().map(|b| b.name.clone()).collect(),
             dof_names: model.dofs.iter().map(|d| d.name.clone()).collect(),
             locked: Vec::new(),
+            welded,
             ground,
             objects,
             tool,
@@ -218,6 +244,7 @@ impl<'a> WorldBuilder<'a> {
         human.world.step();
         human.world.integration_parameters.dt = human.settings.dt;
         human.zero_damping();
+        human.lock_dofs(&self.locked)?;
         Ok(human)
     }
 
@@ -311,15 +338,29 @@ fn joint_of(kind: &LinkKind, placement: &Isometry3<f64>) -> GenericJoint {
     .build()
 }
 
-/// One Rapier body per dhm link (spherical joints merged), posed at configuration `q0`
-/// and jointed to its parent; returns the links and the Rapier link of each dhm link.
-#[allow(clippy::type_complexity)]
+/// The Rapier links of a model: each link's Rapier body and its frame's pose in that body.
+pub(crate) struct Links {
+    /// The Rapier links, parents first.
+    pub links: Vec<RapierLink>,
+    /// dhm link → Rapier link (`None` for the intermediate links of a spherical joint;
+    /// a welded link's is its parent's).
+    pub link_of_dhm: Vec<Option<usize>>,
+    /// dhm link → pose of its frame in its Rapier body's frame (identity unless welded).
+    pub offset: Vec<Isometry3<f64>>,
+    /// Welded DoFs and their angle.
+    pub welded: Vec<(usize, f64)>,
+}
+
+/// One Rapier body per dhm link (spherical joints merged, `welded` DoFs' links merged
+/// into their parent's body at their angle in `q0`), posed at configuration `q0` and
+/// jointed to its parent.
 fn add_links(
     world: &mut PhysicsWorld,
     model: &Model,
     q0: &DVector<f64>,
+    welded: &[usize],
     s: &PhysicsSettings,
-) -> Result<(Vec<RapierLink>, Vec<Option<usize>>), PhysicsError> {
+) -> Result<Links, PhysicsError> {
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, q0);
     let link_pose = |l: usize| {
@@ -329,25 +370,65 @@ fn add_links(
         )
     };
     let spherical = spherical_joints(model, s);
-    let mut links: Vec<RapierLink> = Vec::new();
-    let mut link_of_dhm: Vec<Option<usize>> = vec![None; model.links.len()];
+    // First pass: each dhm link's Rapier link (by index), its offset in that body, and the
+    // mass each Rapier body carries (its own link's and its welded links').
+    let n = model.links.len();
+    let mut kinds: Vec<Option<LinkKind>> = Vec::with_capacity(n);
+    let mut host: Vec<Option<usize>> = vec![None; n];
+    let mut offset = vec![Isometry3::identity(); n];
+    let mut mass: Vec<Inertia> = Vec::new();
+    let mut n_links = 0;
+    let mut welded_angles = Vec::new();
     for (l, mlink) in model.links.iter().enumerate() {
-        let Some(kind) = link_kind(model, &spherical, l) else {
-            continue;
+        let kind = link_kind(model, &spherical, l);
+        let weld = match kind {
+            Some(LinkKind::Revolute { dof, .. }) if welded.contains(&dof) => Some(dof),
+            _ => None,
         };
+        if let Some(dof) = weld {
+            let p = mlink.parent.expect("a DoF's link has a parent");
+            let r = host[p].expect("parents come first");
+            offset[l] = offset[p] * link_pose(p).inv_mul(&link_pose(l));
+            mass[r] = mass[r].combine(&mlink.inertia.transformed(&offset[l]));
+            host[l] = Some(r);
+            welded_angles.push((dof, q0[7 + dof]));
+            kinds.push(None);
+        } else if kind.is_some() {
+            host[l] = Some(n_links);
+            mass.push(mlink.inertia);
+            n_links += 1;
+            kinds.push(kind);
+        } else {
+            kinds.push(None);
+        }
+    }
+    if let Some(&d) = welded
+        .iter()
+        .find(|d| !welded_angles.iter().any(|(w, _)| w == *d))
+    {
+        return Err(PhysicsError::InvalidModel(format!(
+            "DoF {d} is not a revolute joint of its own and cannot be locked"
+        )));
+    }
+    // Second pass: the bodies and joints.
+    let mut links: Vec<RapierLink> = Vec::with_capacity(n_links);
+    for (l, kind) in kinds.into_iter().enumerate() {
+        let Some(kind) = kind else { continue };
         // The joint's first dhm link (placement, parent) and the body's own link.
         let first = match kind {
             LinkKind::Spherical { dofs, .. } => model.dofs[dofs[0]].link,
             _ => l,
         };
-        let placement = model.links[first].placement;
-        let parent = model.links[first]
-            .parent
-            .map(|p| link_of_dhm[p].expect("parents come first"));
+        let dhm_parent = model.links[first].parent;
+        let placement = match dhm_parent {
+            Some(p) => offset[p] * model.links[first].placement,
+            None => model.links[first].placement,
+        };
+        let parent = dhm_parent.map(|p| host[p].expect("parents come first"));
         let body = world.bodies.insert(
             RigidBodyBuilder::dynamic()
                 .pose(convert::pose(&link_pose(l)))
-                .additional_mass_properties(mass_properties(&mlink.inertia))
+                .additional_mass_properties(mass_properties(&mass[links.len()]))
                 .can_sleep(false),
         );
         if let Some(p) = parent {
@@ -356,7 +437,6 @@ fn add_links(
                 .insert(links[p].body, body, joint_of(&kind, &placement), true)
                 .ok_or_else(|| PhysicsError::InvalidModel(format!("cannot joint link {l}")))?;
         }
-        link_of_dhm[l] = Some(links.len());
         links.push(RapierLink {
             body,
             dhm_link: l,
@@ -367,10 +447,16 @@ fn add_links(
             assembly: 0,
         });
     }
-    Ok((links, link_of_dhm))
+    Ok(Links {
+        links,
+        link_of_dhm: host,
+        offset,
+        welded: welded_angles,
+    })
 }
 
-/// The colliders of every body of the model, on its Rapier link; returns each body's
+/// The colliders of every body of the model, on its Rapier link (placed through the
+/// link's offset in that body); returns each body's
 /// Rapier link and the (collider, body) pairs.
 #[allow(clippy::type_complexity)]
 fn add_human_colliders(
@@ -378,6 +464,7 @@ fn add_human_colliders(
     model: &Model,
     links: &[RapierLink],
     link_of_dhm: &[Option<usize>],
+    offset: &[Isometry3<f64>],
     friction: f64,
 ) -> Result<(Vec<usize>, Vec<(ColliderHandle, usize)>), PhysicsError> {
     let mut human_colliders = Vec::new();
@@ -388,6 +475,7 @@ fn add_human_colliders(
         body_link.push(r);
         for cs in &b.collision {
             let builder = collider_builder(cs)
+                .position(convert::pose(&(offset[b.link] * cs.placement)))
                 .density(0.0)
                 .friction(friction)
                 .collision_groups(groups(

@@ -262,6 +262,7 @@ impl PhysicsHuman {
             .body_link
             .get(hand)
             .ok_or_else(|| PhysicsError::Unknown(format!("body {hand}")))?;
+        let in_body = self.link_offset[self.body_dhm_link(hand)] * hand_to_tool;
         let tool = self
             .tool
             .as_mut()
@@ -272,7 +273,7 @@ impl PhysicsHuman {
             ));
         }
         let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
-            .local_frame1(convert::pose(hand_to_tool))
+            .local_frame1(convert::pose(&in_body))
             .contacts_enabled(false)
             .build();
         let hand_body = self.links[r].body;

@@ -78,10 +78,15 @@ pub struct PhysicsHuman {
     pub(crate) settings: PhysicsSettings,
     pub(crate) mb: MultibodyIndex,
     pub(crate) links: Vec<RapierLink>,
-    /// dhm link → Rapier link (None for links merged into a spherical joint).
+    /// dhm link → Rapier link (None for links merged into a spherical joint; a welded
+    /// link's is its parent's).
     pub(crate) link_of_dhm: Vec<Option<usize>>,
+    /// dhm link → pose of its frame in its Rapier body's frame (identity unless welded).
+    pub(crate) link_offset: Vec<Isometry3<f64>>,
     /// dhm body → Rapier link.
     pub(crate) body_link: Vec<usize>,
+    /// dhm body → its dhm link.
+    pub(crate) body_links: Vec<usize>,
     /// Human colliders and their dhm body.
     pub(crate) human_colliders: Vec<(ColliderHandle, usize)>,
     /// dhm bodies of the left and right foot (foot, toes).
@@ -92,6 +97,8 @@ pub struct PhysicsHuman {
     pub(crate) dof_names: Vec<String>,
     /// Multibody links locked by [`PhysicsHuman::lock_dofs`].
     pub(crate) locked: Vec<usize>,
+    /// DoFs welded at build time ([`crate::physics::WorldBuilder::lock`]) and their angle.
+    pub(crate) welded: Vec<(usize, f64)>,
     pub(crate) ground: ColliderHandle,
     pub(crate) objects: Vec<WorldObject>,
     pub(crate) tool: Option<ToolBody>,
@@ -124,7 +131,8 @@ impl PhysicsHuman {
         self.n_dofs
     }
 
-    /// Number of Rapier multibody links of the human (47 revolute, 31 hybrid).
+    /// Number of Rapier multibody links of the human (47 revolute, 31 hybrid, two fewer
+    /// with the toes welded).
     pub fn n_links(&self) -> usize {
         self.links.len()
     }
@@ -176,13 +184,19 @@ impl PhysicsHuman {
     /// the hybrid model merges into a spherical joint).
     pub fn link_pose(&self, link: usize) -> Option<Isometry3<f64>> {
         let r = (*self.link_of_dhm.get(link)?)?;
-        Some(self.rapier_link_pose(r))
+        Some(self.rapier_link_pose(r) * self.link_offset[link])
     }
 
     /// World pose of the frame of dhm body `body` (its link frame, as in dhm's kinematics).
     pub fn body_pose(&self, body: usize) -> Option<Isometry3<f64>> {
         let r = *self.body_link.get(body)?;
-        Some(self.rapier_link_pose(r))
+        let link = self.body_dhm_link(body);
+        Some(self.rapier_link_pose(r) * self.link_offset[link])
+    }
+
+    /// The dhm link of dhm body `body`.
+    pub(crate) fn body_dhm_link(&self, body: usize) -> usize {
+        self.body_links[body]
     }
 
     /// The current state (q ∈ ℝ^{7+n}, ν ∈ ℝ^{6+n}) in dhm conventions, read from the
@@ -227,11 +241,15 @@ impl PhysicsHuman {
                 }
             }
         }
+        for &(dof, angle) in &self.welded {
+            q[7 + dof] = angle;
+        }
         (q, v)
     }
 
     /// Sets the state (q, ν) in dhm conventions: joint coordinates, link poses, colliders
     /// and generalized velocities. Contacts are re-detected at the next [`Self::step`].
+    /// Welded DoFs ([`crate::physics::WorldBuilder::lock`]) keep their angle, whatever q says.
     pub fn set_state(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> Result<(), PhysicsError> {
         if q.len() != 7 + self.n_dofs || v.len() != 6 + self.n_dofs {
             return Err(PhysicsError::InvalidInput(format!(
@@ -487,9 +505,13 @@ impl PhysicsHuman {
     /// current angle with zero rate, so they transmit every load rigidly and ignore their
     /// torques; [`PhysicsHuman::hold_joints`]`(false)` does not release them. Only DoFs
     /// simulated as their own revolute joint can be locked (the toes, elbows, knees…).
+    /// Welded DoFs are locked already.
     pub fn lock_dofs(&mut self, dofs: &[usize]) -> Result<(), PhysicsError> {
         let mut ids = Vec::new();
         for &d in dofs {
+            if self.welded.iter().any(|&(w, _)| w == d) {
+                continue;
+            }
             let l = self
                 .links
                 .iter()
