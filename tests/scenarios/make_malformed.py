@@ -97,6 +97,7 @@ CASES = [
     ("dt_negative", [("dt = 0.002", "dt = -0.002")], "simulation.physics.dt", "dt = -0.002", "outside"),
     ("zero_solver_iterations", [("solver_iterations = 1", "solver_iterations = 0")], "simulation.physics.solver_iterations", "solver_iterations = 0", "outside"),
     ("friction_inf", [("solver_iterations = 1", "solver_iterations = 1\nfriction = inf")], "simulation.physics.friction", "friction = inf", "outside"),
+    ("merge_locked_links_not_bool", [("solver_iterations = 1", "solver_iterations = 1\nmerge_locked_links = 3")], "parse", "merge_locked_links = 3", "expected a boolean"),
     ("locked_dof_unknown", [("contact_settle = 0.1 ", "locked_dofs = [\"left_toe_extension\", \"no_such\"]\ncontact_settle = 0.1 ")], "simulation.locked_dofs[1]", "no_such", "no DoF is named"),
     ("locked_dof_twice", [("contact_settle = 0.1 ", "locked_dofs = [\"left_toe_extension\", \"left_toe_extension\"]\ncontact_settle = 0.1 ")], "simulation.locked_dofs[1]", "locked_dofs", "twice"),
     # --- campaign ---
