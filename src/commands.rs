@@ -137,7 +137,7 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
         Some(dir) => {
             let before = evaluations_in_checkpoint(dir);
             (
-                wsm_core::campaign::resume(dir, args.threads, args.progress)?,
+                wsm_core::campaign::resume_to(dir, args.threads, args.progress, args.evaluations)?,
                 dir.clone(),
                 before,
             )

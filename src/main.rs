@@ -46,7 +46,8 @@ enum Command {
         /// scenario's).
         #[arg(long)]
         algorithm: Option<String>,
-        /// Evaluation budget (default: the scenario's), at least 1.
+        /// Evaluation budget (default: the scenario's), at least 1. With --resume: raise
+        /// the campaign's budget to this many evaluations (a finished campaign goes on).
         #[arg(long, value_parser = at_least_one)]
         evaluations: Option<u64>,
         /// RNG seed (default: the scenario's).
@@ -59,7 +60,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Continue the campaign of this run directory from its checkpoint.
-        #[arg(long, conflicts_with_all = ["scenario", "algorithm", "evaluations", "seed", "out", "init_from", "set"])]
+        #[arg(long, conflicts_with_all = ["scenario", "algorithm", "seed", "out", "init_from", "set"])]
         resume: Option<PathBuf>,
         /// No progress bar.
         #[arg(long)]

@@ -4,7 +4,8 @@
 //! run); a run directory written before REBA was computed (checkpoint, archive and
 //! evaluation log without the REBA fields) reads and resumes; `--record` onto a device or
 //! a named pipe is refused before simulating; the thread count is capped at the machine's
-//! cores.
+//! cores; a finished campaign given a larger budget with `--resume --evaluations` goes on
+//! to the archive of a campaign started with it.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -113,6 +114,42 @@ fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, Strin
         String::from_utf8_lossy(&out.stderr)
     );
     (out.status.success(), text)
+}
+
+#[test]
+fn a_finished_campaign_resumed_with_a_larger_budget_goes_on() {
+    // 4 evaluations end on a batch boundary (the seed batch of the 4 morphologies), so
+    // extending to 6 must give the archive of a campaign started with 6.
+    let (short, clean) = (tmp("short"), tmp("clean6"));
+    assert!(campaign_with(&short, 4, || ()).0);
+    assert!(campaign_with(&clean, 6, || ()).0);
+    let resume = |budget: &str| {
+        wsm()
+            .args([
+                "campaign",
+                "--quiet",
+                "--threads",
+                "2",
+                "--evaluations",
+                budget,
+            ])
+            .arg("--resume")
+            .arg(&short)
+            .output()
+            .unwrap()
+    };
+    let refused = resume("3");
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("the budget can only grow"));
+    assert!(resume("6").status.success());
+    let rows = |d: &Path| std::fs::read_to_string(d.join("evaluations.csv")).unwrap();
+    assert_eq!(rows(&short).lines().count(), 7, "header + 6 evaluations");
+    let archive = |d: &Path| std::fs::read_to_string(d.join("archive.csv")).unwrap();
+    assert_eq!(archive(&short), archive(&clean));
+    for d in [short, clean] {
+        let _ = std::fs::remove_dir_all(&d);
+        let _ = std::fs::remove_file(d.with_extension("toml"));
+    }
 }
 
 #[test]

@@ -157,6 +157,10 @@ impl<M: Meta> Optimizer<M> for AnyOptimizer<M> {
         dispatch!(self, o => o.name())
     }
 
+    fn splits_budget(&self) -> bool {
+        dispatch!(self, o => o.splits_budget())
+    }
+
     fn genome_dim(&self) -> usize {
         dispatch!(self, o => o.genome_dim())
     }

@@ -254,6 +254,40 @@ impl<O> CampaignState<O> {
         Ok((row, report))
     }
 
+    /// Raises the total budget to `budget`, so that a finished (or stopped) campaign goes
+    /// on to that many evaluations when continued. The continuation is the campaign that
+    /// ran to the old budget and then went on: when the old budget cut a batch short, it
+    /// differs from a campaign started with the larger budget (which evaluates that batch
+    /// whole); when the old budget ended on a batch boundary, the two are the same.
+    ///
+    /// # Errors
+    /// [`MtmeError::InvalidConfig`] when `budget` is below the current budget, or when the
+    /// optimiser planned its work from the old budget ([`Optimizer::splits_budget`]).
+    pub fn extend_budget<M: Meta>(&mut self, budget: u64) -> Result<(), MtmeError>
+    where
+        O: Optimizer<M>,
+    {
+        if budget < self.budget {
+            return Err(MtmeError::InvalidConfig(format!(
+                "the budget can only grow: {budget} is below the campaign's {}",
+                self.budget
+            )));
+        }
+        if budget > self.budget && self.optimizer.splits_budget() {
+            return Err(MtmeError::InvalidConfig(format!(
+                "{} split its budget of {} between the tasks when it started; \
+                 run a new campaign for a larger budget",
+                self.optimizer.name(),
+                self.budget
+            )));
+        }
+        if budget > self.evaluations {
+            self.finished = false;
+        }
+        self.budget = budget;
+        Ok(())
+    }
+
     /// A campaign that has not started.
     pub fn new(optimizer: O, budget: u64) -> Self {
         Self::with_seeds(optimizer, budget, Vec::new())

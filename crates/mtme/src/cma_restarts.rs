@@ -209,6 +209,10 @@ impl<M: Meta> CmaRestarts<M> {
 }
 
 impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
+    fn splits_budget(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &'static str {
         "cma-restarts"
     }

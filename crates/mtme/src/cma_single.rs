@@ -104,6 +104,10 @@ impl<M: Meta> CmaSingle<M> {
 }
 
 impl<M: Meta> Optimizer<M> for CmaSingle<M> {
+    fn splits_budget(&self) -> bool {
+        true
+    }
+
     fn name(&self) -> &'static str {
         "cma-single"
     }

@@ -75,6 +75,13 @@ pub trait Optimizer<M: Meta> {
 
     /// Number of evaluations told so far.
     fn evaluations(&self) -> u64;
+
+    /// Whether the optimiser planned its work from the campaign's total budget at
+    /// construction (CMA-single and CMA-restarts split it between tasks), so that a
+    /// campaign running it cannot be given a larger budget later (default false).
+    fn splits_budget(&self) -> bool {
+        false
+    }
 }
 
 /// The batch returned by the last `ask`, awaiting its `tell`.

@@ -448,3 +448,54 @@ fn the_improved_searches_beat_their_baselines_on_the_planar_arm_at_equal_budget(
     assert!(restarts < single, "{restarts} !< {single}");
     assert!(mt < random, "{mt} !< {random}");
 }
+
+#[test]
+fn a_finished_campaign_extended_goes_on_to_the_new_budget() {
+    let arm = PlanarArm::default();
+    let options = CampaignOptions {
+        threads: 2,
+        ..CampaignOptions::default()
+    };
+    for config in [
+        AlgorithmConfig::Mtme(MtmeConfig::default()),
+        AlgorithmConfig::MtCmaMe(MtCmaMeConfig::default()),
+    ] {
+        let run = |budget| {
+            run_campaign(build(&config, &arm, budget, 3), &arm, budget, &options, go).unwrap()
+        };
+        let json = |s: &CampaignState<AnyOptimizer<ArmMeta>>| {
+            serde_json::to_string(s.optimizer.archive()).unwrap()
+        };
+        let long = run(4_000);
+        // Ending on a batch boundary (2 000 = 20 batches of 100): extending equals the
+        // longer campaign, archive and log.
+        let mut short = run(2_000);
+        assert!(short.finished);
+        short.extend_budget(4_000).unwrap();
+        assert!(!short.finished);
+        let extended = continue_campaign(short, &arm, &options, go).unwrap();
+        assert!(extended.finished);
+        assert_eq!(extended.optimizer.evaluations(), 4_000);
+        assert_eq!(json(&extended), json(&long), "{config:?}");
+        assert_eq!(
+            serde_json::to_string(&extended.log).unwrap(),
+            serde_json::to_string(&long.log).unwrap()
+        );
+        // A truncated last batch (2 050): the extension reaches exactly the new budget,
+        // and its first 2 050 evaluations are those of the short campaign.
+        let mut cut = run(2_050);
+        let cut_log = cut.log.clone();
+        cut.extend_budget(4_000).unwrap();
+        let extended = continue_campaign(cut, &arm, &options, go).unwrap();
+        assert_eq!(extended.optimizer.evaluations(), 4_000);
+        assert_eq!(extended.log[..cut_log.len()], cut_log[..]);
+        // The budget never shrinks.
+        let mut done = run(500);
+        assert!(done.extend_budget(499).is_err());
+    }
+    // CMA-single split its budget between the tasks: it cannot be extended.
+    let config = AlgorithmConfig::CmaSingle(CmaSingleConfig::default());
+    let mut s = run_campaign(build(&config, &arm, 500, 3), &arm, 500, &options, go).unwrap();
+    let e = s.extend_budget(1_000).unwrap_err().to_string();
+    assert!(e.contains("split its budget"), "{e}");
+}

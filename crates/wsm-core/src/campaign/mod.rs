@@ -422,10 +422,27 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
 /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
 /// had never stopped.
 pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, String> {
+    resume_to(dir, threads, progress, None)
+}
+
+/// [`resume`], with the budget raised to `budget` evaluations first when given (a
+/// finished campaign then goes on; see `mtme::CampaignState::extend_budget` for how that
+/// compares with a campaign started with the larger budget).
+pub fn resume_to(
+    dir: &Path,
+    threads: usize,
+    progress: bool,
+    budget: Option<u64>,
+) -> Result<Campaign, String> {
     let start = Instant::now();
     let Campaign {
-        evaluator, state, ..
+        evaluator,
+        mut state,
+        ..
     } = load(dir)?;
+    if let Some(b) = budget {
+        state.extend_budget(b).map_err(|e| e.to_string())?;
+    }
     // The evaluations past the checkpoint are regenerated exactly: drop their rows.
     outputs::truncate_evaluations(&dir.join(EVALUATIONS), state.evaluations)
         .map_err(|e| e.to_string())?;
