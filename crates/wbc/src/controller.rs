@@ -119,6 +119,23 @@ pub struct Controller<S: QpSolver = AnyQp> {
     /// The last mass matrix factored and its Cholesky factor
     /// ([`crate::SolverSettings::reuse_factorizations`]).
     mass_factor: Option<(DMatrix<f64>, Cholesky<f64, Dyn>)>,
+    /// Workspaces of a step (sized at the first step; a step allocates only its output).
+    work: Workspace,
+}
+
+/// The scratch vectors of a step.
+#[derive(Default)]
+struct Workspace {
+    /// A task's support, to compare the structure.
+    support: Vec<usize>,
+    /// Σ Jᵀ f over the feet (nv).
+    jt_f: DVector<f64>,
+    /// Dynamics residual (nv).
+    residual: DVector<f64>,
+    /// The locked DoFs, ascending.
+    locked: Vec<usize>,
+    /// Matrices of the velocity estimate.
+    projection: crate::estimation::ProjectionWorkspace,
 }
 
 impl Controller<AnyQp> {
@@ -168,6 +185,7 @@ impl<S: QpSolver> Controller<S> {
             locked: vec![false; model.n_actuated()],
             com_offset: nalgebra::Vector2::zeros(),
             mass_factor: None,
+            work: Workspace::default(),
             params: params.clone(),
         };
         c.set_params(params);
@@ -271,6 +289,7 @@ impl<S: QpSolver> Controller<S> {
                 *l = true;
             }
         }
+        self.work.locked = (0..self.locked.len()).filter(|&j| self.locked[j]).collect();
     }
 
     /// Whether a foot is in contact.
@@ -289,25 +308,22 @@ impl<S: QpSolver> Controller<S> {
         data: &Data,
         v: &DVector<f64>,
     ) -> Result<DVector<f64>, WbcError> {
-        let frames: Vec<FrameId> = self
-            .contacts
-            .iter()
-            .filter(|c| c.active)
-            .map(|c| c.frame)
-            .collect();
-        let locked: Vec<usize> = (0..self.locked.len()).filter(|&j| self.locked[j]).collect();
-        let chol = self.mass_factor(&data.mass_matrix)?;
-        crate::estimation::contact_consistent_velocity_with(model, data, chol, &frames, &locked, v)
-    }
-
-    /// The Cholesky factor of `mass`: the cached one when `mass` is the matrix it was
-    /// computed for and `solver.reuse_factorizations` is on (the velocity estimate and the
-    /// polishing of one step factor the same M), else a new one.
-    fn mass_factor(&mut self, mass: &DMatrix<f64>) -> Result<&Cholesky<f64, Dyn>, WbcError> {
-        mass_factor(
-            &mut self.mass_factor,
-            self.params.solver.reuse_factorizations,
-            mass,
+        let mut frames = [0; 2];
+        let mut n = 0;
+        for c in self.contacts.iter().filter(|c| c.active) {
+            frames[n] = c.frame;
+            n += 1;
+        }
+        let reuse = self.params.solver.reuse_factorizations;
+        let chol = mass_factor(&mut self.mass_factor, reuse, &data.mass_matrix)?;
+        crate::estimation::contact_consistent_velocity_in(
+            model,
+            data,
+            chol,
+            &frames[..n],
+            &self.work.locked,
+            v,
+            &mut self.work.projection,
         )
     }
 
@@ -393,13 +409,23 @@ impl<S: QpSolver> Controller<S> {
     /// changed.
     fn ensure_structure(&mut self, model: &Model, data: &Data) {
         let tasks = self.tasks.list();
+        let active = [self.contacts[0].active, self.contacts[1].active];
+        if let (Some(s), true) = (&self.structure, self.formulation.is_some()) {
+            let support = &mut self.work.support;
+            let same = s.active == active
+                && s.tasks.len() == tasks.len()
+                && tasks.iter().zip(&s.tasks).all(|(t, (rows, cols))| {
+                    t.support_into(model, support);
+                    t.rows() == *rows && support == cols
+                });
+            if same {
+                return;
+            }
+        }
         let s = Structure {
-            active: [self.contacts[0].active, self.contacts[1].active],
+            active,
             tasks: tasks.iter().map(|t| (t.rows(), t.support(model))).collect(),
         };
-        if self.structure.as_ref() == Some(&s) && self.formulation.is_some() {
-            return;
-        }
         let terms = Terms::new(model, &tasks);
         self.formulation = Some(Formulation::new(
             model,
@@ -426,10 +452,10 @@ impl<S: QpSolver> Controller<S> {
         if self.terms.is_none() {
             return errors;
         }
-        let anchors = self.contact_terms(model, data);
+        let (anchors, n_anchors) = self.contact_terms(model, data);
         self.tasks.com.target = com_target(
             self.params.com_x_ref,
-            support_extent(&anchors, self.sole_half),
+            support_extent(&anchors[..n_anchors], self.sole_half),
         ) + self.com_offset;
         if let Some(t) = self.terms.as_mut() {
             for (task, rows) in self.tasks.list().into_iter().zip(&mut t.tasks) {
@@ -443,9 +469,9 @@ impl<S: QpSolver> Controller<S> {
 
     /// Contact Jacobians, accelerations and wrench constraints of the active feet (a foot
     /// without an anchor is anchored where it is); returns the anchors of the active feet.
-    fn contact_terms(&mut self, model: &Model, data: &Data) -> Vec<Isometry3<f64>> {
+    fn contact_terms(&mut self, model: &Model, data: &Data) -> ([Isometry3<f64>; 2], usize) {
         let p = &self.params;
-        let mut anchors = Vec::with_capacity(2);
+        let mut anchors = ([Isometry3::identity(); 2], 0);
         let Some(t) = self.terms.as_mut() else {
             return anchors;
         };
@@ -459,7 +485,8 @@ impl<S: QpSolver> Controller<S> {
             }
             let x = frame_placement(model, data, c.frame);
             let anchor = *c.anchor.get_or_insert(x);
-            anchors.push(anchor);
+            anchors.0[anchors.1] = anchor;
+            anchors.1 += 1;
             frame_jacobian(model, data, c.frame, &mut t.contact_jac[k]);
             let e = placement_error(&anchor, &x);
             let vel = frame_velocity(model, data, c.frame);
@@ -538,11 +565,18 @@ impl<S: QpSolver> Controller<S> {
         }
         let mut dv = DVector::from_column_slice(&self.x[..nv]);
         let mut wrenches = [None; 2];
-        let mut jt_f = DVector::zeros(nv);
+        let Workspace {
+            jt_f, residual: r, ..
+        } = &mut self.work;
+        if jt_f.len() == nv {
+            jt_f.fill(0.0);
+        } else {
+            *jt_f = DVector::zeros(nv);
+        }
         let mut viol: f64 = 0.0;
         for (slot, &foot) in l.feet.iter().enumerate() {
             let w = Vector6::from_column_slice(&self.x[l.c_f + 6 * slot..l.c_f + 6 * slot + 6]);
-            jt_f += t.contact_jac[foot].transpose() * w;
+            jt_f.gemv_tr(1.0, &t.contact_jac[foot], &w, 1.0);
             let scale = w.norm().max(1.0);
             viol = viol.max(wrench_violation(&t.wrench_g[foot], &t.wrench_rhs[foot], &w) / scale);
             wrenches[foot] = Some(w);
@@ -567,11 +601,12 @@ impl<S: QpSolver> Controller<S> {
             *tk = tk.clamp(-lim, lim);
         }
         let mass = &data.mass_matrix;
-        let r = crate::constraints::dynamics::residual(mass, &data.bias, &dv, &tau, &jt_f);
+        crate::constraints::dynamics::residual_into(r, mass, &data.bias, &dv, &tau, jt_f);
         let reuse = self.params.solver.reuse_factorizations;
-        dv -= mass_factor(&mut self.mass_factor, reuse, mass)?.solve(&r);
-        let res = crate::constraints::dynamics::residual(mass, &data.bias, &dv, &tau, &jt_f);
-        let dynamics_residual = res.amax();
+        mass_factor(&mut self.mass_factor, reuse, mass)?.solve_mut(r);
+        dv -= &*r;
+        crate::constraints::dynamics::residual_into(r, mass, &data.bias, &dv, &tau, jt_f);
+        let dynamics_residual = r.amax();
         // Acceleration-level task errors of the returned ν̇.
         let dvs = dv.as_slice();
         for (task, rows) in self.tasks.list().into_iter().zip(&t.tasks) {
@@ -592,8 +627,7 @@ impl<S: QpSolver> Controller<S> {
                 0.0
             }
         });
-        let tau_max: Vec<f64> = model.dofs.iter().map(|d| d.tau_max).collect();
-        errors.torque_cost = TorqueTask::cost(tau.as_slice(), &tau_max);
+        errors.torque_cost = TorqueTask::cost(tau.as_slice(), t.tau_max.as_slice());
         Ok(StepOutput {
             tau,
             dv,
@@ -618,11 +652,17 @@ fn mass_factor<'a>(
 ) -> Result<&'a Cholesky<f64, Dyn>, WbcError> {
     let fresh = !reuse || cache.as_ref().is_none_or(|(m, _)| m != mass);
     if fresh {
-        let chol = mass
-            .clone()
+        // The buffers of the previous factor are reused: no allocation once sized.
+        let (mut copy, mut work) = match cache.take() {
+            Some((m, c)) if m.shape() == mass.shape() => (m, c.unpack_dirty()),
+            _ => (mass.clone(), mass.clone()),
+        };
+        copy.copy_from(mass);
+        work.copy_from(mass);
+        let chol = work
             .cholesky()
             .ok_or_else(|| WbcError::Model("mass matrix not positive definite".into()))?;
-        *cache = Some((mass.clone(), chol));
+        *cache = Some((copy, chol));
     }
     Ok(&cache.as_ref().expect("just set").1)
 }

@@ -55,6 +55,8 @@ pub struct DualActiveSetQp {
     previous: Vec<usize>,
     row: Vec<f64>,
     nz: Vec<usize>,
+    /// Buffer of the Cholesky factorisation of H (reused: no allocation once sized).
+    chol: nalgebra::DMatrix<f64>,
 }
 
 /// Constraint k of the problem as (normal n_k, b_k) in the form n_kᵀ y ≥ b_k (or = for
@@ -143,6 +145,7 @@ impl DualActiveSetQp {
             previous: Vec::new(),
             row: Vec::new(),
             nz: Vec::new(),
+            chol: nalgebra::DMatrix::zeros(0, 0),
         }
     }
 
@@ -160,6 +163,11 @@ impl DualActiveSetQp {
         self.nrm = vec![1.0; m];
         self.is_active = vec![false; m];
         self.previous.clear();
+        // At most n constraints are active at once: no allocation during the solves.
+        for v in [&mut self.active, &mut self.previous, &mut self.nz] {
+            v.reserve(n.max(m));
+        }
+        self.u.reserve(n.max(m));
     }
 
     /// Solves the reduced problem; on success `self.y` holds the minimiser.
@@ -200,7 +208,13 @@ impl DualActiveSetQp {
     /// positive definite.
     fn unconstrained_start(&mut self, p: &ReducedQp) -> bool {
         let n = p.ny;
-        let Some(chol) = p.h.clone().cholesky() else {
+        let mut buffer = std::mem::replace(&mut self.chol, nalgebra::DMatrix::zeros(0, 0));
+        if buffer.shape() == p.h.shape() {
+            buffer.copy_from(&p.h);
+        } else {
+            buffer = p.h.clone();
+        }
+        let Some(chol) = buffer.cholesky() else {
             return false;
         };
         let l = chol.l_dirty();
@@ -224,10 +238,12 @@ impl DualActiveSetQp {
                 self.j[c + n * i] = *xi;
             }
         }
-        let y0 = chol.solve(&p.g);
-        for (y, v) in self.y.iter_mut().zip(y0.iter()) {
-            *y = -v;
+        self.y.copy_from_slice(p.g.as_slice());
+        chol.solve_mut(&mut nalgebra::DVectorViewMut::from_slice(&mut self.y, n));
+        for y in self.y.iter_mut() {
+            *y = -*y;
         }
+        self.chol = chol.unpack_dirty();
         true
     }
 

@@ -65,16 +65,73 @@ pub fn contact_consistent_velocity_with(
     locked: &[usize],
     v: &DVector<f64>,
 ) -> Result<DVector<f64>, WbcError> {
+    let mut work = ProjectionWorkspace::default();
+    contact_consistent_velocity_in(model, data, mass, contacts, locked, v, &mut work)
+}
+
+/// The matrices of the projection, kept between calls so that a control loop does not
+/// allocate them at every step.
+#[derive(Debug, Clone)]
+pub struct ProjectionWorkspace {
+    jc: DMatrix<f64>,
+    j6: Matrix6xX<f64>,
+    minv_jt: DMatrix<f64>,
+    lambda: DMatrix<f64>,
+    impulse: DVector<f64>,
+    change: DVector<f64>,
+}
+
+impl Default for ProjectionWorkspace {
+    fn default() -> Self {
+        ProjectionWorkspace {
+            jc: DMatrix::zeros(0, 0),
+            j6: Matrix6xX::zeros(0),
+            minv_jt: DMatrix::zeros(0, 0),
+            lambda: DMatrix::zeros(0, 0),
+            impulse: DVector::zeros(0),
+            change: DVector::zeros(0),
+        }
+    }
+}
+
+/// [`contact_consistent_velocity_with`] in the matrices of `work` (resized when the
+/// number of contacts or locked DoFs changes): only the returned vector is allocated.
+pub fn contact_consistent_velocity_in(
+    model: &Model,
+    data: &Data,
+    mass: &Cholesky<f64, Dyn>,
+    contacts: &[FrameId],
+    locked: &[usize],
+    v: &DVector<f64>,
+    work: &mut ProjectionWorkspace,
+) -> Result<DVector<f64>, WbcError> {
     if contacts.is_empty() && locked.is_empty() {
         return Ok(v.clone());
     }
     let nv = model.nv();
     let rows = 6 * contacts.len() + locked.len();
-    let mut jc = DMatrix::zeros(rows, nv);
-    let mut j6 = Matrix6xX::zeros(nv);
+    if work.jc.shape() != (rows, nv) || work.lambda.shape() != (rows, rows) {
+        *work = ProjectionWorkspace {
+            jc: DMatrix::zeros(rows, nv),
+            j6: Matrix6xX::zeros(nv),
+            minv_jt: DMatrix::zeros(nv, rows),
+            lambda: DMatrix::zeros(rows, rows),
+            impulse: DVector::zeros(rows),
+            change: DVector::zeros(nv),
+        };
+    }
+    let ProjectionWorkspace {
+        jc,
+        j6,
+        minv_jt,
+        lambda,
+        impulse,
+        change,
+    } = work;
+    jc.fill(0.0);
     for (k, &f) in contacts.iter().enumerate() {
-        frame_jacobian(model, data, f, &mut j6);
-        jc.rows_mut(6 * k, 6).copy_from(&j6);
+        frame_jacobian(model, data, f, j6);
+        jc.rows_mut(6 * k, 6).copy_from(j6);
     }
     for (k, &j) in locked.iter().enumerate() {
         if j >= model.n_actuated() {
@@ -85,12 +142,28 @@ pub fn contact_consistent_velocity_with(
         }
         jc[(6 * contacts.len() + k, 6 + j)] = 1.0;
     }
-    let minv_jt = mass.solve(&jc.transpose());
-    let lambda = (&jc * &minv_jt).cholesky().ok_or_else(|| {
-        WbcError::Model("contact-space inertia not positive definite (singular contacts)".into())
-    })?;
-    let impulse = lambda.solve(&(&jc * v));
-    Ok(v - minv_jt * impulse)
+    // M⁻¹ J_cᵀ, Λ = J_c M⁻¹ J_cᵀ, the impulse Λ⁻¹ J_c ν and ν − M⁻¹ J_cᵀ · impulse.
+    minv_jt.tr_copy_from(jc);
+    mass.solve_mut(minv_jt);
+    // Λ entry by entry: nalgebra's gemm hands matrices this size to matrixmultiply, which
+    // allocates its packing buffers at every call.
+    for i in 0..rows {
+        for j in 0..rows {
+            lambda[(i, j)] = jc.row(i).tr_dot(&minv_jt.column(j));
+        }
+    }
+    let factor = std::mem::replace(lambda, DMatrix::zeros(0, 0))
+        .cholesky()
+        .ok_or_else(|| {
+            WbcError::Model(
+                "contact-space inertia not positive definite (singular contacts)".into(),
+            )
+        })?;
+    impulse.gemv(1.0, jc, v, 0.0);
+    factor.solve_mut(impulse);
+    *lambda = factor.unpack_dirty();
+    change.gemv(1.0, minv_jt, impulse, 0.0);
+    Ok(v - &*change)
 }
 
 #[cfg(test)]

@@ -47,10 +47,29 @@ pub fn residual(
     tau: &nalgebra::DVector<f64>,
     jt_f: &nalgebra::DVector<f64>,
 ) -> nalgebra::DVector<f64> {
-    let mut r = mass * dv + bias - jt_f;
+    let mut r = nalgebra::DVector::zeros(dv.len());
+    residual_into(&mut r, mass, bias, dv, tau, jt_f);
+    r
+}
+
+/// [`residual`] written into `r` (resized to nv if needed).
+pub fn residual_into(
+    r: &mut nalgebra::DVector<f64>,
+    mass: &nalgebra::DMatrix<f64>,
+    bias: &nalgebra::DVector<f64>,
+    dv: &nalgebra::DVector<f64>,
+    tau: &nalgebra::DVector<f64>,
+    jt_f: &nalgebra::DVector<f64>,
+) {
+    if r.len() != dv.len() {
+        *r = nalgebra::DVector::zeros(dv.len());
+    }
+    // The order of `(M ν̇ + h) − Σ Jᵀ f`, operation by operation.
+    r.gemv(1.0, mass, dv, 0.0);
+    *r += bias;
+    *r -= jt_f;
     let na = tau.len();
     for k in 0..na {
         r[6 + k] -= tau[k];
     }
-    r
 }

@@ -82,8 +82,9 @@ impl RowTask for ComTask {
     }
 
     /// Every column: the CoM Jacobian is dense.
-    fn support(&self, model: &Model) -> Vec<usize> {
-        (0..model.nv()).collect()
+    fn support_into(&self, model: &Model, out: &mut Vec<usize>) {
+        out.clear();
+        out.extend(0..model.nv());
     }
 
     fn fill(

@@ -5,7 +5,7 @@
 use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
 use nalgebra::{Matrix6xX, Vector3};
 
-use super::{RowTask, TaskErrors, TaskRows, frame_support, kd_of};
+use super::{RowTask, TaskErrors, TaskRows, frame_support_into, kd_of};
 use crate::params::ControllerParams;
 
 /// The gaze task: frame, gain, weight, target.
@@ -91,8 +91,8 @@ impl RowTask for GazeTask {
         self.weight = p.head_weight;
     }
 
-    fn support(&self, model: &Model) -> Vec<usize> {
-        frame_support(model, self.frame)
+    fn support_into(&self, model: &Model, out: &mut Vec<usize>) {
+        frame_support_into(model, self.frame, out);
     }
 
     fn fill(

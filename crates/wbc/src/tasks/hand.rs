@@ -4,7 +4,7 @@
 use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
 use nalgebra::{Matrix6xX, Vector6};
 
-use super::{RowTask, TaskErrors, TaskRows, frame_support, kd_of};
+use super::{RowTask, TaskErrors, TaskRows, frame_support_into, kd_of};
 use crate::params::ControllerParams;
 use crate::reference::HandReference;
 
@@ -85,8 +85,8 @@ impl RowTask for HandTask {
         self.max_feedback = (p.hand_max_linear_feedback, p.hand_max_angular_feedback);
     }
 
-    fn support(&self, model: &Model) -> Vec<usize> {
-        frame_support(model, self.frame)
+    fn support_into(&self, model: &Model, out: &mut Vec<usize>) {
+        frame_support_into(model, self.frame, out);
     }
 
     fn fill(

@@ -96,9 +96,16 @@ pub trait RowTask {
     fn gain(&self) -> f64;
     /// Takes its weight, gain and settings from the controller's parameters.
     fn set_params(&mut self, p: &ControllerParams);
-    /// Columns of ν̇ its Jacobian can touch, ascending (part of the QP's structure: the
-    /// QP is rebuilt when it changes).
-    fn support(&self, model: &Model) -> Vec<usize>;
+    /// Columns of ν̇ its Jacobian can touch, ascending, written into `out` (cleared first;
+    /// no allocation once `out` has the capacity). Part of the QP's structure: the QP is
+    /// rebuilt when it changes.
+    fn support_into(&self, model: &Model, out: &mut Vec<usize>);
+    /// [`RowTask::support_into`] into a new vector.
+    fn support(&self, model: &Model) -> Vec<usize> {
+        let mut out = Vec::with_capacity(model.nv());
+        self.support_into(model, &mut out);
+        out
+    }
     /// Fills `out` at the state of `data`: the Jacobian on `out.cols`, the target a* − J̇ν
     /// and the weight (0, with zero rows, when the task is off); writes its position-level
     /// errors into `errors`. `jac` is a 6 × nv scratch.
@@ -173,7 +180,15 @@ impl RowTasks {
 /// Columns a frame Jacobian can touch: the 6 root columns and the DoFs on the path from
 /// the frame's link to the root (ascending).
 pub fn frame_support(model: &Model, frame: FrameId) -> Vec<usize> {
-    let mut cols: Vec<usize> = (0..6).collect();
+    let mut cols = Vec::with_capacity(model.nv());
+    frame_support_into(model, frame, &mut cols);
+    cols
+}
+
+/// [`frame_support`] written into `cols` (cleared first).
+pub fn frame_support_into(model: &Model, frame: FrameId, cols: &mut Vec<usize>) {
+    cols.clear();
+    cols.extend(0..6);
     let mut i = model.frames[frame].link;
     while i != 0 {
         if let Some(d) = model.links[i].dof {
@@ -182,7 +197,6 @@ pub fn frame_support(model: &Model, frame: FrameId) -> Vec<usize> {
         i = model.links[i].parent.unwrap_or(0);
     }
     cols.sort_unstable();
-    cols
 }
 
 /// Errors of every task after a step (position level, and the acceleration-level
