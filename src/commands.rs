@@ -133,11 +133,18 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
     if let (_, Some(w)) = wsm_core::campaign::thread_count(args.threads) {
         eprintln!("warning: {w}");
     }
+    let stop = crate::interrupt::stop_on_signal();
     let (run, dir, done_before) = match &args.resume {
         Some(dir) => {
             let before = evaluations_in_checkpoint(dir);
             (
-                wsm_core::campaign::resume_to(dir, args.threads, args.progress, args.evaluations)?,
+                wsm_core::campaign::resume_to(
+                    dir,
+                    args.threads,
+                    args.progress,
+                    args.evaluations,
+                    &stop,
+                )?,
                 dir.clone(),
                 before,
             )
@@ -163,6 +170,7 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
             config.threads = args.threads;
             config.progress = args.progress;
             config.init_from = args.init_from.clone();
+            config.stop = stop.clone();
             let dir = args.out.clone().unwrap_or_else(|| {
                 let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
                 PathBuf::from("runs").join(format!(
@@ -174,6 +182,8 @@ pub fn campaign(args: CampaignArgs) -> Result<(), String> {
             (wsm_core::campaign::run(scenario, &config, &dir)?, dir, 0)
         }
     };
+    // Interrupted: the per-batch outputs are written; the recordings wait for the end.
+    crate::interrupt::check(&run, &dir, &stop, "campaign")?;
     let written = wsm_core::campaign::write_outputs(&run, &dir);
     for f in &written.failures {
         eprintln!("warning: output skipped: {f}");
@@ -289,9 +299,10 @@ pub struct ReferenceArgs {
 /// `wsm reference`: the intensive per-morphology search of a panel and its CSV
 /// ([`wsm_core::reference`]).
 pub fn reference(args: ReferenceArgs) -> Result<(), String> {
+    let stop = crate::interrupt::stop_on_signal();
     let (run, dir) = match &args.resume {
         Some(dir) => (
-            wsm_core::campaign::resume(dir, args.threads, args.progress)?,
+            wsm_core::campaign::resume_to(dir, args.threads, args.progress, None, &stop)?,
             dir.clone(),
         ),
         None => {
@@ -328,6 +339,7 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
                 progress: args.progress,
                 init_from: args.init_from.clone(),
                 seeds_extra: true,
+                stop: stop.clone(),
             };
             let dir = args.run_dir.clone().unwrap_or_else(|| {
                 let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
@@ -336,6 +348,7 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
             (wsm_core::campaign::run(scenario, &config, &dir)?, dir)
         }
     };
+    crate::interrupt::check(&run, &dir, &stop, "reference")?;
     let written = wsm_core::campaign::write_outputs(&run, &dir);
     for f in &written.failures {
         eprintln!("warning: output skipped: {f}");
@@ -412,7 +425,8 @@ pub fn sweep(
         PathBuf::from("runs").join(format!("sweep-{stem}-{}", spec.axis.key))
     });
     let n = spec.axis.values.len();
-    let points = sweep::run_sweep(&spec, &out, threads, progress, |i, c, dir| {
+    let stop = crate::interrupt::stop_on_signal();
+    let points = sweep::run_sweep(&spec, &out, threads, progress, &stop, |i, c, dir| {
         let r = wsm_core::campaign::results(c);
         println!(
             "[{}/{n}] {} = {}: {} ({} evaluations, {})",
@@ -437,6 +451,13 @@ pub fn sweep(
         println!("the sweep stopped early; run the same command again to continue");
     }
     println!("sweep report {}", out.join("sweep.html").display());
+    if stop.fired() {
+        return Err(
+            "interrupted; the checkpoints are written: run the same command again to \
+             continue the sweep"
+                .into(),
+        );
+    }
     Ok(())
 }
 

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 use wsm_core::dhm::{self, Morphology, Sex, build_human};
 
 mod commands;
+mod interrupt;
 
 #[derive(Parser)]
 #[command(name = "wsm", version, about = "Workstation Suitability Maps")]

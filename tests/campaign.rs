@@ -49,6 +49,7 @@ fn a_small_real_campaign_writes_every_output() {
         progress: false,
         init_from: None,
         seeds_extra: false,
+        stop: Default::default(),
     };
     let dir = tmp("small");
     let campaign = run(s.clone(), &config, &dir).unwrap();
@@ -298,6 +299,7 @@ fn a_campaign_of_both_sexes_gives_the_same_archive_on_one_and_two_threads() {
             progress: false,
             init_from: None,
             seeds_extra: false,
+            stop: Default::default(),
         };
         let dir = tmp(&format!("both-{threads}"));
         let c = run(s.clone(), &config, &dir).unwrap();

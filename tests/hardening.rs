@@ -4,8 +4,9 @@
 //! run); a run directory written before REBA was computed (checkpoint, archive and
 //! evaluation log without the REBA fields) reads and resumes; `--record` onto a device or
 //! a named pipe is refused before simulating; the thread count is capped at the machine's
-//! cores; a finished campaign given a larger budget with `--resume --evaluations` goes on
-//! to the archive of a campaign started with it.
+//! cores; a finished campaign given a larger budget with `--resume --evaluations`, or one
+//! stopped by SIGTERM (which finishes its batch and checkpoints), goes on to the archive of
+//! a campaign started with it; a second signal ends the process at once.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -66,30 +67,9 @@ fn resuming_a_run_whose_scenario_was_edited_is_refused_naming_the_key() {
 /// Runs `wsm campaign` on the small scenario (4 morphologies: one seed batch of 4, then
 /// the optimiser's batch) with `budget` evaluations into `dir`; `during` is called once the
 /// first batch is in `evaluations.csv` and its outputs are written (the parameter maps
-/// are the last of them).
-fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, String) {
-    let scenario = dir.with_extension("toml");
-    std::fs::write(&scenario, small_scenario_text()).unwrap();
-    let mut child = wsm()
-        .args([
-            "campaign",
-            "--algorithm",
-            "mtme",
-            "--seed",
-            "5",
-            "--threads",
-            "2",
-            "--quiet",
-        ])
-        .arg("--evaluations")
-        .arg(budget.to_string())
-        .arg("--out")
-        .arg(dir)
-        .arg(&scenario)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+/// are the last of them), with the campaign's process id.
+fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce(u32)) -> (bool, String) {
+    let mut child = spawn_campaign(dir, budget);
     let rows = dir.join("evaluations.csv");
     let start = Instant::now();
     let mut during = Some(during);
@@ -99,7 +79,7 @@ fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, Strin
             && dir.join("parameter_maps.png").is_file()
             && let Some(f) = during.take()
         {
-            f();
+            f(child.id());
         }
         assert!(
             start.elapsed() < Duration::from_secs(600),
@@ -107,22 +87,147 @@ fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce()) -> (bool, Strin
         );
         std::thread::sleep(Duration::from_millis(20));
     }
+    let (status, text) = output_of(child);
+    (status.success(), text)
+}
+
+/// Starts `wsm campaign` (MTME, seed 5, 2 threads) of the small scenario (written next to
+/// `dir`) with `budget` evaluations into `dir`.
+fn spawn_campaign(dir: &Path, budget: u64) -> std::process::Child {
+    let scenario = dir.with_extension("toml");
+    std::fs::write(&scenario, small_scenario_text()).unwrap();
+    wsm()
+        .args(["campaign", "--algorithm", "mtme", "--seed", "5"])
+        .args(["--threads", "2", "--quiet", "--evaluations"])
+        .arg(budget.to_string())
+        .arg("--out")
+        .arg(dir)
+        .arg(&scenario)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// The exit status and the stdout + stderr of `child`, once it has ended.
+fn output_of(child: std::process::Child) -> (std::process::ExitStatus, String) {
     let out = child.wait_with_output().unwrap();
     let text = format!(
         "{}{}",
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    (out.status.success(), text)
+    (out.status, text)
+}
+
+/// Sends `signal` (`INT`, `TERM`) to process `pid`.
+fn send(signal: &str, pid: u32) {
+    let ok = Command::new("kill")
+        .arg(format!("-{signal}"))
+        .arg(pid.to_string())
+        .status()
+        .unwrap();
+    assert!(ok.success(), "kill -{signal} {pid}");
+}
+
+/// Starts `wsm campaign` of the small scenario into `dir` with `budget` evaluations and
+/// sends it `signals` once it has written `resolved_scenario.toml` (its signal handler is
+/// installed then, and its first batch, the 4 seed evaluations, is in progress). Returns
+/// the exit status and the output.
+fn interrupted_campaign(
+    dir: &Path,
+    budget: u64,
+    signals: &[&str],
+) -> (std::process::ExitStatus, String) {
+    let child = spawn_campaign(dir, budget);
+    let start = Instant::now();
+    while !dir.join("resolved_scenario.toml").is_file() {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no run directory"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    for s in signals {
+        send(s, child.id());
+    }
+    output_of(child)
 }
 
 #[test]
-fn a_finished_campaign_resumed_with_a_larger_budget_goes_on() {
+// long: four campaigns (extended, interrupted, killed, clean) compared, step by step.
+fn extended_or_interrupted_campaigns_go_on_to_the_archive_of_a_clean_run() {
     // 4 evaluations end on a batch boundary (the seed batch of the 4 morphologies), so
     // extending to 6 must give the archive of a campaign started with 6.
     let (short, clean) = (tmp("short"), tmp("clean6"));
-    assert!(campaign_with(&short, 4, || ()).0);
-    assert!(campaign_with(&clean, 6, || ()).0);
+    assert!(campaign_with(&short, 4, |_| ()).0);
+    assert!(campaign_with(&clean, 6, |_| ()).0);
+
+    // SIGTERM during the first batch: the batch finishes, its checkpoint is written, the
+    // command fails saying how to resume; the resume ends on the clean archive.
+    let stopped = tmp("sigterm");
+    let (status, text) = interrupted_campaign(&stopped, 6, &["TERM"]);
+    assert!(
+        !status.success(),
+        "an interrupted campaign is not a success: {text}"
+    );
+    assert!(
+        text.contains("interrupted after 4 of 6 evaluations") && text.contains("--resume"),
+        "{text}"
+    );
+    let rows = |d: &Path| std::fs::read_to_string(d.join("evaluations.csv")).unwrap();
+    assert_eq!(
+        rows(&stopped).lines().count(),
+        5,
+        "header + the 4 seed evaluations"
+    );
+    let resumed = wsm()
+        .args(["campaign", "--quiet", "--threads", "1", "--resume"])
+        .arg(&stopped)
+        .output()
+        .unwrap();
+    assert!(resumed.status.success());
+    let archive = |d: &Path| std::fs::read_to_string(d.join("archive.csv")).unwrap();
+    assert_eq!(archive(&stopped), archive(&clean));
+    assert_eq!(rows(&stopped), rows(&clean));
+
+    // kill -9 once the first batch's checkpoint is written (one per batch by default):
+    // the resume redoes nothing of it and ends on the clean archive.
+    let killed9 = tmp("sigkill");
+    let (ok, _) = campaign_with(&killed9, 6, |pid| {
+        let start = Instant::now();
+        while !killed9.join("checkpoint.json").is_file() {
+            assert!(start.elapsed() < Duration::from_secs(60), "no checkpoint");
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        send("KILL", pid);
+    });
+    assert!(!ok, "killed");
+    let checkpoint: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(killed9.join("checkpoint.json")).unwrap())
+            .unwrap();
+    assert_eq!(checkpoint["evaluations"], 4, "the first batch's checkpoint");
+    let resumed = wsm()
+        .args(["campaign", "--quiet", "--threads", "2", "--resume"])
+        .arg(&killed9)
+        .output()
+        .unwrap();
+    assert!(resumed.status.success());
+    assert_eq!(archive(&killed9), archive(&clean));
+    assert_eq!(rows(&killed9), rows(&clean));
+
+    // A second SIGINT ends the process at once (exit status 130), before any batch is
+    // done: no checkpoint, and nothing claims to be one.
+    let killed = tmp("sigint2");
+    let (status, text) = interrupted_campaign(&killed, 6, &["INT", "INT"]);
+    assert_eq!(status.code(), Some(130), "{text}");
+    assert!(text.contains("second interrupt"), "{text}");
+    assert!(!killed.join("checkpoint.json").exists());
+    for d in [stopped, killed9, killed] {
+        let _ = std::fs::remove_dir_all(&d);
+        let _ = std::fs::remove_file(d.with_extension("toml"));
+    }
+
     let resume = |budget: &str| {
         wsm()
             .args([
@@ -142,9 +247,7 @@ fn a_finished_campaign_resumed_with_a_larger_budget_goes_on() {
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("the budget can only grow"));
     assert!(resume("6").status.success());
-    let rows = |d: &Path| std::fs::read_to_string(d.join("evaluations.csv")).unwrap();
     assert_eq!(rows(&short).lines().count(), 7, "header + 6 evaluations");
-    let archive = |d: &Path| std::fs::read_to_string(d.join("archive.csv")).unwrap();
     assert_eq!(archive(&short), archive(&clean));
     for d in [short, clean] {
         let _ = std::fs::remove_dir_all(&d);
@@ -162,7 +265,7 @@ fn a_run_directory_that_fails_mid_campaign_loses_nothing() {
     let clean = tmp("clean");
     let rows = |p: PathBuf| std::fs::read_to_string(p).map_or(0, |t| t.lines().count());
     let mid = std::sync::Mutex::new((0, 0, false));
-    let (ok, text) = campaign_with(&clean, budget, || {
+    let (ok, text) = campaign_with(&clean, budget, |_| {
         *mid.lock().unwrap() = (
             rows(clean.join("log.csv")),
             rows(clean.join("archive.csv")),
@@ -186,7 +289,7 @@ fn a_run_directory_that_fails_mid_campaign_loses_nothing() {
     // a file should be: the writes fail whoever runs the test, root included).
     let dir = tmp("failing");
     let kept = std::sync::Mutex::new(String::new());
-    let (ok, text) = campaign_with(&dir, budget, || {
+    let (ok, text) = campaign_with(&dir, budget, |_| {
         let rows = dir.join("evaluations.csv");
         *kept.lock().unwrap() = std::fs::read_to_string(&rows).unwrap();
         for name in [

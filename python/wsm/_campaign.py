@@ -35,7 +35,9 @@ def run_campaign(
     With ``out_dir``, exactly ``wsm campaign SCENARIO --out out_dir``: the run directory
     with ``resolved_scenario.toml``, ``checkpoint.json`` (resumable with
     ``wsm campaign --resume``), ``evaluations.csv``, archive, log, figures and the MCAP
-    recordings of ``campaign.record`` (an existing campaign there is an error). Without,
+    recordings of ``campaign.record`` (an existing campaign there is an error); Ctrl-C
+    stops it after the current batch with its checkpoint written and raises
+    :class:`KeyboardInterrupt` (``wsm campaign --resume out_dir`` continues it). Without,
     nothing is written, and Ctrl-C stops the campaign after the current batch
     (:class:`KeyboardInterrupt`). ``progress`` shows the progress bar on stderr.
     """

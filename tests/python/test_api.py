@@ -11,6 +11,7 @@ import json
 import os
 import pickle
 import shutil
+import signal
 import subprocess
 import sys
 import threading
@@ -623,6 +624,39 @@ def test_run_campaign_matches_the_cli(cli_and_python_runs, small_scenario):
     # (JSON text: equal to the last bit unless serde_json's float parsing rounds.)
     assert np.allclose(resumed.genomes, a.genomes, rtol=1e-15, atol=0)
     assert np.allclose(resumed.f_suit, a.f_suit, rtol=1e-15, atol=0)
+
+def test_ctrl_c_stops_a_run_directory_campaign_after_its_batch(scenario_b, tmp_path):
+    """SIGINT during ``run_campaign(out_dir=...)``: the batch in progress (the 4 seed
+    evaluations of a 2 × 2 grid) finishes, the checkpoint is written with them, and
+    KeyboardInterrupt says how to resume."""
+    d = scenario_b.to_dict()
+    d["population"]["heights"] = {"min": 1.60, "max": 1.85, "count": 2}
+    d["population"]["bmis"] = {"min": 20.0, "max": 28.0, "count": 2}
+    d["campaign"]["record"] = []
+    scen = tmp_path / "small_seeded.toml"
+    scen.write_text(wsm.Scenario.from_dict(d).to_toml())
+    out = tmp_path / "run"
+    script = (
+        "import sys, wsm\n"
+        "wsm.run_campaign(wsm.Scenario.from_toml(sys.argv[1]), 'mtme', 6, 5,\n"
+        "                 out_dir=sys.argv[2], threads=2, progress=False)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", script, str(scen), str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    start = time.monotonic()
+    while not (out / "resolved_scenario.toml").is_file():
+        assert p.poll() is None, p.communicate()
+        assert time.monotonic() - start < 60, "no run directory"
+        time.sleep(0.005)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=600)
+    assert p.returncode != 0
+    assert "KeyboardInterrupt" in err and "interrupted after 4 of 6 evaluations" in err, err
+    assert json.loads((out / "checkpoint.json").read_text())["evaluations"] == 4
+    assert len((out / "evaluations.csv").read_text().splitlines()) == 5
+    # The recordings and final outputs wait for the resume; the per-batch ones are there.
+    assert (out / "archive.csv").is_file() and (out / "report.html").is_file()
+
 
 
 # ---------------------------------------------------------------------------------- plots

@@ -103,7 +103,7 @@ CASES = [
     # --- campaign ---
     ("unknown_algorithm", [("algorithm = \"mt-cma-me\"", "algorithm = \"ga\"")], "campaign.algorithm", "algorithm = \"ga\"", "unknown algorithm"),
     ("zero_evaluations", [("evaluations = 1000", "evaluations = 0")], "campaign.evaluations", "evaluations = 0", "at least one evaluation"),
-    ("zero_checkpoint_period", [("checkpoint_every = 500", "checkpoint_every = 0")], "campaign.checkpoint_every", "checkpoint_every = 0", "outside"),
+    ("zero_checkpoint_period", [("checkpoint_every = 1 ", "checkpoint_every = 0 ")], "campaign.checkpoint_every", "checkpoint_every = 0", "outside"),
     ("record_bogus", [("record = [\"smallest\", \"largest\", \"middle\"]", "record = [\"smallest\", \"bogus\"]")], "campaign.record[1]", "bogus", "unknown `bogus`"),
     ("record_twice", [("record = [\"smallest\", \"largest\", \"middle\"]", "record = [\"middle\", \"middle\"]")], "campaign.record[1]", "record = [\"middle\", \"middle\"]", "twice"),
     # --- syntax and schema (toml names the line) ---

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::campaign::{self, Campaign, CampaignConfig};
+use crate::campaign::{self, Campaign, CampaignConfig, StopRequest};
 use crate::outputs::{OutputError, status_counts, write_atomic};
 use crate::report::{STYLE, escape, svg_line_plot, svg_suitability_map};
 use crate::results::CampaignResults;
@@ -174,13 +174,14 @@ fn campaign_of(
     previous: Option<&Path>,
     threads: usize,
     progress: bool,
+    stop: &StopRequest,
 ) -> Result<(Campaign, bool), String> {
     if dir.join(campaign::CHECKPOINT).exists() {
         let c = campaign::load(dir)?;
         return if c.state.finished {
             Ok((c, false))
         } else {
-            campaign::resume(dir, threads, progress).map(|c| (c, true))
+            campaign::resume_to(dir, threads, progress, None, stop).map(|c| (c, true))
         };
     }
     let scenario = scenario_at(spec, spec.axis.values[i])?;
@@ -194,16 +195,20 @@ fn campaign_of(
     config.threads = threads;
     config.progress = progress;
     config.init_from = previous.map(Path::to_path_buf);
+    config.stop = stop.clone();
     campaign::run(scenario, &config, dir).map(|c| (c, true))
 }
 
 /// Runs (or continues) the sweep `spec` in directory `out`, then writes `sweep.csv` and
 /// `sweep.html`. `on_value` is told each value's index and campaign when it is done.
+/// When `stop` asks to, the campaign in progress stops after its batch (with its
+/// checkpoint) and so does the sweep: running it again continues it.
 pub fn run_sweep(
     spec: &SweepSpec,
     out: &Path,
     threads: usize,
     progress: bool,
+    stop: &StopRequest,
     mut on_value: impl FnMut(usize, &Campaign, &Path),
 ) -> Result<Vec<SweepPoint>, String> {
     check_manifest(spec, out)?;
@@ -211,10 +216,11 @@ pub fn run_sweep(
     let mut previous: Option<PathBuf> = None;
     for i in 0..spec.axis.values.len() {
         let dir = out.join(run_dir_name(i, &spec.axis));
-        let (c, ran) = campaign_of(spec, i, &dir, previous.as_deref(), threads, progress)?;
+        let (c, ran) = campaign_of(spec, i, &dir, previous.as_deref(), threads, progress, stop)?;
         // A kept campaign's outputs are there already (the report is written last), so
-        // its recordings are not simulated again.
-        if ran || !dir.join(crate::report::REPORT).exists() {
+        // its recordings are not simulated again; nor are an interrupted one's (its
+        // per-batch outputs are written, and the user is waiting for the process to end).
+        if (ran || !dir.join(crate::report::REPORT).exists()) && !stop.fired() {
             let written = campaign::write_outputs(&c, &dir);
             for f in &written.failures {
                 eprintln!("warning: output skipped: {f}");

@@ -92,8 +92,10 @@ pub(crate) fn campaign_config(
 }
 
 /// Runs a campaign (see `wsm.run_campaign`). With `out_dir`, exactly `wsm campaign`:
-/// the run directory with its checkpoint, archive, log, figures and recordings. Without,
-/// the same campaign in memory (no file written); Ctrl-C stops it at the next batch.
+/// the run directory with its checkpoint, archive, log, figures and recordings; Ctrl-C
+/// stops it after the batch in progress, with its checkpoint, and raises
+/// `KeyboardInterrupt`. Without, the same campaign in memory (no file written); Ctrl-C
+/// stops it at the next batch.
 #[pyfunction]
 #[pyo3(signature = (scenario, algorithm = None, evaluations = None, seed = None, out_dir = None, threads = None, progress = true))]
 #[allow(clippy::too_many_arguments)]
@@ -127,14 +129,32 @@ pub(crate) fn run_campaign(
                  run custom settings without out_dir, then Campaign.save(dir)",
             ));
         }
+        // Ctrl-C (Python's signal check, asked after every batch) stops the campaign
+        // after that batch with its checkpoint; `wsm campaign --resume` continues it.
+        config.stop = wsm_core::campaign::StopRequest::new(|| {
+            Python::attach(|py| py.check_signals().is_err())
+        });
+        let stop = config.stop.clone();
         let c = py.detach(|| {
             let c = wsm_core::campaign::run(s.clone(), &config, &dir)?;
-            for f in wsm_core::campaign::write_outputs(&c, &dir).failures {
-                eprintln!("warning: output skipped: {f}");
+            if !stop.fired() {
+                for f in wsm_core::campaign::write_outputs(&c, &dir).failures {
+                    eprintln!("warning: output skipped: {f}");
+                }
             }
             Ok::<_, String>(c)
         });
         let c = c.map_err(value_error)?;
+        if stop.fired() && !c.state.finished {
+            return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(format!(
+                "campaign interrupted after {} of {} evaluations; its checkpoint is in {}: \
+                 continue with `wsm campaign --resume {}`",
+                c.state.evaluations,
+                c.state.budget,
+                dir.display(),
+                dir.display()
+            )));
+        }
         return Ok(PyCampaign::of(&c, c.wall_time));
     }
     let start = Instant::now();

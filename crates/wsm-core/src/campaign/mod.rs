@@ -17,6 +17,7 @@
 
 mod evaluator;
 pub mod run_dir;
+mod stop;
 
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -32,6 +33,7 @@ pub use run_dir::{
     ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, RESOLVED_SCENARIO, RunRecord,
     RunWriter, read_run_dir, write_run_outputs,
 };
+pub use stop::StopRequest;
 
 use crate::activity::evaluate::params_from_genome;
 use crate::outputs;
@@ -63,6 +65,9 @@ pub struct CampaignConfig {
     /// Whether the seed and warm-start evaluations come on top of `evaluations` (the
     /// budget of the search proper) instead of out of it.
     pub seeds_extra: bool,
+    /// Asked after every batch whether to stop there (after a checkpoint); see
+    /// [`StopRequest`]. Default: never.
+    pub stop: StopRequest,
 }
 
 impl CampaignConfig {
@@ -77,6 +82,7 @@ impl CampaignConfig {
             progress: true,
             init_from: None,
             seeds_extra: false,
+            stop: StopRequest::default(),
         }
     }
 }
@@ -386,7 +392,8 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     .map_err(|e| e.to_string())?;
     let bar = progress_bar(config.progress, state.budget, 0);
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
-        .with_budget(state.budget);
+        .with_budget(state.budget)
+        .with_stop(config.stop.clone());
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -422,17 +429,19 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
 /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
 /// had never stopped.
 pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, String> {
-    resume_to(dir, threads, progress, None)
+    resume_to(dir, threads, progress, None, &StopRequest::default())
 }
 
 /// [`resume`], with the budget raised to `budget` evaluations first when given (a
 /// finished campaign then goes on; see `mtme::CampaignState::extend_budget` for how that
-/// compares with a campaign started with the larger budget).
+/// compares with a campaign started with the larger budget), and `stop` asked after every
+/// batch.
 pub fn resume_to(
     dir: &Path,
     threads: usize,
     progress: bool,
     budget: Option<u64>,
+    stop: &StopRequest,
 ) -> Result<Campaign, String> {
     let start = Instant::now();
     let Campaign {
@@ -448,7 +457,8 @@ pub fn resume_to(
         .map_err(|e| e.to_string())?;
     let bar = progress_bar(progress, state.budget, state.evaluations);
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
-        .with_budget(state.budget);
+        .with_budget(state.budget)
+        .with_stop(stop.clone());
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,

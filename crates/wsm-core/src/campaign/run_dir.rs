@@ -8,7 +8,7 @@ use std::sync::Arc;
 use indicatif::ProgressBar;
 use mtme::{BatchReport, CampaignObserver, LogRow};
 
-use super::{ActivityEvaluator, CampaignOptimizer, EvalMeta, results_of};
+use super::{ActivityEvaluator, CampaignOptimizer, EvalMeta, StopRequest, results_of};
 use crate::outputs::{self, EvaluationRow};
 use crate::results::{CampaignResults, Status};
 
@@ -234,7 +234,8 @@ pub fn evaluation_rows(
 /// batch to `evaluations.csv` and rewrites [`ARCHIVE_OUTPUTS`]; it moves the progress bar
 /// per evaluation. A write that fails is reported on stderr and the campaign goes on
 /// (evaluation rows that could not be appended are kept and appended with the next batch;
-/// the checkpoint holds the archive in any case).
+/// the checkpoint holds the archive in any case). It stops the campaign after the batch
+/// when its [`StopRequest`] asks to.
 pub struct RunWriter<'a> {
     dir: PathBuf,
     evaluator: &'a ActivityEvaluator,
@@ -244,6 +245,8 @@ pub struct RunWriter<'a> {
     parameter_names: Vec<String>,
     /// The campaign's budget, shown in the report ([`RunWriter::with_budget`]).
     budget: Option<u64>,
+    /// Asked after every batch ([`RunWriter::with_stop`]).
+    stop: StopRequest,
     /// Every failed write so far.
     pub failures: Vec<String>,
 }
@@ -264,6 +267,7 @@ impl<'a> RunWriter<'a> {
             pending: Vec::new(),
             parameter_names: wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()).collect(),
             budget: None,
+            stop: StopRequest::default(),
             failures: Vec::new(),
         }
     }
@@ -271,6 +275,12 @@ impl<'a> RunWriter<'a> {
     /// The same writer, with the campaign's budget for the report.
     pub fn with_budget(mut self, budget: u64) -> Self {
         self.budget = Some(budget);
+        self
+    }
+
+    /// The same writer, stopping the campaign (after its checkpoint) once `stop` asks to.
+    pub fn with_stop(mut self, stop: StopRequest) -> Self {
+        self.stop = stop;
         self
     }
 
@@ -310,7 +320,11 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
             self.report(format!("{}: {e}", crate::report::REPORT));
         }
         show_row(&self.bar, batch.row);
-        ControlFlow::Continue(())
+        if self.stop.requested() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
     }
 
     fn evaluation_done(&self) -> Option<Arc<dyn Fn() + Send + Sync>> {

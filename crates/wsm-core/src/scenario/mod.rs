@@ -571,7 +571,10 @@ pub struct CampaignDefaults {
     pub evaluations: usize,
     /// RNG seed. Default 1.
     pub seed: u64,
-    /// Checkpoint every this many evaluations. Default 500.
+    /// A checkpoint at the first batch boundary at or past every multiple of this many
+    /// evaluations (and at the end). Default 1: after every batch, so that a campaign
+    /// stopped in any way (Ctrl-C, `kill -9`, power loss) redoes at most one batch on
+    /// `--resume`. A checkpoint costs a few milliseconds against a batch's minutes.
     pub checkpoint_every: usize,
     /// Morphologies whose best behaviour is recorded as MCAP at the end: `smallest`,
     /// `largest`, `middle`. Default all three.
@@ -584,7 +587,7 @@ impl Default for CampaignDefaults {
             algorithm: "mt-cma-me".into(),
             evaluations: 1000,
             seed: 1,
-            checkpoint_every: 500,
+            checkpoint_every: 1,
             record: vec!["smallest".into(), "largest".into(), "middle".into()],
         }
     }
