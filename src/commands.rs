@@ -358,13 +358,14 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
     if !run.state.finished {
         return Ok(());
     }
-    reference_from_runs(std::slice::from_ref(&dir), &args.out)
+    reference_from_runs(&[], std::slice::from_ref(&dir), &args.out)
 }
 
-/// `wsm reference --from-run DIR [--from-run DIR …] --out FILE`: the reference rows of run
-/// directories as their checkpoints stand ([`wsm_core::reference::merge_runs`]).
-pub fn reference_from_runs(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
-    let (merged, lines) = wsm_core::reference::merge_runs(dirs)?;
+/// `wsm reference [--from-reference FILE …] --from-run DIR [--from-run DIR …] --out FILE`:
+/// the reference rows of run directories as their checkpoints stand, merged into those of
+/// existing reference files ([`wsm_core::reference::merge_sources`]).
+pub fn reference_from_runs(files: &[PathBuf], dirs: &[PathBuf], out: &Path) -> Result<(), String> {
+    let (merged, lines) = wsm_core::reference::merge_sources(files, dirs)?;
     for line in &lines {
         println!("{line}");
     }

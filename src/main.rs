@@ -115,6 +115,10 @@ enum Command {
         /// Repeatable: each morphology then gets the best behaviour any run found.
         #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["scenario", "run_dir", "init_from", "set", "resume"])]
         from_run: Vec<PathBuf>,
+        /// Start the merge of --from-run from this reference file's rows (repeatable; of
+        /// the same scenario): an existing reference is improved by newer runs.
+        #[arg(long, value_name = "FILE", requires = "from_run")]
+        from_reference: Vec<PathBuf>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -261,8 +265,13 @@ fn run(cli: Cli) -> Result<(), String> {
             init_from,
             overrides: commands::parse_overrides(&set)?,
         }),
-        Command::Reference { out, from_run, .. } if !from_run.is_empty() => {
-            commands::reference_from_runs(&from_run, &out)
+        Command::Reference {
+            out,
+            from_run,
+            from_reference,
+            ..
+        } if !from_run.is_empty() => {
+            commands::reference_from_runs(&from_reference, &from_run, &out)
         }
         Command::Reference {
             scenario,
@@ -276,6 +285,7 @@ fn run(cli: Cli) -> Result<(), String> {
             init_from,
             resume,
             from_run: _,
+            from_reference: _,
             quiet,
             set,
         } => commands::reference(commands::ReferenceArgs {

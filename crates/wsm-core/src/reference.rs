@@ -253,8 +253,25 @@ fn same_activity(a: &Scenario, b: &Scenario) -> bool {
 /// inaccurate one would not replay to the end. Returns the rows (by height, then BMI) and
 /// one line per run ([`rows_of_run`]).
 pub fn merge_runs(dirs: &[std::path::PathBuf]) -> Result<(Vec<ReferenceRow>, Vec<String>), String> {
+    merge_sources(&[], dirs)
+}
+
+/// [`merge_runs`], starting from the rows of existing reference files (`files`, read with
+/// [`read_reference_csv`]; every row of theirs is usable, having been written from full
+/// evaluations). A file holds no scenario, so it is up to the caller that the files are
+/// of the runs' activity; the replay of the result (`tests/reference.rs` for the shipped
+/// files) checks it. Returns one line per file and per run.
+pub fn merge_sources(
+    files: &[std::path::PathBuf],
+    dirs: &[std::path::PathBuf],
+) -> Result<(Vec<ReferenceRow>, Vec<String>), String> {
     let mut merged: Vec<ReferenceRow> = Vec::new();
     let mut lines = Vec::new();
+    for file in files {
+        let rows = read_reference_csv(file).map_err(|e| e.to_string())?;
+        lines.push(format!("{}: {} reference rows", file.display(), rows.len()));
+        merge_rows(&mut merged, rows, false);
+    }
     let mut first: Option<Scenario> = None;
     for dir in dirs {
         let (rows, scenario, line) = rows_of_run(dir)?;
@@ -270,24 +287,7 @@ pub fn merge_runs(dirs: &[std::path::PathBuf]) -> Result<(Vec<ReferenceRow>, Vec
             }
             Some(_) => {}
         }
-        let early = scenario.simulation.stop_when_infeasible;
-        for r in rows {
-            let usable = !early || r.verdict == Status::Suitable;
-            let same = |m: &ReferenceRow| {
-                (m.height_m - r.height_m).abs() < 1e-9 && (m.bmi - r.bmi).abs() < 1e-9
-            };
-            match merged.iter_mut().find(|m| same(m)) {
-                Some(m) => {
-                    let spent = m.evaluations + r.evaluations;
-                    if usable && r.f_suit < m.f_suit {
-                        *m = r;
-                    }
-                    m.evaluations = spent;
-                }
-                None if usable => merged.push(r),
-                None => {}
-            }
-        }
+        merge_rows(&mut merged, rows, scenario.simulation.stop_when_infeasible);
     }
     merged.sort_by(|a, b| {
         a.height_m
@@ -295,4 +295,74 @@ pub fn merge_runs(dirs: &[std::path::PathBuf]) -> Result<(Vec<ReferenceRow>, Vec
             .then(a.bmi.total_cmp(&b.bmi))
     });
     Ok((merged, lines))
+}
+
+/// Folds `rows` into `merged`: per morphology, the lower f_suit wins and the evaluations
+/// add up. With `early_stop` (rows of a run that stopped hopeless evaluations early), only
+/// suitable rows may win or start a morphology.
+fn merge_rows(merged: &mut Vec<ReferenceRow>, rows: Vec<ReferenceRow>, early_stop: bool) {
+    for r in rows {
+        let usable = !early_stop || r.verdict == Status::Suitable;
+        let same = |m: &ReferenceRow| {
+            (m.height_m - r.height_m).abs() < 1e-9 && (m.bmi - r.bmi).abs() < 1e-9
+        };
+        match merged.iter_mut().find(|m| same(m)) {
+            Some(m) => {
+                let spent = m.evaluations + r.evaluations;
+                if usable && r.f_suit < m.f_suit {
+                    *m = r;
+                }
+                m.evaluations = spent;
+            }
+            None if usable => merged.push(r),
+            None => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(height_m: f64, verdict: Status, f_suit: f64, evaluations: u64) -> ReferenceRow {
+        let n = wbc::OPTIMISED_NAMES.len();
+        ReferenceRow {
+            height_m,
+            bmi: 25.0,
+            verdict,
+            f_suit,
+            f_perf: 0.0,
+            f_ergo: f_suit,
+            eps_p: 0.01,
+            eps_r: 0.5,
+            termination: None,
+            evaluations,
+            parameters: vec![1.0; n],
+            genome: vec![f_suit.fract(); n],
+        }
+    }
+
+    #[test]
+    fn merging_reference_files_keeps_the_best_row_and_sums_the_evaluations() {
+        let dir = std::env::temp_dir().join(format!("wsm-ref-merge-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (old, new) = (dir.join("old.csv"), dir.join("new.csv"));
+        let inaccurate = row(1.725, Status::Inaccurate, 1000.5, 300);
+        let found = row(1.725, Status::Suitable, 0.096, 400);
+        write_reference_csv(&[row(1.5, Status::Suitable, 0.1, 250), inaccurate], &old).unwrap();
+        write_reference_csv(&[found.clone(), row(1.5, Status::Suitable, 0.2, 400)], &new).unwrap();
+        let (merged, lines) = merge_sources(&[old, new], &[]).unwrap();
+        assert_eq!(lines.len(), 2);
+        assert_eq!(merged.len(), 2);
+        // 1.50 m: the old row is better and stays; 1.725 m: the new suitable row wins.
+        assert_eq!((merged[0].f_suit, merged[0].evaluations), (0.1, 650));
+        assert_eq!(merged[1].verdict, Status::Suitable);
+        assert_eq!(merged[1].genome, found.genome);
+        assert_eq!(merged[1].evaluations, 700);
+        // Rows of an early-stopped run only count when suitable.
+        let mut m = vec![row(1.5, Status::Inaccurate, 1000.3, 10)];
+        merge_rows(&mut m, vec![row(1.5, Status::Inaccurate, 1000.1, 5)], true);
+        assert_eq!((m[0].f_suit, m[0].evaluations), (1000.3, 15));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
