@@ -574,9 +574,9 @@ pub struct CampaignDefaults {
     /// A checkpoint at the first batch boundary at or past every multiple of this many
     /// evaluations (and at the end). Default 1: after every batch, so that a campaign
     /// stopped in any way (Ctrl-C, `kill -9`, power loss) redoes at most one batch on
-    /// `--resume`. A checkpoint is one JSON file of tens of kilobytes (61 kB for MT-CMA-ME
-    /// on a 5 × 5 grid after 300 evaluations), written against a batch's minutes of
-    /// simulation.
+    /// `--resume`. A checkpoint is one JSON file (61 kB for MT-CMA-ME on a 5 × 5 grid
+    /// after 300 evaluations); writing one of 100 tasks takes about 2 ms
+    /// (`cargo bench -p mtme --bench checkpoint`), against a batch's minutes of simulation.
     pub checkpoint_every: usize,
     /// Morphologies whose best behaviour is recorded as MCAP at the end: `smallest`,
     /// `largest`, `middle`. Default all three.
