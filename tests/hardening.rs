@@ -120,20 +120,24 @@ fn output_of(child: std::process::Child) -> (std::process::ExitStatus, String) {
     (out.status, text)
 }
 
-/// Sends `signal` (`INT`, `TERM`) to process `pid`.
+/// Sends `signal` (`INT`, `TERM`, `KILL`) to process `pid`.
 fn send(signal: &str, pid: u32) {
-    let ok = Command::new("kill")
-        .arg(format!("-{signal}"))
-        .arg(pid.to_string())
-        .status()
-        .unwrap();
-    assert!(ok.success(), "kill -{signal} {pid}");
+    let number = match signal {
+        "INT" => libc::SIGINT,
+        "TERM" => libc::SIGTERM,
+        "KILL" => libc::SIGKILL,
+        _ => panic!("no signal {signal}"),
+    };
+    let pid = libc::pid_t::try_from(pid).unwrap();
+    // SAFETY: kill(2) only reads its two integer arguments.
+    let rc = unsafe { libc::kill(pid, number) };
+    assert_eq!(rc, 0, "kill -{signal} {pid}");
 }
 
 /// Starts `wsm campaign` of the small scenario into `dir` with `budget` evaluations and
-/// sends it `signals` once it has written `resolved_scenario.toml` (its signal handler is
-/// installed then, and its first batch, the 4 seed evaluations, is in progress). Returns
-/// the exit status and the output.
+/// sends it `signals`, 0.5 s apart, once it has written `resolved_scenario.toml` (its
+/// signal handler is installed then, and its first batch, the 4 seed evaluations, is in
+/// progress). Returns the exit status and the output.
 fn interrupted_campaign(
     dir: &Path,
     budget: u64,
@@ -148,7 +152,11 @@ fn interrupted_campaign(
         );
         std::thread::sleep(Duration::from_millis(5));
     }
-    for s in signals {
+    for (i, s) in signals.iter().enumerate() {
+        if i > 0 {
+            // Two signals pending at once merge into one: let the first be delivered.
+            std::thread::sleep(Duration::from_millis(500));
+        }
         send(s, child.id());
     }
     output_of(child)
