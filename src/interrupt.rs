@@ -35,24 +35,11 @@ pub fn stop_on_signal() -> StopRequest {
 }
 
 /// `Err` with what to do next when `run` was stopped by a signal before its budget
-/// (its checkpoint written, or the reason it could not be); `Ok` otherwise. `command` is
-/// the subcommand that resumes it (`campaign`, `reference`).
+/// ([`StopRequest::interruption`]); `Ok` otherwise. `command` is the subcommand that
+/// resumes it (`campaign`, `reference`).
 pub fn check(run: &Campaign, dir: &Path, stop: &StopRequest, command: &str) -> Result<(), String> {
-    if run.state.finished || !stop.fired() {
-        return Ok(());
+    match stop.interruption(run, dir, &format!("wsm {command} --resume")) {
+        Some(message) => Err(message),
+        None => Ok(()),
     }
-    if let Some(e) = &run.state.checkpoint_error {
-        return Err(format!(
-            "interrupted after {} of {} evaluations, and the checkpoint could not be \
-             written: {e}",
-            run.state.evaluations, run.state.budget
-        ));
-    }
-    Err(format!(
-        "interrupted after {} of {} evaluations; the checkpoint is written: continue with \
-         `wsm {command} --resume {}`",
-        run.state.evaluations,
-        run.state.budget,
-        dir.display()
-    ))
 }

@@ -91,6 +91,23 @@ fn campaign_with(dir: &Path, budget: u64, during: impl FnOnce(u32)) -> (bool, St
     (status.success(), text)
 }
 
+/// Whether `wsm campaign --resume dir` on `threads` threads succeeds.
+fn resumed_with(threads: u32, dir: &Path) -> bool {
+    wsm()
+        .args([
+            "campaign",
+            "--quiet",
+            "--threads",
+            &threads.to_string(),
+            "--resume",
+        ])
+        .arg(dir)
+        .output()
+        .unwrap()
+        .status
+        .success()
+}
+
 /// Starts `wsm campaign` (MTME, seed 5, 2 threads) of the small scenario (written next to
 /// `dir`) with `budget` evaluations into `dir`.
 fn spawn_campaign(dir: &Path, budget: u64) -> std::process::Child {
@@ -189,12 +206,7 @@ fn extended_or_interrupted_campaigns_go_on_to_the_archive_of_a_clean_run() {
         5,
         "header + the 4 seed evaluations"
     );
-    let resumed = wsm()
-        .args(["campaign", "--quiet", "--threads", "1", "--resume"])
-        .arg(&stopped)
-        .output()
-        .unwrap();
-    assert!(resumed.status.success());
+    assert!(resumed_with(1, &stopped), "resume of stopped");
     let archive = |d: &Path| std::fs::read_to_string(d.join("archive.csv")).unwrap();
     assert_eq!(archive(&stopped), archive(&clean));
     assert_eq!(rows(&stopped), rows(&clean));
@@ -215,12 +227,7 @@ fn extended_or_interrupted_campaigns_go_on_to_the_archive_of_a_clean_run() {
         serde_json::from_str(&std::fs::read_to_string(killed9.join("checkpoint.json")).unwrap())
             .unwrap();
     assert_eq!(checkpoint["evaluations"], 4, "the first batch's checkpoint");
-    let resumed = wsm()
-        .args(["campaign", "--quiet", "--threads", "2", "--resume"])
-        .arg(&killed9)
-        .output()
-        .unwrap();
-    assert!(resumed.status.success());
+    assert!(resumed_with(2, &killed9), "resume of killed9");
     assert_eq!(archive(&killed9), archive(&clean));
     assert_eq!(rows(&killed9), rows(&clean));
 

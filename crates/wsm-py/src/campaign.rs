@@ -145,15 +145,8 @@ pub(crate) fn run_campaign(
             Ok::<_, String>(c)
         });
         let c = c.map_err(value_error)?;
-        if stop.fired() && !c.state.finished {
-            return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(format!(
-                "campaign interrupted after {} of {} evaluations; its checkpoint is in {}: \
-                 continue with `wsm campaign --resume {}`",
-                c.state.evaluations,
-                c.state.budget,
-                dir.display(),
-                dir.display()
-            )));
+        if let Some(message) = stop.interruption(&c, &dir, "wsm campaign --resume") {
+            return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(message));
         }
         return Ok(PyCampaign::of(&c, c.wall_time));
     }

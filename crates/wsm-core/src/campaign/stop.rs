@@ -6,6 +6,7 @@
 //! bindings ask Python's own signal check, so that `KeyboardInterrupt` works there too.
 
 use std::fmt;
+use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -50,6 +51,33 @@ impl StopRequest {
     /// Whether a campaign was asked to stop (and so may have stopped before its budget).
     pub fn fired(&self) -> bool {
         self.fired.load(Ordering::SeqCst)
+    }
+}
+
+impl StopRequest {
+    /// What to tell the user when this request stopped `run` before its budget: how far
+    /// it got and `resume DIR` (the command that continues it, e.g. `wsm campaign
+    /// --resume`), or why its checkpoint could not be written. `None` when it did not stop
+    /// it (finished, or never asked to stop).
+    pub fn interruption(&self, run: &super::Campaign, dir: &Path, resume: &str) -> Option<String> {
+        let s = &run.state;
+        if s.finished || !self.fired() {
+            return None;
+        }
+        Some(match &s.checkpoint_error {
+            Some(e) => format!(
+                "interrupted after {} of {} evaluations, and the checkpoint could not be \
+                 written: {e}",
+                s.evaluations, s.budget
+            ),
+            None => format!(
+                "interrupted after {} of {} evaluations; the checkpoint is written: continue \
+                 with `{resume} {}`",
+                s.evaluations,
+                s.budget,
+                dir.display()
+            ),
+        })
     }
 }
 
