@@ -246,21 +246,16 @@ fn same_activity(a: &Scenario, b: &Scenario) -> bool {
     *a == b
 }
 
-/// The reference rows of several run directories of the same activity: per morphology,
-/// the best behaviour any of them found, with the evaluations summed over them. A row
+/// The reference rows of several run directories of the same activity, starting from the
+/// rows of existing reference files (`files`, read with [`read_reference_csv`]): per
+/// morphology, the best behaviour any of them found, with the evaluations summed over
+/// them. Every row of a file is usable, having been written from full evaluations; a row
 /// from a run that stopped hopeless evaluations early (`simulation.stop_when_infeasible`)
 /// is taken only when suitable: its f_suit is then exact, while an early-stopped
-/// inaccurate one would not replay to the end. Returns the rows (by height, then BMI) and
-/// one line per run ([`rows_of_run`]).
-pub fn merge_runs(dirs: &[std::path::PathBuf]) -> Result<(Vec<ReferenceRow>, Vec<String>), String> {
-    merge_sources(&[], dirs)
-}
-
-/// [`merge_runs`], starting from the rows of existing reference files (`files`, read with
-/// [`read_reference_csv`]; every row of theirs is usable, having been written from full
-/// evaluations). A file holds no scenario, so it is up to the caller that the files are
-/// of the runs' activity; the replay of the result (`tests/reference.rs` for the shipped
-/// files) checks it. Returns one line per file and per run.
+/// inaccurate one would not replay to the end. A file holds no scenario, so it is up to
+/// the caller that the files are of the runs' activity; the replay of the result
+/// (`tests/reference.rs` for the shipped files) checks it. Returns the rows (by height,
+/// then BMI) and one line per file and per run ([`rows_of_run`]).
 pub fn merge_sources(
     files: &[std::path::PathBuf],
     dirs: &[std::path::PathBuf],

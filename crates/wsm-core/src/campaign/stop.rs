@@ -52,9 +52,7 @@ impl StopRequest {
     pub fn fired(&self) -> bool {
         self.fired.load(Ordering::SeqCst)
     }
-}
 
-impl StopRequest {
     /// What to tell the user when this request stopped `run` before its budget: how far
     /// it got and `resume DIR` (the command that continues it, e.g. `wsm campaign
     /// --resume`), or why its checkpoint could not be written. `None` when it did not stop
