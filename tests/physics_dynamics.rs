@@ -116,16 +116,18 @@ fn tool_in_hand_gives_dhm_accelerations_with_payload() {
             + (f.rotation.inverse() * p.rotation).angle();
         assert!(e < 1e-9, "{}: {e:e}", body.name);
     }
-    let mut with_tool = model.clone();
-    let r = hand_to_tool.rotation.to_rotation_matrix();
-    with_tool.add_payload(
-        hand,
-        &dhm::Inertia {
-            mass: inertia.mass,
-            com: (hand_to_tool * Point3::from(inertia.com)).coords,
-            inertia: r.matrix() * inertia.inertia * r.matrix().transpose(),
-        },
+    // The payload the grasp gives the controller's model (the code under test).
+    let payload = wsm_core::activity::world::tool_payload(&scenario, &hand_to_tool);
+    assert!((payload.mass - inertia.mass).abs() < 1e-12);
+    let com_world = world.body_pose(hand).unwrap() * Point3::from(payload.com);
+    let tool_com = world.tool_pose().unwrap() * Point3::from(inertia.com);
+    assert!(
+        (com_world - tool_com).norm() < 1e-9,
+        "the payload's centre of mass is {:.4} m from the tool's",
+        (com_world - tool_com).norm()
     );
+    let mut with_tool = model.clone();
+    with_tool.add_payload(hand, &payload);
     let mut data_t = Data::new(&with_tool);
     let (mut worst, mut effect): (f64, f64) = (0.0, 0.0);
     for _ in 0..4 {

@@ -16,7 +16,7 @@ use super::costs::{CostAccumulator, Costs, Termination};
 use super::series::TimeSeries;
 use super::stance::{feet_placements, standing_configuration};
 use super::timeline::{ControlledFrame, Phase, Timeline};
-use super::world::{add_workstation, tool_inertia};
+use super::world::{add_workstation, tool_payload};
 use crate::physics::{PhysicsHuman, WorldBuilder};
 use crate::reba::{RebaSampler, RebaSummary};
 use crate::scenario::Scenario;
@@ -558,19 +558,7 @@ impl Run<'_> {
         physics
             .attach_tool(hand_body, &hand_to_tool)
             .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
-        let inertia = tool_inertia(s);
-        let payload = dhm::Inertia {
-            mass: inertia.mass,
-            com: hand_to_tool * nalgebra::Point3::from(inertia.com).coords,
-            inertia: hand_to_tool.rotation.to_rotation_matrix().matrix()
-                * inertia.inertia
-                * hand_to_tool
-                    .rotation
-                    .to_rotation_matrix()
-                    .matrix()
-                    .transpose(),
-        };
-        model.add_payload(hand_body, &payload);
+        model.add_payload(hand_body, &tool_payload(s, &hand_to_tool));
         let tip = hand_to_tool
             * Isometry3::translation(
                 s.tool.tip_offset[0],

@@ -57,6 +57,15 @@ pub fn tool_inertia(s: &Scenario) -> Inertia {
     }
 }
 
+/// The held tool as a payload of the hand body ([`dhm::Model::add_payload`]):
+/// [`tool_inertia`] moved into the hand's body frame, where `hand_to_tool` places the
+/// tool's handle frame (the weld of the grasp). The centre of mass is moved by the whole
+/// isometry, translation included: the controller's model must carry the tool where the
+/// physics carries it (tests/physics_dynamics.rs compares the two).
+pub fn tool_payload(s: &Scenario, hand_to_tool: &Isometry3<f64>) -> Inertia {
+    tool_inertia(s).transformed(hand_to_tool)
+}
+
 /// Orientation of the tool's handle frame on its holder: the tool lies horizontally,
 /// its axis (`tool.tip_offset`) pointing forward (+x), by the smallest rotation.
 pub fn holder_orientation(s: &Scenario) -> UnitQuaternion<f64> {
