@@ -115,8 +115,9 @@ enum Command {
         /// Repeatable: each morphology then gets the best behaviour any run found.
         #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["scenario", "run_dir", "init_from", "set", "resume"])]
         from_run: Vec<PathBuf>,
-        /// Start the merge of --from-run from this reference file's rows (repeatable; of
-        /// the same scenario): an existing reference is improved by newer runs.
+        /// Start the merge of --from-run from this reference file's rows (repeatable),
+        /// each re-evaluated on the runs' activity first: an existing reference is
+        /// improved by newer runs, and a file made before a model change is re-scored.
         #[arg(long, value_name = "FILE", requires = "from_run")]
         from_reference: Vec<PathBuf>,
         /// No progress bar.

@@ -186,16 +186,36 @@ pub struct Replay {
 /// Re-evaluates the behaviour of `row` on its morphology (the scenario's sex), to its
 /// end as the reference search did (no early stop of an inaccurate behaviour).
 pub fn replay(scenario: &Scenario, row: &ReferenceRow) -> Result<Replay, String> {
+    let now = rescore(scenario, row)?;
+    Ok(Replay {
+        verdict: now.verdict,
+        f_suit: now.f_suit,
+    })
+}
+
+/// The row as a [`replay`] of its behaviour gives it now: verdict, costs and termination
+/// of the re-evaluation, the behaviour and the evaluation count kept. For reference files
+/// made before a change of the model or of the activity: their behaviours stay
+/// candidates, their old costs do not.
+pub fn rescore(scenario: &Scenario, row: &ReferenceRow) -> Result<ReferenceRow, String> {
     let morph = dhm::Morphology::new(row.height_m, row.bmi, scenario.population.first_sex())
         .map_err(|e| e.to_string())?;
     let mut scenario = scenario.clone();
     scenario.simulation.stop_when_infeasible = false;
     let params = params_from_genome(&scenario, &row.genome);
     let o = evaluate(&scenario, &morph, &params, EvalOptions::default())?;
-    let feasible = o.costs.c_perf && o.ended.is_none();
-    Ok(Replay {
-        verdict: Status::of(feasible, o.ended.is_some(), false),
-        f_suit: o.costs.f_suit,
+    let c = &o.costs;
+    let finite = |x: f64| if x.is_finite() { x } else { f64::NAN };
+    Ok(ReferenceRow {
+        verdict: Status::of(c.c_perf && o.ended.is_none(), o.ended.is_some(), false),
+        f_suit: c.f_suit,
+        f_perf: finite(c.f_perf),
+        f_ergo: c.f_ergo,
+        eps_p: finite(c.eps_p),
+        eps_r: finite(c.eps_r),
+        termination: o.ended.map(|e| e.reason.as_str().to_string()),
+        parameters: scenario.search.to_physical(&row.genome).to_vec(),
+        ..row.clone()
     })
 }
 
@@ -249,28 +269,22 @@ fn same_activity(a: &Scenario, b: &Scenario) -> bool {
 /// The reference rows of several run directories of the same activity, starting from the
 /// rows of existing reference files (`files`, read with [`read_reference_csv`]): per
 /// morphology, the best behaviour any of them found, with the evaluations summed over
-/// them. Every row of a file is usable, having been written from full evaluations; a row
-/// from a run that stopped hopeless evaluations early (`simulation.stop_when_infeasible`)
+/// them. Every row of a file is first re-evaluated on the runs' activity ([`rescore`]): a
+/// file written before a change of the model keeps its behaviours as candidates, never its
+/// old costs, and a file of another activity cannot pass its costs off as this one's. A
+/// row from a run that stopped hopeless evaluations early (`simulation.stop_when_infeasible`)
 /// is taken only when suitable: its f_suit is then exact, while an early-stopped
-/// inaccurate one would not replay to the end. A file holds no scenario, so it is up to
-/// the caller that the files are of the runs' activity; the replay of the result
-/// (`tests/reference.rs` for the shipped files) checks it. Returns the rows (by height,
-/// then BMI) and one line per file and per run ([`rows_of_run`]).
+/// inaccurate one would not replay to the end. Returns the rows (by height, then BMI) and
+/// one line per file and per run ([`rows_of_run`]).
 pub fn merge_sources(
     files: &[std::path::PathBuf],
     dirs: &[std::path::PathBuf],
 ) -> Result<(Vec<ReferenceRow>, Vec<String>), String> {
-    let mut merged: Vec<ReferenceRow> = Vec::new();
-    let mut lines = Vec::new();
-    for file in files {
-        let rows = read_reference_csv(file).map_err(|e| e.to_string())?;
-        lines.push(format!("{}: {} reference rows", file.display(), rows.len()));
-        merge_rows(&mut merged, rows, false);
-    }
+    use rayon::prelude::*;
+    let mut runs = Vec::new();
     let mut first: Option<Scenario> = None;
     for dir in dirs {
         let (rows, scenario, line) = rows_of_run(dir)?;
-        lines.push(line);
         match &first {
             None => first = Some(scenario.clone()),
             Some(f) if !same_activity(f, &scenario) => {
@@ -282,7 +296,30 @@ pub fn merge_sources(
             }
             Some(_) => {}
         }
-        merge_rows(&mut merged, rows, scenario.simulation.stop_when_infeasible);
+        runs.push((rows, scenario.simulation.stop_when_infeasible, line));
+    }
+    let mut merged: Vec<ReferenceRow> = Vec::new();
+    let mut lines = Vec::new();
+    for file in files {
+        let Some(scenario) = &first else {
+            return Err("a reference file is merged into runs: give at least one run".into());
+        };
+        let rows = read_reference_csv(file).map_err(|e| e.to_string())?;
+        let rows = rows
+            .par_iter()
+            .map(|r| rescore(scenario, r))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| format!("{}: {e}", file.display()))?;
+        lines.push(format!(
+            "{}: {} reference rows, re-evaluated",
+            file.display(),
+            rows.len()
+        ));
+        merge_rows(&mut merged, rows, false);
+    }
+    for (rows, early_stop, line) in runs {
+        lines.push(line);
+        merge_rows(&mut merged, rows, early_stop);
     }
     merged.sort_by(|a, b| {
         a.height_m
@@ -338,7 +375,7 @@ mod tests {
     }
 
     #[test]
-    fn merging_reference_files_keeps_the_best_row_and_sums_the_evaluations() {
+    fn merging_reference_rows_keeps_the_best_row_and_sums_the_evaluations() {
         let dir = std::env::temp_dir().join(format!("wsm-ref-merge-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let (old, new) = (dir.join("old.csv"), dir.join("new.csv"));
@@ -346,8 +383,10 @@ mod tests {
         let found = row(1.725, Status::Suitable, 0.096, 400);
         write_reference_csv(&[row(1.5, Status::Suitable, 0.1, 250), inaccurate], &old).unwrap();
         write_reference_csv(&[found.clone(), row(1.5, Status::Suitable, 0.2, 400)], &new).unwrap();
-        let (merged, lines) = merge_sources(&[old, new], &[]).unwrap();
-        assert_eq!(lines.len(), 2);
+        let mut merged = Vec::new();
+        for file in [&old, &new] {
+            merge_rows(&mut merged, read_reference_csv(file).unwrap(), false);
+        }
         assert_eq!(merged.len(), 2);
         // 1.50 m: the old row is better and stays; 1.725 m: the new suitable row wins.
         assert_eq!((merged[0].f_suit, merged[0].evaluations), (0.1, 650));
@@ -358,6 +397,8 @@ mod tests {
         let mut m = vec![row(1.5, Status::Inaccurate, 1000.3, 10)];
         merge_rows(&mut m, vec![row(1.5, Status::Inaccurate, 1000.1, 5)], true);
         assert_eq!((m[0].f_suit, m[0].evaluations), (1000.3, 15));
+        // A reference file alone has no activity to re-evaluate its rows on.
+        assert!(merge_sources(&[old], &[]).is_err());
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
