@@ -181,7 +181,13 @@ fn the_upper_body_and_the_tool_may_rest_on_the_belt() {
     assert!(o.belt_peak_force > 10.0, "{}", o.belt_peak_force);
     let series = o.series.unwrap();
     let recorded_peak = series.belt_force.iter().cloned().fold(0.0, f64::max);
-    assert!(recorded_peak > 0.0 && recorded_peak <= o.belt_peak_force + 1e-9);
+    // The time and the peak count the steps the series records: a force on a predicted
+    // contact a little farther than `touch_distance` is a contact too.
+    assert!(
+        recorded_peak > 0.0 && recorded_peak <= o.belt_peak_force + 1e-9,
+        "recorded peak {recorded_peak} N against the outcome's {} N",
+        o.belt_peak_force
+    );
     // At the shipped belt height the reference behaviour never touches it.
     let o = run(&scenario_b(), 1.75, 24.0, HAND_TUNED);
     assert_eq!((o.belt_contact_time, o.belt_peak_force), (0.0, 0.0));

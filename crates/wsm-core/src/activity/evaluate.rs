@@ -64,9 +64,10 @@ pub struct Outcome {
     pub foot_tilt_deg: f64,
     /// Largest |τ_i| / τ_max,i applied over the run.
     pub max_torque_ratio: f64,
-    /// How long the upper body or the tool touched the conveyor belt [s] (allowed: the
-    /// physics resolves the contact, which the controller does not know about; only a
-    /// lower-body segment touching the belt ends the activity).
+    /// How long the upper body or the tool touched the conveyor belt [s]: the steps with a
+    /// contact point within `touch_distance` or a contact force (allowed: the physics
+    /// resolves the contact, which the controller does not know about; only a lower-body
+    /// segment touching the belt ends the activity).
     pub belt_contact_time: f64,
     /// Largest normal force between the belt and the upper body or the tool [N].
     pub belt_peak_force: f64,
@@ -640,7 +641,11 @@ impl Run<'_> {
                 ),
             ));
         }
-        let touching = contact.tool || !contact.bodies.is_empty();
+        // A contact point within `touch_distance`, or a force: Rapier's solver also pushes
+        // on predicted contacts a little farther apart (fast approaches), and a force the
+        // belt exerts is a contact whatever the distance, so the recorded series, the time
+        // and the peak all count the same steps.
+        let touching = contact.tool || !contact.bodies.is_empty() || contact.normal_force > 0.0;
         self.belt.force = contact.normal_force;
         if touching {
             self.belt.time += dt;
