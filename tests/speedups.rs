@@ -1,6 +1,6 @@
 //! The speed-ups of the evaluation change nothing that matters: with every one of them on
 //! (the defaults) and off, the reference behaviour gives the same f_ergo, ε_p and ε_r to
-//! 1e-9 relative, and 40 seeded random behaviours end the same way (same termination, or
+//! 1e-9 relative (of the C_perf threshold for ε_p and ε_r far below it), and 40 seeded random behaviours end the same way (same termination, or
 //! completion). Run with `cargo test --release`.
 
 use rayon::prelude::*;
@@ -20,8 +20,10 @@ fn male(h: f64, bmi: f64) -> dhm::Morphology {
     dhm::Morphology::new(h, bmi, dhm::Sex::Male).unwrap()
 }
 
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300)
+/// Equal to 1e-9 relative, or to 1e-9 of `scale` (the C_perf threshold of the quantity)
+/// when both are far below it: round-off on an ε_r of 0.005° is not a change.
+fn close(a: f64, b: f64, scale: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(scale).max(1e-300)
 }
 
 #[test]
@@ -57,12 +59,13 @@ fn the_speedups_keep_the_reference_evaluation_and_every_ending() {
         .collect();
     let (a, b) = (&pairs[0].0, &pairs[0].1);
     assert!(a.ended.is_none() && b.ended.is_none());
-    for (x, y, what) in [
-        (a.costs.f_ergo, b.costs.f_ergo, "f_ergo"),
-        (a.costs.eps_p, b.costs.eps_p, "eps_p"),
-        (a.costs.eps_r, b.costs.eps_r, "eps_r"),
+    let th = &new.thresholds;
+    for (x, y, scale, what) in [
+        (a.costs.f_ergo, b.costs.f_ergo, 0.0, "f_ergo"),
+        (a.costs.eps_p, b.costs.eps_p, th.eps_p, "eps_p"),
+        (a.costs.eps_r, b.costs.eps_r, th.eps_r_deg, "eps_r"),
     ] {
-        assert!(close(x, y), "{what}: {x} vs {y}");
+        assert!(close(x, y, scale), "{what}: {x} vs {y}");
     }
     let mut completed = 0;
     for (i, (x, y)) in pairs.iter().enumerate().skip(1) {
