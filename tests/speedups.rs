@@ -1,7 +1,8 @@
 //! The speed-ups of the evaluation change nothing that matters: with every one of them on
 //! (the defaults) and off, the reference behaviour gives the same f_ergo, ε_p and ε_r to
-//! 1e-9 relative (of the C_perf threshold for ε_p and ε_r far below it), and 40 seeded random behaviours end the same way (same termination, or
-//! completion). Run with `cargo test --release`.
+//! 1e-9 relative (of the C_perf threshold for ε_p and ε_r far below it), and 40 seeded
+//! random behaviours end the same way (same termination, or completion). Run with
+//! `cargo test --release`.
 
 use rayon::prelude::*;
 use wsm_core::activity::evaluate::{EvalOptions, Outcome, evaluate, params_from_genome};
