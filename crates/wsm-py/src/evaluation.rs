@@ -39,10 +39,10 @@ pub(crate) fn pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
 /// The outcome of one evaluation of the activity (`wsm.evaluate`).
 ///
 /// Costs (docs/method.md §6): `eps_p` [m] and `eps_r` [deg] are the mean tool-tip position
-/// and axis errors over the hold phases (∞ when no hold was reached); `c_perf` is `eps_p ≤ ε_p*`
-/// and `eps_r ≤ ε_r*`; `f_perf` the normalised excess error; `f_ergo` the mean normalised
-/// joint effort; `f_suit` = p1 on an early termination, `f_perf + p2` without C_perf,
-/// `f_ergo` otherwise.
+/// and axis errors over the hold phases (∞ when no hold was reached); `c_perf` is
+/// `eps_p ≤ ε_p*` and `eps_r ≤ ε_r*`; `f_perf` the normalised excess error; `f_ergo` the
+/// mean normalised joint effort; `f_suit` = p1 on an early termination, `f_perf + p2`
+/// without C_perf, `f_ergo` otherwise.
 ///
 /// `status` is `"suitable"` (completed, C_perf met), `"inaccurate"` (completed without
 /// C_perf) or `"terminated"` (ended early: `termination` gives the reason,
