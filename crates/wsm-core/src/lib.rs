@@ -28,4 +28,5 @@ pub mod reference;
 pub mod report;
 pub mod results;
 pub mod scenario;
+pub mod statics;
 pub mod sweep;
