@@ -433,6 +433,7 @@ impl<S: QpSolver> Controller<S> {
             &terms,
             &data.mass_matrix,
             self.solver.wants_reduced(),
+            self.params.solver.eliminate_equalities,
         ));
         self.terms = Some(terms);
         self.structure = Some(s);

@@ -22,6 +22,7 @@ use nalgebra::{DMatrix, DVector, Matrix6xX, SMatrix, SVector, Vector6};
 
 use crate::constraints::contact::WRENCH_ROWS;
 use crate::constraints::dynamics::mass_matrix_support;
+use crate::elimination::{EliminatedQp, Sources};
 use crate::reduced::ReducedQp;
 use crate::solver::QpProblem;
 use crate::sparse::{CscPattern, PatternRecorder, Sink, ValueWriter};
@@ -164,6 +165,9 @@ pub struct Formulation {
     b: Vec<f64>,
     /// Whether the sparse data have been written once.
     filled: bool,
+    /// The reduced problem with its equalities eliminated ([`crate::elimination`]), when
+    /// asked for: then `qp.reduced` is the problem in z.
+    eliminated: Option<EliminatedQp>,
 }
 
 impl Formulation {
@@ -175,6 +179,7 @@ impl Formulation {
         terms: &Terms,
         mass: &DMatrix<f64>,
         reduced: bool,
+        eliminate: bool,
     ) -> Self {
         let layout = Layout::new(model.nv(), model.n_actuated(), active, &terms.tasks);
         let foot_support = [
@@ -200,6 +205,7 @@ impl Formulation {
             b_support: Vec::new(),
             b: Vec::new(),
             filled: false,
+            eliminated: None,
         };
         let mut rec = PatternRecorder::default();
         f.emit_a(mass, terms, &mut rec);
@@ -207,6 +213,12 @@ impl Formulation {
         f.qp.a_values = vec![0.0; f.qp.a_pattern.nnz()];
         if reduced {
             f.init_reduced();
+            if eliminate {
+                let rows = f.layout.n - f.layout.c_s;
+                let e = EliminatedQp::new(&f.layout, &f.foot_support, rows);
+                f.qp.reduced = Some(e.problem(&f.layout));
+                f.eliminated = Some(e);
+            }
         }
         f
     }
@@ -276,6 +288,17 @@ impl Formulation {
             &data.mass_matrix,
             t,
         );
+        if let Some(e) = self.eliminated.as_mut() {
+            let src = Sources {
+                layout: &self.layout,
+                b_support: &self.b_support,
+                b: &self.b,
+                data,
+                t,
+            };
+            e.fill(&src, r);
+            return;
+        }
         let src = ReducedSources {
             layout: &self.layout,
             foot_support: &self.foot_support,

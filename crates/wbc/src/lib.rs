@@ -28,6 +28,7 @@
 pub mod constraints;
 pub mod controller;
 pub mod dual_active_set;
+pub mod elimination;
 pub mod error;
 pub mod estimation;
 pub mod formulation;

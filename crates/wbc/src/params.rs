@@ -321,6 +321,10 @@ pub struct SolverSettings {
     /// ([`crate::DualActiveSetQp::warm_start`]; the same optimum, a shorter path).
     /// Default true.
     pub warm_start: bool,
+    /// Dual active set: solve the reduced QP's 18 equalities exactly before the solve
+    /// ([`crate::elimination`]) instead of adding them as active constraints. Default
+    /// true.
+    pub eliminate_equalities: bool,
 }
 
 impl Default for SolverSettings {
@@ -336,6 +340,7 @@ impl Default for SolverSettings {
             fast_rotations: true,
             reuse_factorizations: true,
             warm_start: true,
+            eliminate_equalities: true,
         }
     }
 }
