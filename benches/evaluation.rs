@@ -4,8 +4,7 @@
 //! * "new": every speed-up of the evaluation on (the defaults);
 //! * "new_toes_jointed": the same with the locked toes as kinematic Rapier joints instead
 //!   of welded into the feet (`simulation.physics.merge_locked_links` false);
-//! * "old": every speed-up off (`simulation.single_dynamics_pass`,
-//!   `controller.solver.fast_rotations`, `controller.solver.reuse_factorizations`,
+//! * "old": the speed-ups that still have a switch off (`simulation.single_dynamics_pass`,
 //!   `simulation.physics.merge_locked_links` false).
 //!
 //! Besides criterion's estimates, a plain loop (the three interleaved, so that they see the
@@ -20,14 +19,12 @@ use wsm_core::scenario::Scenario;
 const REFERENCE: &str = "posture_gain=250,hand_gain=6000,torque_weight=1,feet_x_root=0.25,\
     feet_y_root=0.35,com_x_ref=0.2,torso_posture_weight=1,legs_posture_weight=10";
 
-/// Scenario B and the reference behaviour; with `old`, every speed-up off; `merge` sets
+/// Scenario B and the reference behaviour; with `old`, the switchable speed-ups off; `merge` sets
 /// `simulation.physics.merge_locked_links` alone.
 fn setup(old: bool, merge: bool) -> (Scenario, dhm::Morphology, wbc::ControllerParams) {
     let mut s = Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).unwrap();
     if old {
         s.simulation.single_dynamics_pass = false;
-        s.controller.solver.fast_rotations = false;
-        s.controller.solver.reuse_factorizations = false;
     }
     s.simulation.physics.merge_locked_links = merge;
     let phys = s.search.parse_params(REFERENCE).unwrap();

@@ -11,8 +11,6 @@ use wsm_core::scenario::Scenario;
 fn scenario(speedups: bool) -> Scenario {
     let mut s = Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).unwrap();
     s.simulation.single_dynamics_pass = speedups;
-    s.controller.solver.fast_rotations = speedups;
-    s.controller.solver.reuse_factorizations = speedups;
     s.simulation.physics.merge_locked_links = speedups;
     s
 }

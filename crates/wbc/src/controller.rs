@@ -116,8 +116,8 @@ pub struct Controller<S: QpSolver = AnyQp> {
     a_post: Vec<f64>,
     locked: Vec<bool>,
     com_offset: nalgebra::Vector2<f64>,
-    /// The last mass matrix factored and its Cholesky factor
-    /// ([`crate::SolverSettings::reuse_factorizations`]).
+    /// The last mass matrix factored and its Cholesky factor (shared by the velocity
+    /// estimate and the polishing of a step).
     mass_factor: Option<(DMatrix<f64>, Cholesky<f64, Dyn>)>,
     /// Workspaces of a step (sized at the first step; a step allocates only its output).
     work: Workspace,
@@ -314,8 +314,7 @@ impl<S: QpSolver> Controller<S> {
             frames[n] = c.frame;
             n += 1;
         }
-        let reuse = self.params.solver.reuse_factorizations;
-        let chol = mass_factor(&mut self.mass_factor, reuse, &data.mass_matrix)?;
+        let chol = mass_factor(&mut self.mass_factor, &data.mass_matrix)?;
         crate::estimation::contact_consistent_velocity_in(
             model,
             data,
@@ -433,7 +432,6 @@ impl<S: QpSolver> Controller<S> {
             &terms,
             &data.mass_matrix,
             self.solver.wants_reduced(),
-            self.params.solver.eliminate_equalities,
         ));
         self.terms = Some(terms);
         self.structure = Some(s);
@@ -603,8 +601,7 @@ impl<S: QpSolver> Controller<S> {
         }
         let mass = &data.mass_matrix;
         crate::constraints::dynamics::residual_into(r, mass, &data.bias, &dv, &tau, jt_f);
-        let reuse = self.params.solver.reuse_factorizations;
-        mass_factor(&mut self.mass_factor, reuse, mass)?.solve_mut(r);
+        mass_factor(&mut self.mass_factor, mass)?.solve_mut(r);
         dv -= &*r;
         crate::constraints::dynamics::residual_into(r, mass, &data.bias, &dv, &tau, jt_f);
         let dynamics_residual = r.amax();
@@ -645,13 +642,12 @@ impl<S: QpSolver> Controller<S> {
 }
 
 /// The Cholesky factor of `mass`, from `cache` when it holds the factor of this very
-/// matrix and `reuse` is on.
+/// matrix (the velocity estimate and the polishing of a step share one factorisation).
 fn mass_factor<'a>(
     cache: &'a mut Option<(DMatrix<f64>, Cholesky<f64, Dyn>)>,
-    reuse: bool,
     mass: &DMatrix<f64>,
 ) -> Result<&'a Cholesky<f64, Dyn>, WbcError> {
-    let fresh = !reuse || cache.as_ref().is_none_or(|(m, _)| m != mass);
+    let fresh = cache.as_ref().is_none_or(|(m, _)| m != mass);
     if fresh {
         // The buffers of the previous factor are reused: no allocation once sized.
         let (mut copy, mut work) = match cache.take() {

@@ -32,10 +32,6 @@ pub struct DualActiveSetQp {
     /// Feasibility tolerance on the violation of a constraint, scaled by the norm of its
     /// row (so in units of y) .
     pub tol: f64,
-    /// Givens rotations with √(a² + b²) instead of libm's `hypot` (which guards against
-    /// overflow at a cost: 3 % of an evaluation). The entries rotated here are far from
-    /// overflow; results differ in the last bits only. Default true.
-    pub fast_rotations: bool,
     /// Warm start: the constraint added next is the most violated among the previous
     /// solve's active inequalities while any of them is violated (see the module docs).
     /// Off, every solve starts cold from the most violated constraint overall. Default
@@ -129,7 +125,6 @@ impl DualActiveSetQp {
         DualActiveSetQp {
             max_iter,
             tol,
-            fast_rotations: true,
             warm_start: true,
             n: 0,
             j: Vec::new(),
@@ -448,14 +443,11 @@ impl DualActiveSetQp {
         }
     }
 
-    /// √(a² + b²) of a Givens rotation ([`Self::fast_rotations`]).
+    /// √(a² + b²) of a Givens rotation (not libm's `hypot`, whose overflow guard cost 3 %
+    /// of an evaluation: the entries rotated here are far from overflow).
     #[inline]
     fn rotation_norm(&self, a: f64, b: f64) -> f64 {
-        if self.fast_rotations {
-            (a * a + b * b).sqrt()
-        } else {
-            a.hypot(b)
-        }
+        (a * a + b * b).sqrt()
     }
 
     /// Adds the constraint whose d = Jᵀ n is in `self.d` as column q of R.

@@ -18,7 +18,7 @@
 //! (y_i is one z_j) or a dense row (ν̇_b, ν̇_S, f₁); the cost and the inequalities are
 //! written directly in z from the rows of their terms ([`Elimination::row`]).
 
-use nalgebra::{DMatrix, DMatrixView, DVector, Matrix6, Matrix6xX, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector6};
 
 use crate::constraints::contact::WRENCH_ROWS;
 use crate::formulation::{Layout, Terms};
@@ -306,8 +306,6 @@ fn householder_qr(a: &mut [f64], q: &mut [f64], m: usize, n: usize) -> bool {
 struct CostRows {
     /// Rows a_r, row-major (capacity × nz).
     a: Vec<f64>,
-    /// Rows w_r a_r, row-major.
-    wa: Vec<f64>,
     w: Vec<f64>,
     o: Vec<f64>,
     n: usize,
@@ -351,7 +349,6 @@ impl EliminatedQp {
         EliminatedQp {
             rows: CostRows {
                 a: vec![0.0; cap * nz],
-                wa: vec![0.0; cap * nz],
                 w: vec![0.0; cap],
                 o: vec![0.0; cap],
                 n: 0,
@@ -433,7 +430,7 @@ impl EliminatedQp {
 
     /// H and g: the diagonal terms (unit rows straight onto H's diagonal, dense rows
     /// stacked), the torque rows, the task rows; then H = Σ w_r a_r a_rᵀ, g = Σ w_r o_r a_r
-    /// (all of H, symmetric).
+    /// (lower triangle of H only: the Cholesky factorisation reads no more).
     fn cost(&mut self, s: &Sources, r: &mut ReducedQp) {
         let (l, t) = (s.layout, s.t);
         let e = &self.elim;
@@ -480,19 +477,27 @@ impl EliminatedQp {
                 i += 1;
             }
         }
-        // g += Σ w o a; H += Aᵀ (W A) (one matrix product: matrixmultiply's kernels).
-        let n = rows.n;
-        for k in 0..n {
+        // g += Σ w o a; H += Σ w a aᵀ on the lower triangle (nalgebra's gemm would hand
+        // this size to matrixmultiply, which allocates its packing buffers on every call
+        // and was no faster here).
+        let h = r.h.as_mut_slice();
+        for k in 0..rows.n {
             let (w, a) = (rows.w[k], &rows.a[k * nz..(k + 1) * nz]);
+            if w == 0.0 {
+                continue;
+            }
             let wo = w * rows.o[k];
-            for ((g, x), y) in r.g.iter_mut().zip(a).zip(&mut rows.wa[k * nz..(k + 1) * nz]) {
-                *g += wo * x;
-                *y = w * x;
+            for (c, &ac) in a.iter().enumerate() {
+                if ac == 0.0 {
+                    continue;
+                }
+                r.g[c] += wo * ac;
+                let wc = w * ac;
+                for (x, y) in h[c * nz + c..(c + 1) * nz].iter_mut().zip(&a[c..]) {
+                    *x += wc * y;
+                }
             }
         }
-        let at = DMatrixView::from_slice(&rows.a[..n * nz], nz, n);
-        let wa = DMatrixView::from_slice_with_strides(&rows.wa[..n * nz], n, nz, nz, 1);
-        r.h.gemm(1.0, &at, &wa, 1.0);
     }
 
     /// Wrench rows, ±τ rows, the acceleration bounds of S as rows; the other acceleration

@@ -18,12 +18,11 @@
 //! values are re-emitted every step in the same order ([`crate::sparse`]).
 
 use dhm::{Data, Model};
-use nalgebra::{DMatrix, DVector, Matrix6xX, SMatrix, SVector, Vector6};
+use nalgebra::{DMatrix, Matrix6xX, SMatrix, SVector, Vector6};
 
 use crate::constraints::contact::WRENCH_ROWS;
 use crate::constraints::dynamics::mass_matrix_support;
 use crate::elimination::{EliminatedQp, Sources};
-use crate::reduced::ReducedQp;
 use crate::solver::QpProblem;
 use crate::sparse::{CscPattern, PatternRecorder, Sink, ValueWriter};
 use crate::tasks::{RowTask, TaskRows};
@@ -179,7 +178,6 @@ impl Formulation {
         terms: &Terms,
         mass: &DMatrix<f64>,
         reduced: bool,
-        eliminate: bool,
     ) -> Self {
         let layout = Layout::new(model.nv(), model.n_actuated(), active, &terms.tasks);
         let foot_support = [
@@ -213,12 +211,6 @@ impl Formulation {
         f.qp.a_values = vec![0.0; f.qp.a_pattern.nnz()];
         if reduced {
             f.init_reduced();
-            if eliminate {
-                let rows = f.layout.n - f.layout.c_s;
-                let e = EliminatedQp::new(&f.layout, &f.foot_support, rows);
-                f.qp.reduced = Some(e.problem(&f.layout));
-                f.eliminated = Some(e);
-            }
         }
         f
     }
@@ -228,11 +220,10 @@ impl Formulation {
         self.layout.nv + 6 * self.layout.feet.len()
     }
 
-    /// Supports of B and the constant parts of the reduced problem.
+    /// Supports of B and the workspaces of the problem in z ([`crate::elimination`]).
     fn init_reduced(&mut self) {
         let l = &self.layout;
         let (nv, na, nc) = (l.nv, l.na, l.feet.len());
-        let ny = nv + 6 * nc;
         let mut supp: Vec<Vec<usize>> = vec![Vec::new(); na];
         for (j, rows) in self.m_support.iter().enumerate() {
             for &i in rows {
@@ -248,36 +239,18 @@ impl Formulation {
                 }
             }
         }
-        let mut rec_mat = DMatrix::zeros(l.n, ny);
-        for j in 0..nv {
-            rec_mat[(j, j)] = 1.0;
-        }
-        for k in 0..6 * nc {
-            rec_mat[(l.c_f + k, nv + k)] = 1.0;
-        }
-        let n_eq = 6 + 6 * nc;
-        let n_in = WRENCH_ROWS * nc + 2 * na;
-        self.qp.reduced = Some(ReducedQp {
-            ny,
-            h: DMatrix::zeros(ny, ny),
-            g: DVector::zeros(ny),
-            ce: vec![0.0; n_eq * ny],
-            de: vec![0.0; n_eq],
-            ci: vec![0.0; n_in * ny],
-            di: vec![0.0; n_in],
-            bounds: (0..na).map(|k| (6 + k, 0.0, 0.0)).collect(),
-            rec_mat,
-            rec_off: DVector::zeros(l.n),
-        });
+        let e = EliminatedQp::new(l, &self.foot_support, l.n - l.c_s);
+        self.qp.reduced = Some(e.problem(l));
+        self.eliminated = Some(e);
         self.b_support = supp;
-        self.b = vec![0.0; na * ny];
+        self.b = vec![0.0; na * (nv + 6 * nc)];
     }
 
-    /// Writes the current values of the reduced problem (see [`crate::reduced`]): B, then
-    /// the cost, the equalities, the inequalities and the recovery map.
+    /// Writes the current values of the problem in z: B, then the elimination, the
+    /// cost, the inequalities and the recovery map ([`crate::elimination`]).
     fn fill_reduced(&mut self, data: &Data, t: &Terms) {
         let ny = self.ny();
-        let Some(r) = self.qp.reduced.as_mut() else {
+        let (Some(r), Some(e)) = (self.qp.reduced.as_mut(), self.eliminated.as_mut()) else {
             return;
         };
         fill_b(
@@ -288,30 +261,14 @@ impl Formulation {
             &data.mass_matrix,
             t,
         );
-        if let Some(e) = self.eliminated.as_mut() {
-            let src = Sources {
-                layout: &self.layout,
-                b_support: &self.b_support,
-                b: &self.b,
-                data,
-                t,
-            };
-            e.fill(&src, r);
-            return;
-        }
-        let src = ReducedSources {
+        let src = Sources {
             layout: &self.layout,
-            foot_support: &self.foot_support,
             b_support: &self.b_support,
             b: &self.b,
-            ny,
             data,
             t,
         };
-        src.cost(r);
-        src.equalities(r);
-        src.inequalities(r);
-        src.recovery(r);
+        e.fill(&src, r);
     }
 
     /// Emits every entry of A (structure-dependent order only).
@@ -451,163 +408,6 @@ fn fill_b(
                 let slot = (c - nv) / 6;
                 -t.contact_jac[l.feet[slot]][((c - nv) % 6, 6 + k)]
             };
-        }
-    }
-}
-
-/// What the reduced problem is written from: the structure, B, and the step's terms.
-struct ReducedSources<'a> {
-    layout: &'a Layout,
-    foot_support: &'a [Vec<usize>; 2],
-    b_support: &'a [Vec<usize>],
-    /// B, row-major (na × ny), already filled ([`fill_b`]).
-    b: &'a [f64],
-    ny: usize,
-    data: &'a Data,
-    t: &'a Terms,
-}
-
-impl ReducedSources<'_> {
-    /// Row k of B.
-    fn b_row(&self, k: usize) -> &[f64] {
-        &self.b[k * self.ny..(k + 1) * self.ny]
-    }
-
-    /// H and g: the diagonal terms, then the torque terms BᵀWB (τ = B y + h_a), then the
-    /// row tasks JᵀwJ (lower triangle of H only: the Cholesky factorisation reads no more).
-    fn cost(&self, r: &mut ReducedQp) {
-        let (l, t, ny) = (self.layout, self.t, self.ny);
-        let nv = l.nv;
-        r.h.fill(0.0);
-        r.g.fill(0.0);
-        for j in 0..nv {
-            r.h[(j, j)] = t.p_dv[j];
-            r.g[j] = t.q_dv[j];
-        }
-        for j in nv..ny {
-            r.h[(j, j)] = t.p_f;
-        }
-        self.torque_cost(r);
-        self.task_cost(r);
-    }
-
-    /// Σ_k w_k (B_k y + h_a,k)² into H and g.
-    fn torque_cost(&self, r: &mut ReducedQp) {
-        let ny = self.ny;
-        for k in 0..self.layout.na {
-            let w = self.t.p_tau[k];
-            let row = self.b_row(k);
-            let sup = &self.b_support[k];
-            let ha = self.data.bias[6 + k];
-            for (p, &c) in sup.iter().enumerate() {
-                let wc = w * row[c];
-                r.g[c] += wc * ha;
-                let col = &mut r.h.as_mut_slice()[c * ny..(c + 1) * ny];
-                for &a in &sup[p..] {
-                    col[a] += wc * row[a];
-                }
-            }
-        }
-    }
-
-    /// Σ_tasks w ‖J ν̇ − target‖² into H and g.
-    fn task_cost(&self, r: &mut ReducedQp) {
-        let ny = self.ny;
-        for task in &self.t.tasks {
-            let w = task.weight;
-            if w == 0.0 {
-                continue;
-            }
-            for i in 0..task.rows() {
-                for (p, &c) in task.cols.iter().enumerate() {
-                    let wc = w * task.jac[(i, c)];
-                    r.g[c] -= wc * task.target[i];
-                    let col = &mut r.h.as_mut_slice()[c * ny..(c + 1) * ny];
-                    for &a in &task.cols[p..] {
-                        col[a] += wc * task.jac[(i, a)];
-                    }
-                }
-            }
-        }
-    }
-
-    /// Equalities: the 6 floating-base dynamics rows, then the contacts.
-    fn equalities(&self, r: &mut ReducedQp) {
-        let (l, t, ny, data) = (self.layout, self.t, self.ny, self.data);
-        let (nv, mass) = (l.nv, &data.mass_matrix);
-        r.ce.fill(0.0);
-        for i in 0..6 {
-            let row = &mut r.ce[i * ny..(i + 1) * ny];
-            for (j, v) in row[..nv].iter_mut().enumerate() {
-                *v = mass[(i, j)];
-            }
-            for (slot, &foot) in l.feet.iter().enumerate() {
-                for k in 0..6 {
-                    row[nv + 6 * slot + k] = -t.contact_jac[foot][(k, i)];
-                }
-            }
-            r.de[i] = -data.bias[i];
-        }
-        for (slot, &foot) in l.feet.iter().enumerate() {
-            for k in 0..6 {
-                let e = 6 + 6 * slot + k;
-                let row = &mut r.ce[e * ny..(e + 1) * ny];
-                for &c in &self.foot_support[foot] {
-                    row[c] = t.contact_jac[foot][(k, c)];
-                }
-                r.de[e] = t.contact_rhs[foot][k];
-            }
-        }
-    }
-
-    /// Inequalities: wrenches, then ±τ (as ±(B y + h_a) ≤ τ_max); the acceleration bounds.
-    fn inequalities(&self, r: &mut ReducedQp) {
-        let (l, t, ny) = (self.layout, self.t, self.ny);
-        let nv = l.nv;
-        for (slot, &foot) in l.feet.iter().enumerate() {
-            for k in 0..WRENCH_ROWS {
-                let e = WRENCH_ROWS * slot + k;
-                let row = &mut r.ci[e * ny..(e + 1) * ny];
-                for c in 0..6 {
-                    row[nv + 6 * slot + c] = t.wrench_g[foot][(k, c)];
-                }
-                r.di[e] = t.wrench_rhs[foot][k];
-            }
-        }
-        let r0 = WRENCH_ROWS * l.feet.len();
-        for k in 0..l.na {
-            let src = self.b_row(k);
-            let ha = self.data.bias[6 + k];
-            let (e1, e2) = (r0 + 2 * k, r0 + 2 * k + 1);
-            r.ci[e1 * ny..(e1 + 1) * ny].copy_from_slice(src);
-            for (o, v) in r.ci[e2 * ny..(e2 + 1) * ny].iter_mut().zip(src) {
-                *o = -v;
-            }
-            r.di[e1] = t.tau_max[k] - ha;
-            r.di[e2] = t.tau_max[k] + ha;
-            r.bounds[k] = (6 + k, t.acc_lb[k], t.acc_ub[k]);
-        }
-    }
-
-    /// Recovery of x from y: τ = B y + h_a, slacks s = J ν̇ − target.
-    fn recovery(&self, r: &mut ReducedQp) {
-        let l = self.layout;
-        for k in 0..l.na {
-            let src = self.b_row(k);
-            for &c in &self.b_support[k] {
-                r.rec_mat[(l.c_tau + k, c)] = src[c];
-            }
-            r.rec_off[l.c_tau + k] = self.data.bias[6 + k];
-        }
-        let mut row = 0;
-        for task in &self.t.tasks {
-            for i in 0..task.rows() {
-                for &c in &task.cols {
-                    r.rec_mat[(l.c_s + row + i, c)] = task.jac[(i, c)];
-                }
-                r.rec_off[l.c_s + row + i] = -task.target[i];
-            }
-            row += task.rows();
         }
     }
 }

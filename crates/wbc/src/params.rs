@@ -311,20 +311,10 @@ pub struct SolverSettings {
     pub equilibrate: bool,
     /// Iterative refinement of the KKT solves (−35 to −45 % time when off). Default false.
     pub iterative_refinement: bool,
-    /// Dual active set: Givens rotations with √(a² + b²) instead of `hypot`
-    /// ([`crate::DualActiveSetQp::fast_rotations`]). Default true.
-    pub fast_rotations: bool,
-    /// Factor the mass matrix once per step, for the velocity estimate and the polishing
-    /// of the solution, instead of twice (the same factor: same numbers). Default true.
-    pub reuse_factorizations: bool,
     /// Dual active set: try the previous step's active inequalities first
     /// ([`crate::DualActiveSetQp::warm_start`]; the same optimum, a shorter path).
     /// Default true.
     pub warm_start: bool,
-    /// Dual active set: solve the reduced QP's 18 equalities exactly before the solve
-    /// ([`crate::elimination`]) instead of adding them as active constraints. Default
-    /// true.
-    pub eliminate_equalities: bool,
 }
 
 impl Default for SolverSettings {
@@ -337,10 +327,7 @@ impl Default for SolverSettings {
             tol_gap: 1e-7,
             equilibrate: true,
             iterative_refinement: false,
-            fast_rotations: true,
-            reuse_factorizations: true,
             warm_start: true,
-            eliminate_equalities: true,
         }
     }
 }

@@ -1,18 +1,21 @@
 //! The exactly reduced, dense form of the QP ([`ReducedQp`]), for dense solvers.
 //!
-//! The τ of the full problem ([`crate::formulation`]) is an affine function of (ν̇, f):
-//! the 46 actuated rows of M ν̇ + h = S τ + Σ J_kᵀ f_k give τ = B y + h_a with
-//! y = (ν̇, f), B = [M_a | −J_c,aᵀ], h_a the actuated rows of h. Substituting it, and
-//! folding the row tasks (hand, gaze, CoM) into the Hessian instead of slacks, leaves
+//! The τ of the full problem ([`crate::formulation`]) is an affine function of
+//! y = (ν̇, f): the 46 actuated rows of M ν̇ + h = S τ + Σ J_kᵀ f_k give τ = B y + h_a,
+//! B = [M_a | −J_c,aᵀ], h_a the actuated rows of h. The remaining equalities (6
+//! floating-base rows, 6 contact rows per foot) are solved exactly
+//! ([`crate::elimination`]): y = Z z + z₀ with 46 free variables z. Substituting both,
+//! and folding the row tasks (hand, gaze, CoM) into the Hessian instead of slacks, leaves
 //!
 //! ```text
-//! min ½ yᵀ H y + gᵀ y  s.t.  C_e y = d_e  (6 floating-base dynamics rows, 6 per contact)
-//!                            C_i y ≤ d_i  (wrench rows, ±(B y) ≤ τ_max ∓ h_a)
-//!                            lb_j ≤ ν̇_j ≤ ub_j  (joint-acceleration bounds)
+//! min ½ zᵀ H z + gᵀ z  s.t.  C_i z ≤ d_i  (wrench rows, ±τ ≤ τ_max, the legs' ν̇ bounds)
+//!                            lb_j ≤ z_j ≤ ub_j  (the other joint-acceleration bounds)
 //! ```
 //!
 //! with the same minimiser as the full QP (the objectives differ by a constant). The full
-//! solution is recovered as x = (ν̇, B y + h_a, f, J ν̇ − target) ([`ReducedQp::recover`]).
+//! solution is recovered as x = (ν̇, τ, f, J ν̇ − target), affine in z
+//! ([`ReducedQp::recover`]). The type also allows equality rows (`ce`, `de`), which the
+//! solver adds first; the controller's problem has none.
 
 use nalgebra::{DMatrix, DVector};
 

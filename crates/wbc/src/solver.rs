@@ -223,7 +223,6 @@ impl AnyQp {
             QpMethod::Clarabel => AnyQp::Clarabel(Box::new(ClarabelQp::new(settings.clone()))),
             QpMethod::DualActiveSet => {
                 let mut s = DualActiveSetQp::default();
-                s.fast_rotations = settings.fast_rotations;
                 s.warm_start = settings.warm_start;
                 AnyQp::DualActiveSet(Box::new(s))
             }

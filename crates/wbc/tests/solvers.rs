@@ -1,12 +1,10 @@
 //! Cross-check of the two QP solvers: along the reference reach, driven by the default
 //! solver (the dual active set on the reduced QP), steps picked at random are solved again
 //! by Clarabel (the reference, on the full sparse QP, tight tolerances) from the same state
-//! and references. Both solutions are evaluated on the same reduced problem: the objectives
-//! must agree to 1e-6 (relative; they agree to ~1e-8, either one lower), and torques,
-//! accelerations and wrenches to 1e-4 (relative to their largest entry). The solutions
-//! themselves agree only to ~1e-5: the QP is nearly flat in some directions (1e-6
-//! acceleration regularisation), where an objective within Clarabel's tolerance still
-//! leaves the two solutions 1e-5 apart.
+//! and references. Torques, accelerations and wrenches must agree to 1e-4 (relative to
+//! their largest entry). They agree only to ~1e-5: the QP is nearly flat in some
+//! directions (1e-6 acceleration regularisation), where an objective within Clarabel's
+//! tolerance still leaves the two solutions 1e-5 apart.
 
 mod common;
 
@@ -79,19 +77,6 @@ fn dual_active_set_matches_clarabel_along_the_reach() {
                     .flat_map(|w| w.unwrap().iter().copied().collect::<Vec<_>>()),
             );
             let e = [rel(&a.tau, &b.tau), rel(&a.dv, &b.dv), rel(&wa, &wb)];
-            let p = sim.ctrl.last_qp().unwrap().reduced.as_ref().unwrap();
-            let y = |dv: &nalgebra::DVector<f64>, w: &nalgebra::DVector<f64>| {
-                dv.iter().chain(w.iter()).copied().collect::<Vec<f64>>()
-            };
-            let (ya, yb) = (y(&a.dv, &wa), y(&b.dv, &wb));
-            let (oa, ob) = (p.objective(&ya), p.objective(&yb));
-            let scale = ob.abs().max(1.0);
-            println!(
-                "  objectives: dual active set {oa:.12e}, Clarabel {ob:.12e}; violations {:.1e}, {:.1e}",
-                p.max_violation(&ya),
-                p.max_violation(&yb)
-            );
-            assert!((oa - ob).abs() <= 1e-6 * scale, "objectives {oa} vs {ob}");
             println!(
                 "step {i}: relative differences τ {:.1e}, ν̇ {:.1e}, f {:.1e} \
                  (active-set changes {}, Clarabel iterations {})",

@@ -577,6 +577,8 @@ pub(crate) fn integration_parameters(s: &PhysicsSettings) -> IntegrationParamete
         num_internal_stabilization_iterations: s.stabilization_iterations,
         contact_softness: soft,
         static_contact_softness: soft,
+        normalized_prediction_distance: s.prediction_distance,
+        max_ccd_substeps: s.max_ccd_substeps,
         ..IntegrationParameters::default()
     }
 }

@@ -52,6 +52,14 @@ pub struct PhysicsSettings {
     /// A body "touches" an object when a contact point is closer than this [m]
     /// (negative: penetrating) (default 0.001).
     pub touch_distance: f64,
+    /// Rapier's speculative-contact distance [m] (`normalized_prediction_distance`, Rapier
+    /// default 0.02): contact points closer than this enter the contact solver. Below the
+    /// toes' 3 mm ground clearance (`dhm::human::TOES_GROUND_CLEARANCE`) the toe boxes
+    /// stop adding contact rows while the sole is flat (default 0.002).
+    pub prediction_distance: f64,
+    /// Rapier's `max_ccd_substeps` (Rapier default 1): 0 turns continuous collision
+    /// detection off world-wide (no body here moves fast enough to tunnel) (default 1).
+    pub max_ccd_substeps: usize,
     /// Divergence threshold on the pelvis linear speed [m/s] (default 20).
     pub max_linear_speed: f64,
     /// Divergence threshold on every angular rate: pelvis, joint rates, spherical |ω|
@@ -73,6 +81,8 @@ impl Default for PhysicsSettings {
             contact_frequency: 60.0,
             contact_damping_ratio: 10.0,
             touch_distance: 0.001,
+            prediction_distance: 0.02,
+            max_ccd_substeps: 1,
             max_linear_speed: 20.0,
             max_angular_rate: 50.0,
         }

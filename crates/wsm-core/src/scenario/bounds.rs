@@ -648,6 +648,15 @@ pub const BOUNDS: &[Bound] = &[
         |s| s.simulation.physics.touch_distance
     ),
     bound!(
+        "simulation.physics.prediction_distance",
+        0.0,
+        true,
+        0.1,
+        "m",
+        "a speculative-contact distance",
+        |s| s.simulation.physics.prediction_distance
+    ),
+    bound!(
         "simulation.physics.max_linear_speed",
         0.0,
         true,
