@@ -1,5 +1,5 @@
 //! One full scenario-B evaluation (≈ 10 s of activity, 5 000 steps of 2 ms) for the
-//! 1.75 m / BMI 24 worker with the hand-tuned behaviour of `tests/activity.rs`, on one
+//! 1.75 m / BMI 24 worker with the hand-tuned behaviour of `tests/it/activity.rs`, on one
 //! thread, side by side in one process:
 //! * "new": every speed-up of the evaluation on (the defaults);
 //! * "new_toes_jointed": the same with the locked toes as kinematic Rapier joints instead

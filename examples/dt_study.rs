@@ -14,7 +14,7 @@ use wsm_core::activity::evaluate::{EvalOptions, Outcome, evaluate};
 use wsm_core::activity::params_from_genome;
 use wsm_core::scenario::Scenario;
 
-/// The hand-tuned behaviour of `tests/activity.rs`.
+/// The hand-tuned behaviour of `tests/it/activity.rs`.
 const REFERENCE: &str = "posture_gain=250,hand_gain=6000,torque_weight=1,feet_x_root=0.25,\
     feet_y_root=0.35,com_x_ref=0.2,torso_posture_weight=1,legs_posture_weight=10";
 

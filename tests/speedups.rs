@@ -28,6 +28,7 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
 }
 
 #[test]
+#[ignore = "full tier: 82 evaluations of scenario B, about 5 min on 2 cores"]
 fn the_speedups_keep_the_reference_evaluation_and_every_ending() {
     let (new, old) = (scenario(true), scenario(false));
     let reference = "posture_gain=250,hand_gain=6000,torque_weight=1,feet_x_root=0.25,\

@@ -6,7 +6,6 @@ show the right hand moving."""
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
 from collections import defaultdict
 from pathlib import Path
@@ -14,6 +13,8 @@ from pathlib import Path
 import pytest
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
+
+from conftest import rust_command, wsm_command
 
 ROOT = Path(__file__).resolve().parents[2]
 DURATION_S, RATE_HZ = 2.0, 50.0
@@ -32,11 +33,9 @@ CHANNELS = {
 def recording(tmp_path_factory):
     """Decoded messages of the demo recording: topic -> [(log_time, message)], plus the
     channel descriptions and the summary."""
-    cargo = shutil.which("cargo")
-    assert cargo, "cargo is needed to build the record_demo example"
     out = tmp_path_factory.mktemp("mcap") / "demo.mcap"
-    cmd = [cargo, "run", "--release", "--locked", "--quiet", "--example", "record_demo",
-           "--", str(out), str(DURATION_S), str(RATE_HZ)]
+    cmd = [*rust_command("WSM_RECORD_DEMO", ["--example", "record_demo"]), str(out),
+           str(DURATION_S), str(RATE_HZ)]
     subprocess.run(cmd, cwd=ROOT, check=True, timeout=3600)
     return decode(out)
 
@@ -138,12 +137,9 @@ SIMULATED = ("posture_gain=250,hand_gain=6000,torque_weight=1,feet_x_root=0.25,"
 @pytest.fixture(scope="module")
 def simulated(tmp_path_factory):
     """Decoded messages of `wsm simulate scenario_b.toml --record` (the hand-tuned
-    behaviour of tests/activity.rs, 10 s at 100 Hz)."""
-    cargo = shutil.which("cargo")
-    assert cargo, "cargo is needed to build the wsm binary"
+    behaviour of tests/it/activity.rs, 10 s at 100 Hz)."""
     out = tmp_path_factory.mktemp("mcap") / "simulated.mcap"
-    cmd = [cargo, "run", "--release", "--locked", "--quiet", "--", "simulate",
-           "scenario_b.toml", "--height", "1.75", "--bmi", "24", "--params", SIMULATED,
+    cmd = [*wsm_command(), "simulate", "scenario_b.toml", "--height", "1.75", "--bmi", "24", "--params", SIMULATED,
            "--record", str(out)]
     subprocess.run(cmd, cwd=ROOT, check=True, timeout=3600)
     return decode(out)

@@ -20,9 +20,10 @@ import pytest
 import websocket  # websocket-client
 
 import wsm
+from conftest import wsm_command
 
 ROOT = Path(__file__).resolve().parents[2]
-SCENARIO_B = ROOT / "assets" / "scenario_b.toml"
+SHORT_B = ROOT / "tests" / "scenarios" / "short_b.toml"
 ARTIFACTS = ROOT / "test-artifacts"
 
 
@@ -32,26 +33,22 @@ def chromium() -> str:
         if path:
             return path
     # scripts/test.sh installs Debian's chromium when it runs as root; elsewhere the
-    # browser test cannot run (the report's structure is still tested by tests/campaign.rs).
+    # browser test cannot run (the report's structure is still tested by tests/it/campaign.rs).
     pytest.skip("no chromium on PATH (scripts/test.sh installs Debian's `chromium` as root)")
 
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
-    """A real campaign by the CLI: scenario B on a 2 x 2 grid, its seed behaviour on every
-    morphology (4 evaluations) and the recording of the middle morphology's best one."""
+    """A real campaign by the CLI: the short scenario (scenario B's workstation, a 3.4 s
+    activity, a 2 x 2 grid), its seed behaviour on every morphology (4 evaluations) and the
+    recording of the middle morphology's best one."""
     base = tmp_path_factory.mktemp("report")
-    d = wsm.Scenario.from_toml(SCENARIO_B).to_dict()
-    d["population"]["heights"] = {"min": 1.60, "max": 1.85, "count": 2}
-    d["population"]["bmis"] = {"min": 20.0, "max": 28.0, "count": 2}
+    d = wsm.Scenario.from_toml(SHORT_B).to_dict()
     d["campaign"]["record"] = ["middle"]
     scen = base / "small_b.toml"
     scen.write_text(wsm.Scenario.from_dict(d).to_toml())
     out = base / "run"
-    cargo = shutil.which("cargo")
-    assert cargo, "cargo is needed to run the wsm binary"
-    subprocess.run([cargo, "run", "--release", "--locked", "--quiet", "--bin", "wsm", "--",
-                    "campaign", str(scen), "--evaluations", "4", "--out", str(out),
+    subprocess.run([*wsm_command(), "campaign", str(scen), "--evaluations", "4", "--out", str(out),
                     "--quiet"], cwd=ROOT, check=True, timeout=3600,
                    stdout=subprocess.DEVNULL)
     return out
@@ -185,11 +182,8 @@ def test_write_report_elsewhere(run_dir, tmp_path):
     assert "best_middle.mcap" in html
     assert "http://" not in html.replace("http://www.w3.org/2000/svg", "")
     assert "https://" not in html
-    cargo = shutil.which("cargo")
-    assert cargo
     cli = tmp_path / "cli.html"
-    subprocess.run([cargo, "run", "--release", "--locked", "--quiet", "--bin", "wsm", "--",
-                    "report", str(run_dir), "--out", str(cli)], cwd=ROOT, check=True,
+    subprocess.run([*wsm_command(), "report", str(run_dir), "--out", str(cli)], cwd=ROOT, check=True,
                    timeout=3600, stdout=subprocess.DEVNULL)
     assert cli.read_text() == html
     with pytest.raises(ValueError, match="archive.json"):

@@ -3,7 +3,7 @@
 Each case changes the shipped scenario B in one place. Its first two lines state what
 loading it must say: the dotted key (or `parse` for TOML/schema errors, which toml reports
 with their own line) and the 1-based line of that key in the file, and a fragment of the
-message. tests/malformed_scenarios.rs loads every file through the library and the `wsm`
+message. tests/it/malformed_scenarios.rs loads every file through the library and the `wsm`
 binary and checks exactly that.
 
     python3 tests/scenarios/make_malformed.py

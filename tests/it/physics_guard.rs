@@ -1,9 +1,9 @@
 //! Blow-up guard: absurd torques end in an error, never in a panic, and poison the world.
 
-mod physics_common;
+
 
 use nalgebra::DVector;
-use physics_common::human;
+use crate::physics_common::human;
 use wsm_core::physics::{PhysicsError, PhysicsSettings, WorldBuilder};
 
 #[test]

@@ -1,7 +1,8 @@
-//! `wsm sweep` on a tiny budget: two belt depths on a 2 × 2 grid of scenario B. Checks the
-//! sweep's outputs, that the second campaign starts from the first one's elites (the warm
-//! start), that running the same sweep again continues it without evaluating anything, and
-//! that another sweep in the same directory is refused. Run with `cargo test --release`.
+//! `wsm sweep` on a tiny budget: two belt depths on the short scenario (`crate::short`).
+//! Checks the sweep's outputs, that the second campaign starts from the first one's elites
+//! (the warm start), that running the same sweep again continues it without evaluating
+//! anything, and that another sweep in the same directory is refused. Run with
+//! `cargo test --release`.
 
 use std::path::PathBuf;
 
@@ -17,14 +18,9 @@ fn tmp(name: &str) -> PathBuf {
 fn spec(axis: SweepAxis) -> SweepSpec {
     let o = |k: &str, v: &str| (k.to_string(), v.to_string());
     SweepSpec {
-        scenario: PathBuf::from("assets/scenario_b.toml"),
+        scenario: PathBuf::from(crate::short::PATH),
         axis,
-        overrides: vec![
-            o("population.heights", "[1.60, 1.85]"),
-            o("population.bmis", "[20.0, 28.0]"),
-            o("campaign.record", "[]"),
-            o("search.seeds", "[]"),
-        ],
+        overrides: vec![o("search.seeds", "[]")],
         evaluations: Some(4),
         seed: Some(5),
     }

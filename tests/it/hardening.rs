@@ -15,23 +15,6 @@ use std::time::{Duration, Instant};
 use wsm_core::campaign::{CampaignConfig, run};
 use wsm_core::scenario::Scenario;
 
-fn small_scenario_text() -> String {
-    std::fs::read_to_string("assets/scenario_b.toml")
-        .unwrap()
-        .replace(
-            "heights = { min = 1.50, max = 1.95, count = 10 }",
-            "heights = { min = 1.60, max = 1.85, count = 2 }",
-        )
-        .replace(
-            "bmis = { min = 16.0, max = 34.0, count = 10 }",
-            "bmis = { min = 20.0, max = 28.0, count = 2 }",
-        )
-        .replace(
-            "record = [\"smallest\", \"largest\", \"middle\"]",
-            "record = []",
-        )
-}
-
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("wsm-hardening-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -44,7 +27,7 @@ fn wsm() -> Command {
 
 #[test]
 fn resuming_a_run_whose_scenario_was_edited_is_refused_naming_the_key() {
-    let s = Scenario::from_toml_str(&small_scenario_text(), "small").unwrap();
+    let s = Scenario::from_toml_str(&crate::short::text(), "short").unwrap();
     let mut config = CampaignConfig::from_scenario(&s);
     config.evaluations = 1;
     config.progress = false;
@@ -64,7 +47,7 @@ fn resuming_a_run_whose_scenario_was_edited_is_refused_naming_the_key() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Runs `wsm campaign` on the small scenario (4 morphologies: one seed batch of 4, then
+/// Runs `wsm campaign` on the short scenario (4 morphologies: one seed batch of 4, then
 /// the optimiser's batch) with `budget` evaluations into `dir`; `during` is called once the
 /// first batch is in `evaluations.csv` and its outputs are written (the parameter maps
 /// are the last of them), with the campaign's process id.
@@ -108,11 +91,11 @@ fn resumed_with(threads: u32, dir: &Path) -> bool {
         .success()
 }
 
-/// Starts `wsm campaign` (MTME, seed 5, 2 threads) of the small scenario (written next to
+/// Starts `wsm campaign` (MTME, seed 5, 2 threads) of the short scenario (written next to
 /// `dir`) with `budget` evaluations into `dir`.
 fn spawn_campaign(dir: &Path, budget: u64) -> std::process::Child {
     let scenario = dir.with_extension("toml");
-    std::fs::write(&scenario, small_scenario_text()).unwrap();
+    std::fs::write(&scenario, crate::short::text()).unwrap();
     wsm()
         .args(["campaign", "--algorithm", "mtme", "--seed", "5"])
         .args(["--threads", "2", "--quiet", "--evaluations"])
@@ -151,7 +134,7 @@ fn send(signal: &str, pid: u32) {
     assert_eq!(rc, 0, "kill -{signal} {pid}");
 }
 
-/// Starts `wsm campaign` of the small scenario into `dir` with `budget` evaluations and
+/// Starts `wsm campaign` of the short scenario into `dir` with `budget` evaluations and
 /// sends it `signals`, 0.5 s apart, once it has written `resolved_scenario.toml` (its
 /// signal handler is installed then, and its first batch, the 4 seed evaluations, is in
 /// progress). Returns the exit status and the output.
@@ -471,7 +454,7 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
         read_run_dir, resume,
     };
     use wsm_core::outputs::read_evaluations_csv;
-    let s = Scenario::from_toml_str(&small_scenario_text(), "small").unwrap();
+    let s = Scenario::from_toml_str(&crate::short::text(), "short").unwrap();
     let mut config = CampaignConfig::from_scenario(&s);
     config.algorithm = mtme::AlgorithmConfig::named("mtme").unwrap();
     config.evaluations = 8;

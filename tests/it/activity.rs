@@ -4,6 +4,8 @@
 //! evaluation keeps is that of its recorded postures.
 //! Run with `cargo test --release` (debug builds are ~30× slower).
 
+use std::sync::OnceLock;
+
 use nalgebra::DVector;
 use rayon::prelude::*;
 use wsm_core::activity::costs::Termination;
@@ -30,16 +32,33 @@ const HAND_TUNED: &str = "posture_gain=250,hand_gain=6000,torque_weight=1,\
      legs_posture_weight=10";
 
 fn run(s: &Scenario, h: f64, bmi: f64, params: &str) -> Outcome {
+    run_with(s, h, bmi, params, EvalOptions::default())
+}
+
+fn run_with(s: &Scenario, h: f64, bmi: f64, params: &str, options: EvalOptions) -> Outcome {
     let phys = s.search.parse_params(params).unwrap();
     let mut p = s.controller.clone();
     p.set_optimised_physical(&phys);
-    evaluate(s, &male(h, bmi), &p, EvalOptions::default()).unwrap()
+    evaluate(s, &male(h, bmi), &p, options).unwrap()
+}
+
+/// The hand-tuned behaviour of the 1.75 m / BMI 24 worker on scenario B as shipped,
+/// evaluated once for every test of this module that needs it: (without the time series,
+/// with it).
+fn hand_tuned() -> &'static (Outcome, Outcome) {
+    static OUTCOMES: OnceLock<(Outcome, Outcome)> = OnceLock::new();
+    OUTCOMES.get_or_init(|| {
+        let s = scenario_b();
+        rayon::join(
+            || run(&s, 1.75, 24.0, HAND_TUNED),
+            || run_with(&s, 1.75, 24.0, HAND_TUNED, EvalOptions { series: true }),
+        )
+    })
 }
 
 #[test]
 fn hand_tuned_worker_completes_scenario_b() {
-    let s = scenario_b();
-    let o = run(&s, 1.75, 24.0, HAND_TUNED);
+    let o = &hand_tuned().0;
     let c = &o.costs;
     eprintln!(
         "ended {:?}; eps_p {:.4} m, eps_r {:.2} deg, f_ergo {:.4}, slide {:.2} mm, tilt {:.2} deg, max tau ratio {:.3}",
@@ -189,7 +208,7 @@ fn the_upper_body_and_the_tool_may_rest_on_the_belt() {
         o.belt_peak_force
     );
     // At the shipped belt height the reference behaviour never touches it.
-    let o = run(&scenario_b(), 1.75, 24.0, HAND_TUNED);
+    let o = &hand_tuned().0;
     assert_eq!((o.belt_contact_time, o.belt_peak_force), (0.0, 0.0));
 }
 
@@ -199,10 +218,7 @@ fn the_outcome_reba_is_that_of_its_recorded_series() {
     // is kept) equals the REBA of its recorded series computed afterwards, exactly; and
     // keeping the series changes nothing.
     let s = scenario_b();
-    let phys = s.search.parse_params(HAND_TUNED).unwrap();
-    let mut p = s.controller.clone();
-    p.set_optimised_physical(&phys);
-    let o = evaluate(&s, &male(1.75, 24.0), &p, EvalOptions { series: true }).unwrap();
+    let (without, o) = hand_tuned();
     let ts = o.series.as_ref().unwrap();
     let task = reba::tool_task(s.tool.mass);
     let discrete = reba::reba_series(ts, &task);
@@ -222,7 +238,7 @@ fn the_outcome_reba_is_that_of_its_recorded_series() {
     let r = &o.reba;
     assert!(1.0 <= r.continuous_mean && r.continuous_mean <= r.continuous_peak);
     assert!(r.continuous_peak <= 15.0 && r.continuous_peak >= r.peak);
-    let without = evaluate(&s, &male(1.75, 24.0), &p, EvalOptions::default()).unwrap();
+    assert!(without.series.is_none());
     assert_eq!(without.reba, o.reba);
     assert_eq!(without.costs, o.costs);
     assert_eq!(without.steps, o.steps);
@@ -306,7 +322,7 @@ fn fifty_random_genomes_never_panic_and_give_finite_costs() {
 }
 
 #[test]
-#[ignore = "about 15 min on 2 cores; run with --ignored and report"]
+#[ignore = "full tier: 1 000 evaluations, about 15 min on 2 cores"]
 fn a_thousand_random_genomes_never_panic_and_give_finite_costs() {
     random_genomes(1000, 7);
 }
