@@ -2,7 +2,9 @@
 ask/tell optimisers, plots and the example script, against the installed wheel.
 
 Real simulations are slow (≈ 4 s for the 10 s activity of scenario B), so campaigns run on
-a 2 × 2 grid with 12 evaluations, and each expensive result is computed once per module.
+the short scenario of conftest.py (a 3.4 s activity on a 2 × 2 grid) with 12 evaluations,
+and each expensive result is computed once per module (the campaign compared against, once
+per session).
 """
 
 from __future__ import annotations
@@ -10,7 +12,6 @@ from __future__ import annotations
 import json
 import os
 import pickle
-import shutil
 import signal
 import subprocess
 import sys
@@ -22,6 +23,7 @@ import numpy as np
 import pytest
 
 import wsm
+from conftest import SMALL_BUDGET, SMALL_MTME, SMALL_SEED, wsm_command
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIO_B = ROOT / "assets" / "scenario_b.toml"
@@ -31,10 +33,7 @@ KNOWN_GOOD = dict(
     posture_gain=250, hand_gain=6000, torque_weight=1, feet_x_root=0.25, feet_y_root=0.35,
     com_x_ref=0.2, torso_posture_weight=1, legs_posture_weight=10,
 )
-#: MTME with small batches, so that a 12-evaluation campaign has an initialisation batch
-#: and two variation batches (bandit, tournaments, mutations), not one truncated batch.
-SMALL_MTME = {"algorithm": "mtme", "batch_size": 4, "init_batch_size": 4}
-BUDGET, SEED = 12, 7
+BUDGET, SEED = SMALL_BUDGET, SMALL_SEED
 CLI_SEED = 3
 
 REBA_FIELDS = ("reba_peak", "reba_mean", "reba_continuous_peak", "reba_continuous_mean")
@@ -51,20 +50,6 @@ def scenario_b():
 
 
 @pytest.fixture(scope="module")
-def small_scenario(scenario_b):
-    """Scenario B on a 2 × 2 grid (heights 1.60, 1.85 m; BMIs 20, 28), without the MCAP
-    recordings of the best behaviours at the end of a campaign, and without the seed
-    behaviours that every campaign evaluates first (so that the batches are the
-    optimiser's; see test_seeds_are_asked_first)."""
-    d = scenario_b.to_dict()
-    d["population"]["heights"] = {"min": 1.60, "max": 1.85, "count": 2}
-    d["population"]["bmis"] = {"min": 20.0, "max": 28.0, "count": 2}
-    d["campaign"]["record"] = []
-    d["search"]["seeds"] = []
-    return wsm.Scenario.from_dict(d)
-
-
-@pytest.fixture(scope="module")
 def known_good(scenario_b, tmp_path_factory):
     """One real evaluation with the known-good parameters, recorded."""
     path = tmp_path_factory.mktemp("eval") / "run.mcap"
@@ -72,9 +57,9 @@ def known_good(scenario_b, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def reference(small_scenario):
-    """``run_campaign`` with SMALL_MTME, in memory."""
-    return wsm.run_campaign(small_scenario, SMALL_MTME, BUDGET, SEED, progress=False)
+def reference(small_campaign):
+    """``run_campaign`` with SMALL_MTME on the small scenario, in memory (conftest)."""
+    return small_campaign
 
 
 @pytest.fixture(scope="module")
@@ -85,10 +70,7 @@ def cli_and_python_runs(small_scenario, tmp_path_factory):
     scen = base / "small_b.toml"
     scen.write_text(small_scenario.to_toml())
     cli_dir, py_dir = base / "cli", base / "py"
-    cargo = shutil.which("cargo")
-    assert cargo, "cargo is needed to run the wsm binary"
-    cmd = [cargo, "run", "--release", "--locked", "--quiet", "--bin", "wsm", "--", "campaign",
-           str(scen), "--algorithm", "mtme", "--evaluations", str(BUDGET), "--seed",
+    cmd = [*wsm_command(), "campaign", str(scen), "--algorithm", "mtme", "--evaluations", str(BUDGET), "--seed",
            str(CLI_SEED), "--out", str(cli_dir), "--quiet"]
     subprocess.run(cmd, cwd=ROOT, check=True, timeout=3600, stdout=subprocess.DEVNULL)
     c = wsm.run_campaign(small_scenario, "mtme", BUDGET, CLI_SEED, out_dir=py_dir,
@@ -726,14 +708,16 @@ def test_plots(reference, known_good, tmp_path):
 
 
 def test_small_campaign_example(tmp_path):
+    """The example as a user runs it, on a budget of 4 evaluations (its seed batch on
+    scenario B's 2 x 2 grid: the optimiser's batches are tested on the short scenario)."""
     script = ROOT / "examples" / "small_campaign.py"
     env = dict(os.environ, MPLBACKEND="Agg")
-    out = subprocess.run([sys.executable, str(script), str(tmp_path), "--evaluations", "12"],
+    out = subprocess.run([sys.executable, str(script), str(tmp_path), "--evaluations", "4"],
                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     png = tmp_path / "suitability_map.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5_000
     assert (tmp_path / "run" / "archive.json").is_file()
-    assert "12 evaluations" in out.stdout
+    assert "4 evaluations" in out.stdout
     c = wsm.Campaign.load(tmp_path / "run")
-    assert c.evaluations == 12 and len(c.archive) == 4
+    assert c.evaluations == 4 and len(c.archive) == 4

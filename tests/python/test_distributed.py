@@ -5,27 +5,16 @@ from __future__ import annotations
 
 import logging
 import pickle
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import wsm
+from conftest import SMALL_BUDGET, SMALL_MTME, SMALL_SEED
 
 distributed = pytest.importorskip("distributed")
 
-ROOT = Path(__file__).resolve().parents[2]
-#: Small MTME batches: an initialisation batch and two variation batches in 12 evaluations.
-SMALL_MTME = {"algorithm": "mtme", "batch_size": 4, "init_batch_size": 4}
-BUDGET, SEED, CHUNK = 12, 7, 3
-
-
-@pytest.fixture(scope="module")
-def small_scenario():
-    d = wsm.Scenario.from_toml(ROOT / "assets" / "scenario_b.toml").to_dict()
-    d["search"]["seeds"] = []  # the optimiser's batches only (as test_api's small_scenario)
-    s = wsm.Scenario.from_dict(d)
-    return s.with_population(heights=(1.60, 1.85, 2), bmis=(20.0, 28.0, 2))
+BUDGET, SEED, CHUNK = SMALL_BUDGET, SMALL_SEED, 3
 
 
 @pytest.fixture(scope="module")
@@ -40,10 +29,12 @@ def client():
     cluster.close()
 
 
-def test_dask_campaign_equals_the_local_one(small_scenario, client):
+def test_dask_campaign_equals_the_local_one(small_scenario, small_campaign, client):
+    """small_scenario and small_campaign (conftest): the short scenario without seed
+    behaviours, and its campaign of SMALL_MTME, 12 evaluations, seed 7, run locally."""
     remote = wsm.distributed.run_campaign(small_scenario, client, algorithm=SMALL_MTME,
                                           evaluations=BUDGET, seed=SEED, chunk_size=CHUNK)
-    local = wsm.run_campaign(small_scenario, SMALL_MTME, BUDGET, SEED, progress=False)
+    local = small_campaign
     a, b = remote.archive, local.archive
     for f in ("height", "bmi", "f_suit", "f_perf", "f_ergo", "eps_p", "eps_r", "parameters",
               "found_at", "genomes"):
