@@ -4,13 +4,19 @@
 # package built as an abi3 wheel exactly as a user installs it (`pip install .`), then the
 # Python tests (API, argument checking, dynamics cross-checked against Pinocchio).
 #
+#   bash scripts/test.sh          the default tier (what CI runs, .ci/run)
+#   bash scripts/test.sh --full   also the long replays and studies: the Rust tests marked
+#                                 #[ignore = "full tier: ..."] (cargo test -- --include-ignored)
+#                                 and the Python tests marked @pytest.mark.full (pytest --full)
+#
 # Needs: a Rust toolchain, python3 (>= 3.9) with venv + pip, network access to crates.io
 # and PyPI, and chromium (installed from Debian's packages when missing, as root).
 # Creates (or reuses) the virtual environment .venv at the repository root and builds into
 # cargo's default target directory (target/, or $CARGO_TARGET_DIR if set).
 #
 # Environment: PYTHON (interpreter for the venv, default python3), WSM_VENV (default .venv).
-# Exits non-zero if any step fails; both test suites run even if the first one fails.
+# Exits non-zero if any step fails; both test suites run even if the first one fails. The
+# summary at the end gives the time of each step and of each Rust test binary.
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -19,8 +25,34 @@ PYTHON=${PYTHON:-python3}
 VENV=${WSM_VENV:-$ROOT/.venv}
 T0=$(date +%s)
 
-step() { printf '\n==> [%4ds] %s\n' "$(($(date +%s) - T0))" "$*"; }
 die() { printf 'scripts/test.sh: %s\n' "$*" >&2; exit 2; }
+
+FULL=0
+for arg in "$@"; do
+    case $arg in
+        --full) FULL=1 ;;
+        -h | --help) sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        *) die "unknown argument '$arg' (bash scripts/test.sh [--full])" ;;
+    esac
+done
+TIER=$([ "$FULL" = 1 ] && echo full || echo default)
+
+# Each step's name and wall time, for the summary.
+STEP_NAMES=()
+STEP_SECONDS=()
+STEP_T0=
+end_step() {
+    if [ -n "$STEP_T0" ]; then
+        STEP_SECONDS+=("$(($(date +%s) - STEP_T0))")
+        STEP_T0=
+    fi
+}
+step() {
+    end_step
+    STEP_NAMES+=("$*")
+    STEP_T0=$(date +%s)
+    printf '\n==> [%4ds] %s\n' "$(($(date +%s) - T0))" "$*"
+}
 
 command -v cargo >/dev/null || die "cargo not found (install a Rust toolchain)"
 command -v "$PYTHON" >/dev/null || die "$PYTHON not found (set PYTHON=...)"
@@ -32,7 +64,14 @@ trap 'rm -rf "$LOG_DIR"' EXIT
 export PIP_DISABLE_PIP_VERSION_CHECK=1
 export CARGO_TERM_COLOR=${CARGO_TERM_COLOR:-never}
 
-step "toolchain: $(cargo --version), $(rustc --version), $("$PYTHON" --version 2>&1)"
+step "toolchain: $(cargo --version), $(rustc --version), $("$PYTHON" --version 2>&1); $TIER tier"
+# The binaries the Python tests run (tests/python/conftest.py), as `cargo test` builds them
+# below: `cargo run` would build them again, with the features of one package (another
+# release build of every dependency).
+TARGET_DIR=$(cargo metadata --format-version 1 --no-deps --locked |
+    "$PYTHON" -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+export WSM_BIN=$TARGET_DIR/release/wsm
+export WSM_RECORD_DEMO=$TARGET_DIR/release/examples/record_demo
 
 # --- Python environment -----------------------------------------------------------------
 if [ -x "$VENV/bin/python" ]; then
@@ -68,8 +107,11 @@ cargo clippy --workspace --all-targets --release --locked -- -D warnings 2>&1 | 
 # --workspace covers every member; wsm-py has no Rust test target (see its Cargo.toml):
 # it is built by maturin below and tested from Python.
 rust_rc=0
-step "cargo test --workspace --release --locked --no-fail-fast"
-cargo test --workspace --release --locked --no-fail-fast 2>&1 | tee "$LOG_DIR/cargo.log" || rust_rc=$?
+RUST_TEST_ARGS=()
+[ "$FULL" = 1 ] && RUST_TEST_ARGS=(-- --include-ignored)
+step "cargo test --workspace --release --locked --no-fail-fast ${RUST_TEST_ARGS[*]}"
+cargo test --workspace --release --locked --no-fail-fast "${RUST_TEST_ARGS[@]}" 2>&1 |
+    tee "$LOG_DIR/cargo.log" || rust_rc=$?
 
 # --- Python -----------------------------------------------------------------------------
 py_rc=0
@@ -82,17 +124,29 @@ step "building and installing the wheel (pip install .)"
 # --locked: the wheel is built from the committed Cargo.lock, like the Rust tests.
 if MATURIN_PEP517_ARGS="--locked" "$PY" -m pip install --quiet --force-reinstall --no-deps . \
     2>&1 | tee "$LOG_DIR/wheel.log"; then
-    step "python -m pytest tests/python -q"
-    "$PY" -m pytest tests/python -q 2>&1 | tee "$LOG_DIR/pytest.log" || py_rc=$?
+    PYTEST_ARGS=(tests/python -q --durations=10)
+    [ "$FULL" = 1 ] && PYTEST_ARGS+=(--full)
+    step "python -m pytest ${PYTEST_ARGS[*]}"
+    # (pytest's exit status 5, "no tests ran", is a failure here like any other non-zero)
+    "$PY" -m pytest "${PYTEST_ARGS[@]}" 2>&1 | tee "$LOG_DIR/pytest.log" || py_rc=$?
 else
     py_rc=1
     echo "wheel build failed: Python tests not run" | tee "$LOG_DIR/pytest.log"
 fi
 
 # --- Summary ----------------------------------------------------------------------------
-step "summary"
-echo "Rust (cargo test), one line per test binary:"
-grep -E '^test result:|^error(\[|:)' "$LOG_DIR/cargo.log" | sed 's/^/  /' || true
+end_step
+printf '\n==> [%4ds] summary (%s tier)\n' "$(($(date +%s) - T0))" "$TIER"
+echo "Wall time of each step:"
+for i in "${!STEP_NAMES[@]}"; do
+    printf '  %5d s  %s\n' "${STEP_SECONDS[$i]}" "${STEP_NAMES[$i]}"
+done
+echo "Rust (cargo test), one line per test binary (longest first):"
+# "Running tests/it/main.rs (target/...)" or "Doc-tests dhm", then its "test result:" line.
+awk '/^ *Running /{name = $2} /^ *Doc-tests /{name = "doc-tests " $2}
+     /^test result:/{t = $NF; sub(/s$/, "", t); printf "  %8.1f s  %-32s %s\n", t, name, $0}' \
+    "$LOG_DIR/cargo.log" | sort -rn | sed 's/finished in [0-9.]*s$//' || true
+grep -E '^error(\[|:)' "$LOG_DIR/cargo.log" | sed 's/^/  /' || true
 n_pass=$(grep -oE '[0-9]+ passed' "$LOG_DIR/cargo.log" | awk '{s += $1} END {print s + 0}')
 n_fail=$(grep -oE '[0-9]+ failed' "$LOG_DIR/cargo.log" | awk '{s += $1} END {print s + 0}')
 echo "  total: $n_pass passed, $n_fail failed (exit status $rust_rc)"
@@ -100,9 +154,9 @@ echo "Python (pytest):"
 tail -n 1 "$LOG_DIR/pytest.log" | sed 's/^/  /'
 echo "  (exit status $py_rc)"
 echo "Lints (fmt, clippy): exit status $lint_rc"
-echo "elapsed: $(($(date +%s) - T0)) s"
+elapsed=$(($(date +%s) - T0))
 if [ "$rust_rc" -ne 0 ] || [ "$py_rc" -ne 0 ] || [ "$lint_rc" -ne 0 ]; then
-    echo "FAILED"
+    echo "scripts/test.sh: FAILED ($TIER tier, $elapsed s)"
     exit 1
 fi
-echo "OK"
+echo "scripts/test.sh: OK ($TIER tier, $elapsed s)"
