@@ -143,9 +143,12 @@ for i in "${!STEP_NAMES[@]}"; do
 done
 echo "Rust (cargo test), one line per test binary (longest first):"
 # "Running tests/it/main.rs (target/...)" or "Doc-tests dhm", then its "test result:" line.
-awk '/^ *Running /{name = $2} /^ *Doc-tests /{name = "doc-tests " $2}
-     /^test result:/{t = $NF; sub(/s$/, "", t); printf "  %8.1f s  %-32s %s\n", t, name, $0}' \
-    "$LOG_DIR/cargo.log" | sort -rn | sed 's/finished in [0-9.]*s$//' || true
+awk '/^ *Running /{name = $2; if (name == "unittests") {
+         name = $NF; gsub(/^.*\/|-[0-9a-f]+\)$/, "", name); name = name " (unit tests)" } }
+     /^ *Doc-tests /{name = $2 " (doc tests)"}
+     /^test result:/{t = $NF; sub(/s$/, "", t); r = $0; sub(/; 0 measured.*/, "", r)
+         sub(/^test result: /, "", r); printf "  %8.1f s  %-34s %s\n", t, name, r}' \
+    "$LOG_DIR/cargo.log" | sort -rn || true
 grep -E '^error(\[|:)' "$LOG_DIR/cargo.log" | sed 's/^/  /' || true
 n_pass=$(grep -oE '[0-9]+ passed' "$LOG_DIR/cargo.log" | awk '{s += $1} END {print s + 0}')
 n_fail=$(grep -oE '[0-9]+ failed' "$LOG_DIR/cargo.log" | awk '{s += $1} END {print s + 0}')
