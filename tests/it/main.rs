@@ -42,5 +42,8 @@ fn every_file_of_tests_it_is_a_module() {
             missing.push(name);
         }
     }
-    assert!(missing.is_empty(), "not a module of tests/it/main.rs: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "not a module of tests/it/main.rs: {missing:?}"
+    );
 }

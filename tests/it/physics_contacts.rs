@@ -1,11 +1,9 @@
 //! Contacts: the human standing on the ground carries m·g on its feet, with the centre of
 //! pressure under the CoM; a thigh inside a belt box is detected; the tool follows the hand.
 
-
-
+use crate::physics_common::human;
 use dhm::Data;
 use nalgebra::{DVector, Isometry3, Matrix3, Vector3};
-use crate::physics_common::human;
 use wsm_core::physics::{PhysicsSettings, ToolSpec, WorldBuilder};
 
 /// Dropped 1 cm onto the ground in the N-pose with the joints held (kinematic, zero

@@ -1,11 +1,9 @@
 //! Dynamics: joint torques applied as equal and opposite body torques produce the joint
 //! accelerations of dhm's forward dynamics (human in the air, gravity on).
 
-
-
+use crate::physics_common::{Rng, human, random_q, random_v};
 use dhm::{Data, forward_dynamics};
 use nalgebra::DVector;
-use crate::physics_common::{Rng, human, random_q, random_v};
 use wsm_core::physics::{JointModel, PhysicsSettings, WorldBuilder};
 
 /// Largest |a − b| relative to max(1, |b|∞).

@@ -1,9 +1,7 @@
 //! Blow-up guard: absurd torques end in an error, never in a panic, and poison the world.
 
-
-
-use nalgebra::DVector;
 use crate::physics_common::human;
+use nalgebra::DVector;
 use wsm_core::physics::{PhysicsError, PhysicsSettings, WorldBuilder};
 
 #[test]

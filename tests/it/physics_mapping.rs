@@ -2,11 +2,9 @@
 //! configurations, dhm's forward kinematics equals Rapier's link poses (1e-9), and the
 //! state read back equals the state set.
 
-
-
+use crate::physics_common::{Rng, human, random_q, random_v};
 use dhm::{Data, forward_kinematics};
 use nalgebra::{DVector, Isometry3, Rotation3, UnitQuaternion};
-use crate::physics_common::{Rng, human, random_q, random_v};
 use wsm_core::physics::{JointModel, PhysicsSettings, WorldBuilder};
 
 fn dhm_pose(data: &Data, link: usize) -> Isometry3<f64> {

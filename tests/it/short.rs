@@ -24,7 +24,11 @@ pub fn scenario() -> Scenario {
 fn the_short_scenario_is_b_with_a_short_activity_on_a_small_grid() {
     let short = scenario();
     let b = Scenario::from_file(Path::new("assets/scenario_b.toml")).unwrap();
-    assert!((short.duration() - 3.4).abs() < 1e-12, "{}", short.duration());
+    assert!(
+        (short.duration() - 3.4).abs() < 1e-12,
+        "{}",
+        short.duration()
+    );
     assert!(short.duration() < b.duration() / 2.0);
     let grid: Vec<(f64, f64)> = short
         .morphologies()
