@@ -37,13 +37,24 @@ for arg in "$@"; do
 done
 TIER=$([ "$FULL" = 1 ] && echo full || echo default)
 
-# Each step's name and wall time, for the summary.
+# Each step's name, wall time and CPU time (user + system of the processes it waited for,
+# from the `times` builtin: the figure that holds on a shared machine), for the summary.
 STEP_NAMES=()
 STEP_SECONDS=()
+STEP_CPU=()
 STEP_T0=
+STEP_CPU0=0
+CPU_NOW=0
+read_cpu() { # CPU_NOW: user + system seconds of the children waited for so far
+    times >"$TIMES_FILE" # (in this shell: in a $(...) subshell the count starts at zero)
+    CPU_NOW=$(awk 'NR == 2 { n = 0; for (i = 1; i <= 2; i++) { split($i, p, /[ms]/)
+                                 n += 60 * p[1] + p[2] }; printf "%d", n }' "$TIMES_FILE")
+}
 end_step() {
     if [ -n "$STEP_T0" ]; then
+        read_cpu
         STEP_SECONDS+=("$(($(date +%s) - STEP_T0))")
+        STEP_CPU+=("$((CPU_NOW - STEP_CPU0))")
         STEP_T0=
     fi
 }
@@ -51,6 +62,8 @@ step() {
     end_step
     STEP_NAMES+=("$*")
     STEP_T0=$(date +%s)
+    read_cpu
+    STEP_CPU0=$CPU_NOW
     printf '\n==> [%4ds] %s\n' "$(($(date +%s) - T0))" "$*"
 }
 
@@ -61,6 +74,7 @@ command -v "$PYTHON" >/dev/null || die "$PYTHON not found (set PYTHON=...)"
 
 LOG_DIR=$(mktemp -d "${TMPDIR:-/tmp}/wsm-test.XXXXXX")
 trap 'rm -rf "$LOG_DIR"' EXIT
+TIMES_FILE=$LOG_DIR/times
 export PIP_DISABLE_PIP_VERSION_CHECK=1
 export CARGO_TERM_COLOR=${CARGO_TERM_COLOR:-never}
 
@@ -137,10 +151,12 @@ fi
 # --- Summary ----------------------------------------------------------------------------
 end_step
 printf '\n==> [%4ds] summary (%s tier)\n' "$(($(date +%s) - T0))" "$TIER"
-echo "Wall time of each step:"
+echo "Time of each step (wall, and CPU: user + system):"
 for i in "${!STEP_NAMES[@]}"; do
-    printf '  %5d s  %s\n' "${STEP_SECONDS[$i]}" "${STEP_NAMES[$i]}"
+    printf '  %5d s  %6d s CPU  %s\n' "${STEP_SECONDS[$i]}" "${STEP_CPU[$i]}" "${STEP_NAMES[$i]}"
 done
+read_cpu
+printf '  %5d s  %6d s CPU  in all\n' "$(($(date +%s) - T0))" "$CPU_NOW"
 echo "Rust (cargo test), one line per test binary (longest first):"
 # "Running tests/it/main.rs (target/...)" or "Doc-tests dhm", then its "test result:" line.
 awk '/^ *Running /{name = $2; if (name == "unittests") {
