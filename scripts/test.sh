@@ -55,6 +55,8 @@ end_step() {
         read_cpu
         STEP_SECONDS+=("$(($(date +%s) - STEP_T0))")
         STEP_CPU+=("$((CPU_NOW - STEP_CPU0))")
+        printf -- '--- [%4ds] %d s, %d s CPU: %s\n' "$(($(date +%s) - T0))" \
+            "${STEP_SECONDS[-1]}" "${STEP_CPU[-1]}" "${STEP_NAMES[-1]}"
         STEP_T0=
     fi
 }
