@@ -53,3 +53,76 @@ pub fn load_json<T: DeserializeOwned>(path: &Path) -> Result<T, MtmeError> {
         message: e.to_string(),
     })
 }
+
+/// Checks that a loaded campaign state fits a problem of `n_tasks` tasks and genomes of
+/// `genome_dim` genes before anything uses it: the archive's task count, the optimiser's
+/// genome dimension, every elite's and every seed's genome length and task, the seed count
+/// and the evaluation count. A checkpoint edited by hand, or one of another problem, is
+/// then refused naming `path` instead of failing later (an index out of bounds).
+///
+/// # Errors
+/// [`MtmeError::BadCheckpoint`] naming `path` and the first inconsistency.
+pub fn check_state<M, O>(
+    state: &crate::CampaignState<O>,
+    path: &Path,
+    n_tasks: usize,
+    genome_dim: usize,
+) -> Result<(), MtmeError>
+where
+    M: crate::Meta,
+    O: crate::Optimizer<M>,
+{
+    let bad = |message: String| MtmeError::BadCheckpoint {
+        path: path.to_path_buf(),
+        message,
+    };
+    let archive = state.optimizer.archive();
+    if archive.n_tasks() != n_tasks {
+        return Err(bad(format!(
+            "its archive has {} tasks, the problem {n_tasks}",
+            archive.n_tasks()
+        )));
+    }
+    if state.optimizer.genome_dim() != genome_dim {
+        return Err(bad(format!(
+            "its optimiser has genomes of {} genes, the problem {genome_dim}",
+            state.optimizer.genome_dim()
+        )));
+    }
+    let fits = |g: &[f64]| g.len() == genome_dim && g.iter().all(|x| x.is_finite());
+    for (task, elite) in archive.elites().iter().enumerate() {
+        if let Some(e) = elite
+            && !fits(&e.genome)
+        {
+            return Err(bad(format!(
+                "the elite of task {task} has {} genes (finite ones expected: {genome_dim})",
+                e.genome.len()
+            )));
+        }
+    }
+    for (i, s) in state.seeds.iter().enumerate() {
+        if !fits(&s.genome) || s.task >= n_tasks {
+            return Err(bad(format!(
+                "seed {i} has {} genes and task {} ({genome_dim} genes and a task below \
+                 {n_tasks} expected)",
+                s.genome.len(),
+                s.task
+            )));
+        }
+    }
+    if state.seeds_done > state.seeds.len() {
+        return Err(bad(format!(
+            "{} of its {} seeds are said to be done",
+            state.seeds_done,
+            state.seeds.len()
+        )));
+    }
+    if state.evaluations != state.optimizer.evaluations() {
+        return Err(bad(format!(
+            "{} evaluations recorded, its optimiser counts {}",
+            state.evaluations,
+            state.optimizer.evaluations()
+        )));
+    }
+    Ok(())
+}
