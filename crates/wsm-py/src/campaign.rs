@@ -182,6 +182,8 @@ pub(crate) fn run_campaign(
         evaluator,
         state,
         wall_time: start.elapsed().as_secs_f64(),
+        rescued: Vec::new(),
+        lock: None,
     };
     Ok(PyCampaign::of(&c, c.wall_time))
 }

@@ -141,6 +141,8 @@ impl PyOptimizer {
             evaluator,
             state,
             wall_time: 0.0,
+            rescued: Vec::new(),
+            lock: None,
         })
     }
 }

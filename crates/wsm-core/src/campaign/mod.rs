@@ -30,8 +30,9 @@ use mtme::{
 
 pub use evaluator::{ActivityEvaluator, EvalMeta};
 pub use run_dir::{
-    ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, RESOLVED_SCENARIO, RunRecord,
-    RunWriter, read_run_dir, write_run_outputs,
+    ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, LOCK, LogRepair,
+    RESOLVED_SCENARIO, RunDirError, RunLock, RunRecord, RunWriter, read_run_dir,
+    reconcile_evaluations, write_run_outputs,
 };
 pub use stop::StopRequest;
 
@@ -115,18 +116,11 @@ pub fn warm_start_candidates(
     let scenario = Scenario::from_resolved_file(&source.join(RESOLVED_SCENARIO))
         .map_err(|e| format!("--init-from: {e}"))?;
     let state: CampaignState<CampaignOptimizer> =
-        mtme::load_checkpoint(&checkpoint_path(source))
-            .map_err(|e| format!("--init-from {}: {e}", checkpoint_path(source).display()))?;
-    let archive = state.optimizer.archive();
+        mtme::load_checkpoint(&checkpoint_path(source)).map_err(|e| format!("--init-from: {e}"))?;
+    check_fingerprint(&state, &scenario, source).map_err(|e| format!("--init-from: {e}"))?;
     let src_morph = scenario.morphologies();
-    if archive.n_tasks() != src_morph.len() {
-        return Err(format!(
-            "--init-from {}: the checkpoint has {} morphologies, its scenario {}",
-            source.display(),
-            archive.n_tasks(),
-            src_morph.len()
-        ));
-    }
+    check_state(&state, &scenario, source).map_err(|e| format!("--init-from: {e}"))?;
+    let archive = state.optimizer.archive();
     let all: Vec<&dhm::Morphology> = src_morph.iter().chain(ev.morphologies()).collect();
     let extent = |f: fn(&dhm::Morphology) -> f64| {
         let lo = all.iter().map(|m| f(m)).fold(f64::INFINITY, f64::min);
@@ -180,6 +174,13 @@ pub struct Campaign {
     pub state: CampaignState<CampaignOptimizer>,
     /// Wall time of this invocation [s].
     pub wall_time: f64,
+    /// One message per piece of work that could not be saved in the run directory and was
+    /// saved elsewhere (evaluation rows in a rescue file): the run directory is then
+    /// incomplete until the message's advice is followed, and the command fails.
+    pub rescued: Vec<String>,
+    /// The run directory's lock, held while the campaign's outputs are written
+    /// (`None`: a campaign without a run directory).
+    pub lock: Option<RunLock>,
 }
 
 fn checkpoint_path(dir: &Path) -> PathBuf {
@@ -280,13 +281,31 @@ pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Camp
         evaluator,
         state,
         wall_time: 0.0,
+        rescued: Vec::new(),
+        lock: None,
     })
+}
+
+/// Checks that a checkpoint loaded from run directory `dir` fits the morphologies and
+/// genome of `scenario` ([`mtme::checkpoint::check_state`]).
+pub(crate) fn check_state(
+    state: &CampaignState<CampaignOptimizer>,
+    scenario: &Scenario,
+    dir: &Path,
+) -> Result<(), String> {
+    mtme::checkpoint::check_state::<EvalMeta, _>(
+        state,
+        &checkpoint_path(dir),
+        scenario.morphologies().len(),
+        wbc::OPTIMISED_NAMES.len(),
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Refuses to resume a campaign whose `resolved_scenario.toml` no longer says what the
 /// checkpoint was run with (its fingerprint): one archive must not mix two rules. Names
 /// the keys that changed.
-fn check_fingerprint(
+pub(crate) fn check_fingerprint(
     state: &CampaignState<CampaignOptimizer>,
     now: &Scenario,
     dir: &Path,
@@ -377,7 +396,7 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     let Campaign {
         evaluator, state, ..
     } = new_campaign(&scenario, config)?;
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
     if checkpoint_path(dir).exists() {
         return Err(format!(
             "{} already holds a campaign; use --resume {} or another --out",
@@ -385,6 +404,15 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
             dir.display()
         ));
     }
+    if dir.join(crate::sweep::MANIFEST).exists() {
+        return Err(format!(
+            "{} holds a sweep ({}); use another --out",
+            dir.display(),
+            crate::sweep::MANIFEST
+        ));
+    }
+    // A log without a checkpoint is a start killed before its first checkpoint: anew.
+    reconcile_evaluations(dir, None, &parameter_names()).map_err(|e| e.to_string())?;
     outputs::write_atomic(
         &dir.join(RESOLVED_SCENARIO),
         evaluator.scenario().to_toml_string().as_bytes(),
@@ -394,6 +422,7 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
         .with_budget(state.budget)
         .with_stop(config.stop.clone());
+    let rescued = writer.rescues();
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -407,7 +436,18 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
         evaluator,
         state,
         wall_time: start.elapsed().as_secs_f64(),
+        rescued: take(&rescued),
+        lock: Some(lock),
     })
+}
+
+/// The optimised parameters' names (the parameter columns of `evaluations.csv`).
+fn parameter_names() -> Vec<String> {
+    wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()).collect()
+}
+
+fn take(shared: &std::sync::Mutex<Vec<String>>) -> Vec<String> {
+    std::mem::take(&mut *shared.lock().unwrap_or_else(|p| p.into_inner()))
 }
 
 /// The campaign of run directory `dir` as its checkpoint holds it, without evaluating
@@ -419,10 +459,13 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
     let state: CampaignState<CampaignOptimizer> =
         mtme::load_checkpoint(&checkpoint_path(dir)).map_err(|e| e.to_string())?;
     check_fingerprint(&state, &scenario, dir)?;
+    check_state(&state, &scenario, dir)?;
     Ok(Campaign {
         evaluator: ActivityEvaluator::new(scenario),
         state,
         wall_time: 0.0,
+        rescued: Vec::new(),
+        lock: None,
     })
 }
 
@@ -444,6 +487,10 @@ pub fn resume_to(
     stop: &StopRequest,
 ) -> Result<Campaign, String> {
     let start = Instant::now();
+    if !dir.is_dir() {
+        return Err(format!("{}: no such run directory", dir.display()));
+    }
+    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
     let Campaign {
         evaluator,
         mut state,
@@ -453,12 +500,13 @@ pub fn resume_to(
         state.extend_budget(b).map_err(|e| e.to_string())?;
     }
     // The evaluations past the checkpoint are regenerated exactly: drop their rows.
-    outputs::truncate_evaluations(&dir.join(EVALUATIONS), state.evaluations)
+    reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
         .map_err(|e| e.to_string())?;
     let bar = progress_bar(progress, state.budget, state.evaluations);
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
         .with_budget(state.budget)
         .with_stop(stop.clone());
+    let rescued = writer.rescues();
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -472,6 +520,8 @@ pub fn resume_to(
         evaluator,
         state,
         wall_time: start.elapsed().as_secs_f64(),
+        rescued: take(&rescued),
+        lock: Some(lock),
     })
 }
 

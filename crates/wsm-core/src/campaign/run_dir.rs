@@ -3,7 +3,7 @@
 
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, OnceLock, Weak};
 
 use indicatif::ProgressBar;
 use mtme::{BatchReport, CampaignObserver, LogRow};
@@ -107,6 +107,334 @@ pub fn write_run_outputs(
     (files, failures)
 }
 
+/// The lock file of a run directory ([`RunLock`]).
+pub const LOCK: &str = ".wsm.lock";
+
+/// Why a run directory cannot be written, or does not hold what it should.
+#[derive(Debug, thiserror::Error)]
+pub enum RunDirError {
+    /// Another process holds the directory's lock.
+    #[error(
+        "{dir} is being written by another wsm process{}: one writer at a time; wait for it \
+         to end, or use another directory",
+        pid.map_or(String::new(), |p| format!(" (pid {p})"))
+    )]
+    Busy {
+        /// The run directory.
+        dir: PathBuf,
+        /// The holder's process id, as it wrote it in the lock file.
+        pid: Option<u32>,
+    },
+    /// A file of the directory could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// `evaluations.csv` does not match the checkpoint and cannot be cut back to it.
+    #[error("{path}: {message}")]
+    Log {
+        /// The evaluation log.
+        path: PathBuf,
+        /// What is wrong, and what to do.
+        message: String,
+    },
+    /// A file of the run directory does not fit the others (another grid, another
+    /// genome length, an edited scenario).
+    #[error("{path}: {message}")]
+    Mismatch {
+        /// The file that does not fit.
+        path: PathBuf,
+        /// How, and what to do.
+        message: String,
+    },
+}
+
+impl RunDirError {
+    fn io(path: &Path, source: std::io::Error) -> Self {
+        RunDirError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+struct HeldLock {
+    dir: PathBuf,
+    // Kept open: the kernel releases the lock when it is closed, or the process dies.
+    _file: std::fs::File,
+}
+
+/// The one-writer lock of a run directory: an exclusive `flock(2)` on its [`LOCK`] file,
+/// which holds the holder's process id. The kernel releases it when the process ends,
+/// however it ends, so a lock file left by a killed process never blocks. Taking it again
+/// in the process that holds it gives the same lock (a sweep's campaigns, a campaign's
+/// outputs after its search); it is released when the last handle is dropped.
+#[derive(Clone)]
+pub struct RunLock(Arc<HeldLock>);
+
+fn held_locks() -> &'static Mutex<Vec<Weak<HeldLock>>> {
+    static HELD: OnceLock<Mutex<Vec<Weak<HeldLock>>>> = OnceLock::new();
+    HELD.get_or_init(|| Mutex::new(Vec::new()))
+}
+
+impl RunLock {
+    /// Takes the lock of `dir` (created when missing), then removes the temporary files
+    /// a killed writer left there ([`remove_stale_temporaries`]).
+    ///
+    /// # Errors
+    /// [`RunDirError::Busy`] with the holder's pid when another process holds it;
+    /// [`RunDirError::Io`] when the directory or its lock file cannot be made.
+    pub fn acquire(dir: &Path) -> Result<RunLock, RunDirError> {
+        std::fs::create_dir_all(dir).map_err(|e| RunDirError::io(dir, e))?;
+        let canonical = dir.canonicalize().map_err(|e| RunDirError::io(dir, e))?;
+        let mut held = held_locks().lock().unwrap_or_else(|p| p.into_inner());
+        held.retain(|w| w.strong_count() > 0);
+        if let Some(lock) = held
+            .iter()
+            .filter_map(Weak::upgrade)
+            .find(|l| l.dir == canonical)
+        {
+            return Ok(RunLock(lock));
+        }
+        let path = canonical.join(LOCK);
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| RunDirError::io(&path, e))?;
+        flock_exclusive(&file).map_err(|e| match e.kind() {
+            std::io::ErrorKind::WouldBlock => RunDirError::Busy {
+                dir: dir.to_path_buf(),
+                pid: std::fs::read_to_string(&path)
+                    .ok()
+                    .and_then(|t| t.trim().parse().ok()),
+            },
+            _ => RunDirError::io(&path, e),
+        })?;
+        use std::io::{Seek, Write};
+        file.set_len(0)
+            .and_then(|()| file.rewind())
+            .and_then(|()| writeln!(file, "{}", std::process::id()))
+            .map_err(|e| RunDirError::io(&path, e))?;
+        remove_stale_temporaries(&canonical).map_err(|e| RunDirError::io(&canonical, e))?;
+        let lock = Arc::new(HeldLock {
+            dir: canonical,
+            _file: file,
+        });
+        held.push(Arc::downgrade(&lock));
+        Ok(RunLock(lock))
+    }
+
+    /// The directory locked (canonical).
+    pub fn dir(&self) -> &Path {
+        &self.0.dir
+    }
+}
+
+#[cfg(unix)]
+fn flock_exclusive(file: &std::fs::File) -> std::io::Result<()> {
+    use std::os::fd::AsRawFd;
+    // SAFETY: flock on a file descriptor this process owns; no memory is involved.
+    let r = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+    if r == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}
+
+#[cfg(not(unix))]
+fn flock_exclusive(_file: &std::fs::File) -> std::io::Result<()> {
+    Ok(()) // no advisory lock: one writer per directory is then the user's care
+}
+
+/// Whether `name` is the temporary file of an atomic write ([`mtme::atomic`]:
+/// `.NAME.PID-N` then a suffix such as `.tmp` or `.png`).
+fn is_temporary(name: &str) -> bool {
+    let Some(rest) = name.strip_prefix('.') else {
+        return false;
+    };
+    let parts: Vec<&str> = rest.split('.').collect();
+    let tag = |p: &str| {
+        p.split_once('-').is_some_and(|(a, b)| {
+            !a.is_empty()
+                && !b.is_empty()
+                && a.bytes().all(|c| c.is_ascii_digit())
+                && b.bytes().all(|c| c.is_ascii_digit())
+        })
+    };
+    // The tag follows the destination's name and precedes at most two suffix parts
+    // (`.tmp`, `.tmp.png`).
+    let n = parts.len();
+    (1..n).any(|i| tag(parts[i]) && n - i <= 3)
+}
+
+/// Removes the temporary files of atomic writes in `dir` (not below it): files left by a
+/// writer killed between creating and renaming them. Only safe under the directory's
+/// [`RunLock`] (no live writer). Returns how many were removed.
+///
+/// # Errors
+/// When `dir` cannot be listed or a temporary file cannot be removed.
+pub fn remove_stale_temporaries(dir: &Path) -> std::io::Result<usize> {
+    let mut removed = 0;
+    for entry in std::fs::read_dir(dir)? {
+        let entry = entry?;
+        let name = entry.file_name();
+        if entry.file_type()?.is_file() && name.to_str().is_some_and(is_temporary) {
+            std::fs::remove_file(entry.path())?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
+/// What [`reconcile_evaluations`] did to `evaluations.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LogRepair {
+    /// It matched the checkpoint (or was missing with nothing in the checkpoint).
+    None,
+    /// Rows past the checkpoint, or a torn last row, were cut (the campaign regenerates
+    /// them exactly).
+    Cut {
+        /// Complete rows beyond the checkpoint.
+        extra_rows: u64,
+        /// Whether a last row without its newline was cut.
+        torn: bool,
+    },
+    /// A fresh start found a log without a checkpoint (a writer killed before its first
+    /// checkpoint): it was removed.
+    Restarted,
+}
+
+/// Makes `dir/evaluations.csv` follow the checkpoint, which is the truth: a fresh start
+/// (`checkpoint` `None`) removes a log left without a checkpoint; a resume from a
+/// checkpoint of `n` evaluations cuts complete rows past `n` and a torn last row. A log
+/// that cannot be made to match (missing, another header, fewer rows than `n`, a row
+/// that is not an evaluation row) is refused with what to do.
+///
+/// # Errors
+/// [`RunDirError::Log`] (the message says what to do), [`RunDirError::Io`].
+pub fn reconcile_evaluations(
+    dir: &Path,
+    checkpoint: Option<u64>,
+    parameter_names: &[String],
+) -> Result<LogRepair, RunDirError> {
+    let path = dir.join(EVALUATIONS);
+    let text = match std::fs::read(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return match checkpoint {
+                Some(n) if n > 0 => Err(log_error(
+                    &path,
+                    format!(
+                        "missing, while the checkpoint holds {n} evaluations (a checkpoint keeps \
+                         the elites, not every evaluation, so the log cannot be rebuilt): \
+                         restore the file, or start the campaign again in another directory"
+                    ),
+                )),
+                _ => Ok(LogRepair::None),
+            };
+        }
+        Err(e) => return Err(RunDirError::io(&path, e)),
+    };
+    let Some(n) = checkpoint else {
+        std::fs::remove_file(&path).map_err(|e| RunDirError::io(&path, e))?;
+        return Ok(LogRepair::Restarted);
+    };
+    let keep = checked_rows(&path, &text, n, parameter_names)?;
+    let torn = !text.ends_with(b"\n") && !text.is_empty();
+    let complete_rows = (text.iter().filter(|&&b| b == b'\n').count() as u64).saturating_sub(1);
+    if keep == text.len() {
+        return Ok(LogRepair::None);
+    }
+    outputs::write_atomic(&path, &text[..keep]).map_err(|e| RunDirError::Log {
+        path: path.clone(),
+        message: format!("could not be cut back to the checkpoint's {n} rows: {e}"),
+    })?;
+    Ok(LogRepair::Cut {
+        extra_rows: complete_rows - n,
+        torn,
+    })
+}
+
+fn log_error(path: &Path, message: String) -> RunDirError {
+    RunDirError::Log {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+/// The byte length of the header and first `n` rows of the log `text`, each checked: the
+/// header is this campaign's (or an older binary's without the REBA columns), row `i`
+/// has every column and evaluation number `i`.
+fn checked_rows(
+    path: &Path,
+    text: &[u8],
+    n: u64,
+    parameter_names: &[String],
+) -> Result<usize, RunDirError> {
+    let mut lines = text.split_inclusive(|&b| b == b'\n');
+    let header = lines.next().unwrap_or_default();
+    let want = outputs::evaluation_header(parameter_names);
+    let old = want[..want.len() - outputs::REBA_COLUMNS.len()].join(",");
+    let got = String::from_utf8_lossy(header);
+    let got = got.trim_end_matches(['\n', '\r']);
+    let columns = if got == want.join(",") {
+        want.len()
+    } else if got == old {
+        want.len() - outputs::REBA_COLUMNS.len()
+    } else {
+        return Err(log_error(
+            path,
+            format!(
+                "line 1: not this campaign's evaluation log (header `{got}`); restore the file, \
+                 or start the campaign again in another directory"
+            ),
+        ));
+    };
+    let mut end = header.len();
+    for i in 0..n {
+        let line_no = i + 2;
+        let Some(line) = lines.next().filter(|l| l.ends_with(b"\n")) else {
+            return Err(log_error(
+                path,
+                format!(
+                    "{i} evaluation rows, the checkpoint has {n}: the rows of the last batches \
+                     are missing; when a warning named a rescue file of evaluation rows, append \
+                     its rows (without its header line) to this file, then resume; otherwise \
+                     restore the file or start again in another directory"
+                ),
+            ));
+        };
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(line);
+        let record = reader.records().next().and_then(Result::ok);
+        let ok = record.as_ref().is_some_and(|r| {
+            r.len() == columns && r.get(0).and_then(|c| c.parse::<u64>().ok()) == Some(i + 1)
+        });
+        if !ok {
+            return Err(log_error(
+                path,
+                format!(
+                    "line {line_no}: not evaluation {} of this campaign (`{}`); restore the \
+                     file, or start the campaign again in another directory",
+                    i + 1,
+                    String::from_utf8_lossy(line).trim_end()
+                ),
+            ));
+        }
+        end += line.len();
+    }
+    Ok(end)
+}
+
 /// What a checkpoint adds to a run directory read back.
 #[derive(Debug, Clone)]
 pub struct CheckpointSummary {
@@ -159,12 +487,26 @@ pub fn read_run_dir(dir: &Path) -> Result<RunRecord, outputs::OutputError> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
         Err(e) => return Err(outputs::OutputError::io(&scenario_path, e)),
     };
+    let scenario = match &scenario_toml {
+        Some(_) => Some(
+            crate::scenario::Scenario::from_resolved_file(&scenario_path)
+                .map_err(|e| outputs::OutputError::Invalid(e.to_string()))?,
+        ),
+        None => None,
+    };
+    if let Some(s) = &scenario {
+        check_archive_grid(&results, s, &dir.join("archive.json"))
+            .map_err(|e| outputs::OutputError::Invalid(e.to_string()))?;
+    }
     let checkpoint_path = dir.join(CHECKPOINT);
     let checkpoint = if checkpoint_path.exists() {
         let state: mtme::CampaignState<CampaignOptimizer> = mtme::load_checkpoint(&checkpoint_path)
-            .map_err(|e| {
-                outputs::OutputError::Invalid(format!("{}: {e}", checkpoint_path.display()))
-            })?;
+            .map_err(|e| outputs::OutputError::Invalid(e.to_string()))?;
+        if let Some(s) = &scenario {
+            super::check_fingerprint(&state, s, dir)
+                .and_then(|()| super::check_state(&state, s, dir))
+                .map_err(outputs::OutputError::Invalid)?;
+        }
         let archive = mtme::Optimizer::archive(&state.optimizer);
         Some(CheckpointSummary {
             genomes: archive
@@ -184,6 +526,46 @@ pub fn read_run_dir(dir: &Path) -> Result<RunRecord, outputs::OutputError> {
         log,
         scenario_toml,
         checkpoint,
+    })
+}
+
+/// Checks that `results` (read from `path`, an `archive.json`) is on the grid of
+/// `scenario`: one morphology per morphology of the scenario, the same ones in the same
+/// order.
+///
+/// # Errors
+/// [`RunDirError::Mismatch`] naming `path`, and how to write it again.
+pub fn check_archive_grid(
+    results: &CampaignResults,
+    scenario: &crate::scenario::Scenario,
+    path: &Path,
+) -> Result<(), RunDirError> {
+    let want = scenario.morphologies();
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+    let first_difference = results
+        .morphologies
+        .iter()
+        .zip(&want)
+        .position(|(r, m)| !same(r.height_m, m.height_m) || !same(r.bmi, m.bmi) || r.sex != m.sex);
+    if results.morphologies.len() == want.len() && first_difference.is_none() {
+        return Ok(());
+    }
+    Err(RunDirError::Mismatch {
+        path: path.to_path_buf(),
+        message: format!(
+            "not this run's archive: {} morphologies{}, while its {RESOLVED_SCENARIO} has {}; \
+             `wsm campaign --resume {}` writes it again from the checkpoint",
+            results.morphologies.len(),
+            first_difference.map_or(String::new(), |i| format!(
+                " (morphology {i} is {} m / BMI {}, the scenario's {} m / BMI {})",
+                results.morphologies[i].height_m,
+                results.morphologies[i].bmi,
+                want[i].height_m,
+                want[i].bmi
+            )),
+            want.len(),
+            path.parent().map_or(String::new(), |d| d.display().to_string())
+        ),
     })
 }
 
@@ -249,6 +631,8 @@ pub struct RunWriter<'a> {
     stop: StopRequest,
     /// Every failed write so far.
     pub failures: Vec<String>,
+    /// The work saved outside the run directory ([`RunWriter::rescues`]).
+    rescued: Arc<Mutex<Vec<String>>>,
 }
 
 impl<'a> RunWriter<'a> {
@@ -269,7 +653,15 @@ impl<'a> RunWriter<'a> {
             budget: None,
             stop: StopRequest::default(),
             failures: Vec::new(),
+            rescued: Arc::default(),
         }
+    }
+
+    /// Where the writer records, when the campaign ends, the evaluation rows it could not
+    /// append and saved elsewhere (one message each time; shared, since the campaign
+    /// takes the writer).
+    pub fn rescues(&self) -> Arc<Mutex<Vec<String>>> {
+        Arc::clone(&self.rescued)
     }
 
     /// The same writer, with the campaign's budget for the report.
@@ -357,9 +749,13 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
         let message =
             match outputs::append_evaluations(&rescue, &self.parameter_names, &self.pending) {
                 Ok(()) => format!(
-                    "{n} evaluation rows could not be appended to {}; they were saved to {}",
+                    "{n} evaluation rows could not be appended to {}; they were saved to {}: \
+                     append its rows without its header line (`tail -n +2 {} >> {}`) before \
+                     --resume",
                     path.display(),
-                    rescue.display()
+                    rescue.display(),
+                    rescue.display(),
+                    path.display()
                 ),
                 Err(e) => format!(
                     "{n} evaluation rows could not be appended to {} nor saved to {} ({e})",
@@ -368,6 +764,10 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
                 ),
             };
         self.pending.clear();
+        self.rescued
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push(message.clone());
         self.report(message);
     }
 }
@@ -382,4 +782,51 @@ pub(crate) fn show_row(bar: &ProgressBar, row: &LogRow) {
             .mean_cost
             .map_or("-".to_string(), |c| format!("{c:.3}"))
     ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_temporary_files_of_atomic_writes_are_recognised_and_nothing_else() {
+        for t in [
+            ".checkpoint.json.123-0.tmp",
+            ".suitability_map.png.77-12.tmp.png",
+            ".r.html.9-0.tmp",
+        ] {
+            assert!(is_temporary(t), "{t}");
+        }
+        for f in [
+            "checkpoint.json",
+            LOCK,
+            ".hidden",
+            ".a.1-x.tmp",
+            "archive.csv.1-2.tmp",
+            ".1-2",
+        ] {
+            assert!(!is_temporary(f), "{f}");
+        }
+    }
+
+    #[test]
+    fn the_lock_is_shared_within_a_process_and_released_with_its_last_handle() {
+        let dir = std::env::temp_dir().join(format!("wsm-lock-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(".checkpoint.json.1-0.tmp"), "").unwrap();
+        let a = RunLock::acquire(&dir).unwrap();
+        assert!(!dir.join(".checkpoint.json.1-0.tmp").exists(), "removed");
+        let b = RunLock::acquire(&dir).unwrap();
+        assert!(Arc::ptr_eq(&a.0, &b.0));
+        let pid: u32 = std::fs::read_to_string(dir.join(LOCK))
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap();
+        assert_eq!(pid, std::process::id());
+        drop((a, b));
+        assert!(held_locks().lock().unwrap().iter().all(|w| w.strong_count() == 0));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -25,7 +25,20 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// The output error of a failed atomic write of `path`.
 pub(crate) fn from_atomic(path: &Path, e: AtomicWriteError<OutputError>) -> OutputError {
     match e {
+        // The temporary file's failure is the destination's: name the file the user asked.
+        AtomicWriteError::Io { path: p, source } if p.parent() == path.parent() => {
+            OutputError::Io {
+                path: path.to_path_buf(),
+                source,
+            }
+        }
         AtomicWriteError::Io { path, source } => OutputError::Io { path, source },
+        AtomicWriteError::Fill(OutputError::Io { path: p, source }) if p.parent() == path.parent() => {
+            OutputError::Io {
+                path: path.to_path_buf(),
+                source,
+            }
+        }
         AtomicWriteError::Fill(e) => e,
         AtomicWriteError::NotARegularFile(e) => OutputError::Io {
             path: path.to_path_buf(),

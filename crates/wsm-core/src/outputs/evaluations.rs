@@ -98,7 +98,8 @@ pub struct EvaluationRow {
     pub parameters: Vec<f64>,
 }
 
-fn header(parameter_names: &[String]) -> Vec<&str> {
+/// The header of an evaluation log whose optimised parameters are `parameter_names`.
+pub fn evaluation_header(parameter_names: &[String]) -> Vec<&str> {
     let mut h: Vec<&str> = EVALUATION_COLUMNS.to_vec();
     h.extend(parameter_names.iter().map(String::as_str));
     h.extend(REBA_COLUMNS);
@@ -150,7 +151,7 @@ pub fn append_evaluations(
     mtme::atomic::check_destination(path).map_err(|e| OutputError::Invalid(e.to_string()))?;
     let existing = existing_header(path)?;
     if let Some(h) = &existing {
-        let want = header(parameter_names);
+        let want = evaluation_header(parameter_names);
         let old = &want[..want.len() - REBA_COLUMNS.len()];
         if h.iter().eq(old.iter().copied()) {
             add_reba_columns(path)?;
@@ -167,7 +168,7 @@ pub fn append_evaluations(
         .has_headers(false)
         .from_writer(Vec::new());
     if !exists {
-        w.write_record(header(parameter_names))?;
+        w.write_record(evaluation_header(parameter_names))?;
     }
     for r in rows {
         if r.parameters.len() != parameter_names.len() {
@@ -210,9 +211,15 @@ pub fn append_evaluations(
         .append(true)
         .open(path)
         .map_err(|e| OutputError::io(path, e))?;
+    let before = file.metadata().map_err(|e| OutputError::io(path, e))?.len();
     file.write_all(&bytes)
         .and_then(|()| file.sync_data())
-        .map_err(|e| OutputError::io(path, e))
+        .map_err(|e| {
+            // All or nothing: a write cut short (a full disk) is taken back, so that the
+            // rows are appended whole by the next attempt, not after a torn row.
+            let _ = file.set_len(before);
+            OutputError::io(path, e)
+        })
 }
 
 /// Cuts the log at `path` back to its header and first `n` rows (atomically); a missing
