@@ -34,7 +34,10 @@ pub struct SweepAxis {
 }
 
 /// Parses `KEY=START:STOP:N` (N ≥ 2 evenly spaced values from START to STOP, both
-/// included; N = 1 is START alone).
+/// included; N = 1 is START alone). The values must increase and be distinct at 12
+/// decimals: a reversed range (`1.0:0.6:3`), or one whose ends are equal or nearly so
+/// (`0.8:0.8:3`), would run the same campaign several times or sweep backwards; it is
+/// refused with the values it would give.
 pub fn parse_axis(spec: &str) -> Result<SweepAxis, String> {
     let err = || format!("`{spec}`: expected KEY=START:STOP:N, e.g. conveyor.depth=0.6:1.0:5");
     let (key, range) = spec.split_once('=').ok_or_else(err)?;
@@ -51,7 +54,7 @@ pub fn parse_axis(spec: &str) -> Result<SweepAxis, String> {
         return Err(format!("`{spec}`: at most {MAX_VALUES} values"));
     }
     // Exact end points; inner values rounded to 12 decimals (0.7, not 0.7000000000000001).
-    let values = (0..n)
+    let values: Vec<f64> = (0..n)
         .map(|i| {
             if i == 0 {
                 a
@@ -63,6 +66,15 @@ pub fn parse_axis(spec: &str) -> Result<SweepAxis, String> {
             }
         })
         .collect();
+    let round = |v: f64| (v * 1e12).round() / 1e12;
+    if values.windows(2).any(|w| round(w[0]) >= round(w[1])) {
+        let shown: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+        return Err(format!(
+            "`{spec}`: the values {} do not increase (distinct at 12 decimals); give START \
+             below STOP, or N = 1 for one value",
+            shown.join(", ")
+        ));
+    }
     Ok(SweepAxis {
         key: key.trim().to_string(),
         values,
@@ -115,6 +127,20 @@ fn run_dir_name(i: usize, axis: &SweepAxis) -> String {
 /// Checks `out/sweep.json` against `spec` (a different sweep there is an error) or writes it.
 fn check_manifest(spec: &SweepSpec, out: &Path) -> Result<(), String> {
     let path = out.join(MANIFEST);
+    if let Some(f) = [
+        campaign::CHECKPOINT,
+        campaign::RESOLVED_SCENARIO,
+        campaign::EVALUATIONS,
+    ]
+    .iter()
+    .find(|f| out.join(f).exists())
+    {
+        return Err(format!(
+            "{} is a campaign's run directory (it holds {f}), not a sweep directory; use \
+             another --out",
+            out.display()
+        ));
+    }
     if path.exists() {
         let text =
             std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -211,6 +237,7 @@ pub fn run_sweep(
     stop: &StopRequest,
     mut on_value: impl FnMut(usize, &Campaign, &Path),
 ) -> Result<Vec<SweepPoint>, String> {
+    let _lock = campaign::RunLock::acquire(out).map_err(|e| e.to_string())?;
     check_manifest(spec, out)?;
     let mut points = Vec::new();
     let mut previous: Option<PathBuf> = None;
@@ -228,6 +255,9 @@ pub fn run_sweep(
         }
         if let Some(e) = &c.state.checkpoint_error {
             return Err(format!("{}: checkpoint not written: {e}", dir.display()));
+        }
+        if !c.rescued.is_empty() {
+            return Err(format!("{}: {}", dir.display(), c.rescued.join("; ")));
         }
         on_value(i, &c, &dir);
         points.push(SweepPoint {

@@ -33,6 +33,15 @@ impl KeyLines {
         self.lines.contains_key(key)
     }
 
+    /// The keys the text sets directly under table `prefix` (their last part).
+    pub fn children<'a>(&'a self, prefix: &str) -> impl Iterator<Item = &'a str> + 'a {
+        let p = format!("{prefix}.");
+        self.lines
+            .keys()
+            .filter_map(move |k| k.strip_prefix(p.as_str()))
+            .filter(|rest| !rest.contains(['.', '[']))
+    }
+
     /// The line of `key`; when the text does not set it (a default), the line of its
     /// nearest parent that the text sets (a table header); 0 when none is.
     pub fn line(&self, key: &str) -> usize {

@@ -72,6 +72,9 @@ impl Scenario {
             }
         }
         self.check_population()?;
+        if let Some(keys) = keys {
+            self.check_axis_keys(keys)?;
+        }
         self.check_search()?;
         self.check_workstation()?;
         self.check_names()?;
@@ -237,6 +240,36 @@ impl Scenario {
         }
     }
 
+    /// Every key of a population axis written as a table belongs to its form (`min`,
+    /// `max`, `count` or `percentiles`, `count`): serde's untagged form would drop the
+    /// others silently.
+    fn check_axis_keys(&self, keys: &KeyLines) -> Check {
+        let pop = &self.population;
+        for (key, axis) in [
+            ("population.heights", &pop.heights),
+            ("population.bmis", &pop.bmis),
+        ] {
+            let (form, allowed): (&str, &[&str]) = match axis {
+                Axis::Range { .. } => ("a range { min, max, count }", &["min", "max", "count"]),
+                Axis::Percentiles { .. } => (
+                    "percentiles { percentiles, count }",
+                    &["percentiles", "count"],
+                ),
+                Axis::List(_) => continue,
+            };
+            if let Some(k) = keys.children(key).find(|k| !allowed.contains(k)) {
+                return fail(
+                    &format!("{key}.{k}"),
+                    format!(
+                        "is not a key of {form}: a list [..], a range {{ min, max, count }} or \
+                         percentiles {{ percentiles, count }} are the forms of an axis"
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+
     fn check_population(&self) -> Check {
         let pop = &self.population;
         let reference = match pop.reference.as_deref() {
@@ -262,6 +295,13 @@ impl Scenario {
             }
             if !(0.0..=1.0).contains(&f) {
                 return fail("population.female_share", format!("{f} is not in [0, 1]"));
+            }
+            if reference.is_none() {
+                return fail(
+                    "population.female_share",
+                    "weights the morphologies of a reference population, and there is none: \
+                     set population.reference (e.g. \"nhanes_2021_2023\") or remove it",
+                );
             }
         }
         for (key, axis) in [
@@ -391,7 +431,7 @@ fn check_axis(
         Axis::Range { min, max, count } => {
             check_count(key, *count)?;
             finite(key, &[*min, *max])?;
-            if *count > 1 && min >= max {
+            if min > max || (*count > 1 && min >= max) {
                 return fail(
                     &format!("{key}.max"),
                     format!("max = {max} is not above min = {min}"),
@@ -419,7 +459,7 @@ fn check_axis(
                     ),
                 );
             }
-            if *count > 1 && lo >= hi {
+            if lo > hi || (*count > 1 && lo >= hi) {
                 return fail(
                     &format!("{key}.percentiles"),
                     format!("{hi} is not above {lo}"),
