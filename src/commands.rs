@@ -204,12 +204,18 @@ fn evaluations_in_checkpoint(dir: &Path) -> u64 {
 /// An error when the campaign's last checkpoint could not be written to its run directory
 /// (its state was rescued elsewhere: the message says where).
 fn unsaved(run: &wsm_core::campaign::Campaign) -> Result<(), String> {
-    match &run.state.checkpoint_error {
-        Some(e) => Err(format!(
+    if let Some(e) = &run.state.checkpoint_error {
+        return Err(format!(
             "the campaign ran, but its checkpoint could not be written: {e}"
-        )),
-        None => Ok(()),
+        ));
     }
+    if !run.rescued.is_empty() {
+        return Err(format!(
+            "the campaign ran, but some of its work is outside its run directory: {}",
+            run.rescued.join("; ")
+        ));
+    }
+    Ok(())
 }
 
 /// Prints the summary of a campaign; `done_before` evaluations were in its checkpoint
@@ -242,12 +248,12 @@ fn report_campaign(
             .by_sex
             .iter()
             .map(|(sex, can, of)| {
-                format!(
-                    "{} {:.1} % (of {:.0} % of the workforce)",
-                    wsm_core::results::sex_plural(*sex),
-                    100.0 * can,
-                    100.0 * of
-                )
+                let who = wsm_core::results::sex_plural(*sex);
+                if *of > 0.0 {
+                    format!("{who} {:.1} % (of {:.0} % of the workforce)", 100.0 * can, 100.0 * of)
+                } else {
+                    format!("no {who} in the workforce (population.female_share)")
+                }
             })
             .collect();
         println!(
@@ -464,9 +470,12 @@ pub fn sweep(
 
 /// `wsm compare RUN_A RUN_B`: side-by-side and difference maps and a text summary.
 pub fn compare(a: &Path, b: &Path, out: Option<&Path>) -> Result<(), String> {
+    // The run directory read whole: its archive.json checked against its scenario and
+    // checkpoint; errors name the file.
     let read = |d: &Path| {
-        wsm_core::outputs::read_archive_json(&d.join("archive.json"))
-            .map_err(|e| format!("{}: {e}", d.display()))
+        wsm_core::campaign::read_run_dir(d)
+            .map(|r| r.results)
+            .map_err(|e| e.to_string())
     };
     let (ra, rb) = (read(a)?, read(b)?);
     let dir = out.map_or_else(|| b.join("compare"), Path::to_path_buf);

@@ -50,8 +50,26 @@ impl RunCurve {
     pub fn read(dir: &Path, label: Option<&str>) -> Result<RunCurve, String> {
         let scenario = Scenario::from_resolved_file(&dir.join(RESOLVED_SCENARIO))
             .map_err(|e| format!("{}: {e}", dir.display()))?;
-        let evaluations = outputs::read_evaluations_csv(&dir.join(EVALUATIONS))
-            .map_err(|e: OutputError| e.to_string())?;
+        let path = dir.join(EVALUATIONS);
+        let evaluations =
+            outputs::read_evaluations_csv(&path).map_err(|e: OutputError| e.to_string())?;
+        // The checkpoint (when there is one) fits the scenario: same grid, same genome.
+        crate::campaign::read_run_dir(dir).map_err(|e| e.to_string())?;
+        let n = scenario.morphologies().len();
+        if evaluations.is_empty() {
+            return Err(format!(
+                "{}: no evaluation yet, so no curve to plot; give runs that have evaluated",
+                path.display()
+            ));
+        }
+        if let Some(e) = evaluations.iter().find(|e| e.task >= n) {
+            return Err(format!(
+                "{}: evaluation {} is of task {}, while the run's scenario has {n} morphologies",
+                path.display(),
+                e.evaluation,
+                e.task
+            ));
+        }
         Ok(RunCurve {
             dir: dir.to_path_buf(),
             label: label.map_or_else(|| scenario.campaign.algorithm.clone(), str::to_string),
