@@ -14,6 +14,7 @@
 //! | `log.csv` | per batch: evaluations, fill, fail rate, cost statistics, t_size |
 //! | `suitability_map.png`, `.svg`, `reba_map.png`, `fail_rate.png`, `parameter_maps.png` | the figures of [method §8](../../../docs/method.md#8-outputs) |
 //! | `best_<which>.mcap` | recordings of the best behaviour of the smallest / largest / middle morphology |
+//! | `motions.json.gz` | the motion of every cell's best behaviour, replayed at the end, for the report's 3D viewer (`report::motion`) |
 
 mod evaluator;
 pub mod run_dir;
@@ -688,6 +689,20 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
             }
             Err(e) => failures.push(format!("{}: {e}", path.display())),
         }
+    }
+    // The motion of every cell's best behaviour, for the report's viewer.
+    let elites: Vec<(usize, dhm::Morphology, Vec<f64>)> = (0..ev.morphologies().len())
+        .filter_map(|t| {
+            let e = archive.get(t)?;
+            Some((t, ev.morphologies()[t], e.genome.clone()))
+        })
+        .collect();
+    match crate::report::motion::keep_motions(s, &elites, dir) {
+        Ok((path, stats, _)) => {
+            files.push(path);
+            failures.extend(stats.failures);
+        }
+        Err(e) => failures.push(format!("{}: {e}", crate::report::motion::MOTIONS)),
     }
     let progress = crate::report::Progress {
         evaluations: campaign.state.evaluations,

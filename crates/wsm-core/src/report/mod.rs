@@ -8,13 +8,14 @@
 //! A campaign rewrites `report.html` in its run directory after every batch and at the
 //! end; `wsm report RUN_DIR` writes it from any run directory.
 
+pub mod motion;
 mod svg;
 
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use crate::activity::series::TimeSeries;
-use crate::campaign::{RESOLVED_SCENARIO, read_run_dir};
+use crate::campaign::{RESOLVED_SCENARIO, RunRecord, read_run_dir};
 use crate::outputs::{OutputError, write_atomic};
 use crate::results::{CampaignResults, Status};
 use crate::scenario::Scenario;
@@ -117,9 +118,23 @@ pub fn report_html(
     recordings: &[String],
     series: &str,
 ) -> String {
+    report_html_with_motion(results, scenario, progress, recordings, series, "")
+}
+
+/// [`report_html`] with the viewer's section `motion` ([`motion::section_html`]) after
+/// the maps.
+pub fn report_html_with_motion(
+    results: &CampaignResults,
+    scenario: &Scenario,
+    progress: Progress,
+    recordings: &[String],
+    series: &str,
+    motion: &str,
+) -> String {
     let mut h = String::new();
     header(&mut h, results, scenario, progress);
     map_sections(&mut h, results, scenario);
+    h.push_str(motion);
     curve_sections(&mut h, results);
     recording_section(&mut h, recordings, series);
     let _ = writeln!(
@@ -415,12 +430,13 @@ pub fn write_run_report(
 ) -> Result<PathBuf, OutputError> {
     let path = dir.join(REPORT);
     let rec = recordings(dir);
-    let html = report_html(
+    let html = report_html_with_motion(
         results,
         scenario,
         progress,
         &rec,
         &series_section(dir, &rec),
+        &run_motion_section(dir, results, scenario),
     );
     write_atomic(&path, html.as_bytes())?;
     Ok(path)
@@ -455,9 +471,40 @@ pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputErr
     let rec = recordings(dir);
     let links: Vec<String> = rec.iter().map(|n| relative(&dir.join(n), base)).collect();
     let series = series_section(dir, &rec);
-    let html = report_html(&run.results, &scenario, progress, &links, &series);
+    let motion = run_motion_section(dir, &run.results, &scenario);
+    let html =
+        report_html_with_motion(&run.results, &scenario, progress, &links, &series, &motion);
     write_atomic(&out, html.as_bytes())?;
     Ok(out)
+}
+
+/// The viewer's section of run directory `dir`.
+fn run_motion_section(dir: &Path, results: &CampaignResults, scenario: &Scenario) -> String {
+    match motion::run_viewer_json(dir, results, scenario) {
+        Ok(json) => motion::section_html(&[(String::new(), Some(json))], ""),
+        Err(note) => motion::section_html(&[], &note),
+    }
+}
+
+/// The viewer's section of a comparison: the same cell of both runs side by side, in step.
+fn comparison_motion_section(runs: [(&Path, &RunRecord); 2]) -> String {
+    let mut out = Vec::new();
+    let mut notes = Vec::new();
+    for ((dir, run), tag) in runs.into_iter().zip(["A", "B"]) {
+        let scenario = run
+            .scenario_toml
+            .as_deref()
+            .and_then(|t| Scenario::from_toml_str(t, RESOLVED_SCENARIO).ok());
+        let json = match scenario {
+            Some(s) => motion::run_viewer_json(dir, &run.results, &s),
+            None => Err(format!("no readable {RESOLVED_SCENARIO}")),
+        };
+        if let Err(e) = &json {
+            notes.push(format!("{tag}: {e}"));
+        }
+        out.push((format!("{tag}: {}", dir.display()), json.ok()));
+    }
+    motion::section_html(&out, &notes.join(" "))
 }
 
 /// `path` relative to `base` when it lies below it, else as given.
@@ -476,8 +523,9 @@ fn relative(path: &Path, base: &Path) -> String {
 /// (hovering a cell shows both verdicts), the morphologies whose verdict differs, and both
 /// fail-rate curves. Written to `out`.
 pub fn write_comparison_report(a: &Path, b: &Path, out: &Path) -> Result<PathBuf, OutputError> {
-    let ra = read_run_dir(a)?.results;
-    let rb = read_run_dir(b)?.results;
+    let (run_a, run_b) = (read_run_dir(a)?, read_run_dir(b)?);
+    let motion = comparison_motion_section([(a, &run_a), (b, &run_b)]);
+    let (ra, rb) = (run_a.results, run_b.results);
     let summary = crate::outputs::compare_summary(&ra, &rb)?;
     let mut h = String::new();
     let _ = write!(
@@ -495,6 +543,7 @@ pub fn write_comparison_report(a: &Path, b: &Path, out: &Path) -> Result<PathBuf
             svg::suitability_map(r, &format!("map-{tag}"))
         );
     }
+    h.push_str(&motion);
     let _ = write!(
         h,
         "<h2>Morphologies whose verdict differs</h2><table id=\"differences\"><tr><th>stature [m]</th><th>BMI</th><th>A</th><th>B</th><th>f_suit A</th><th>f_suit B</th></tr>"
