@@ -250,7 +250,11 @@ fn report_campaign(
             .map(|(sex, can, of)| {
                 let who = wsm_core::results::sex_plural(*sex);
                 if *of > 0.0 {
-                    format!("{who} {:.1} % (of {:.0} % of the workforce)", 100.0 * can, 100.0 * of)
+                    format!(
+                        "{who} {:.1} % (of {:.0} % of the workforce)",
+                        100.0 * can,
+                        100.0 * of
+                    )
                 } else {
                     format!("no {who} in the workforce (population.female_share)")
                 }

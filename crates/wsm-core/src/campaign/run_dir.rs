@@ -542,11 +542,10 @@ pub fn check_archive_grid(
 ) -> Result<(), RunDirError> {
     let want = scenario.morphologies();
     let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
-    let first_difference = results
-        .morphologies
-        .iter()
-        .zip(&want)
-        .position(|(r, m)| !same(r.height_m, m.height_m) || !same(r.bmi, m.bmi) || r.sex != m.sex);
+    let first_difference =
+        results.morphologies.iter().zip(&want).position(|(r, m)| {
+            !same(r.height_m, m.height_m) || !same(r.bmi, m.bmi) || r.sex != m.sex
+        });
     if results.morphologies.len() == want.len() && first_difference.is_none() {
         return Ok(());
     }
@@ -564,7 +563,8 @@ pub fn check_archive_grid(
                 want[i].bmi
             )),
             want.len(),
-            path.parent().map_or(String::new(), |d| d.display().to_string())
+            path.parent()
+                .map_or(String::new(), |d| d.display().to_string())
         ),
     })
 }
@@ -826,7 +826,13 @@ mod tests {
             .unwrap();
         assert_eq!(pid, std::process::id());
         drop((a, b));
-        assert!(held_locks().lock().unwrap().iter().all(|w| w.strong_count() == 0));
+        assert!(
+            held_locks()
+                .lock()
+                .unwrap()
+                .iter()
+                .all(|w| w.strong_count() == 0)
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -101,8 +101,9 @@ pub fn write_archive_json(results: &CampaignResults, path: &Path) -> Result<(), 
 /// Reads an `archive.json` written by [`write_archive_json`]; `null` numbers become NaN.
 pub fn read_archive_json(path: &Path) -> Result<CampaignResults, OutputError> {
     let bytes = std::fs::read(path).map_err(|e| OutputError::io(path, e))?;
-    let raw: RawResults = serde_json::from_slice(&bytes)
-        .map_err(|e| OutputError::Invalid(format!("{}: not a readable archive: {e}", path.display())))?;
+    let raw: RawResults = serde_json::from_slice(&bytes).map_err(|e| {
+        OutputError::Invalid(format!("{}: not a readable archive: {e}", path.display()))
+    })?;
     Ok(raw.into())
 }
 

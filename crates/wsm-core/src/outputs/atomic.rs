@@ -33,7 +33,9 @@ pub(crate) fn from_atomic(path: &Path, e: AtomicWriteError<OutputError>) -> Outp
             }
         }
         AtomicWriteError::Io { path, source } => OutputError::Io { path, source },
-        AtomicWriteError::Fill(OutputError::Io { path: p, source }) if p.parent() == path.parent() => {
+        AtomicWriteError::Fill(OutputError::Io { path: p, source })
+            if p.parent() == path.parent() =>
+        {
             OutputError::Io {
                 path: path.to_path_buf(),
                 source,

@@ -39,8 +39,8 @@ pub use curves::fail_rate_plot;
 pub use draw::RgbImage;
 pub use error::OutputError;
 pub use evaluations::{
-    EVALUATION_COLUMNS, EvaluationRow, REBA_COLUMNS, append_evaluations, evaluation_header, read_evaluations_csv,
-    truncate_evaluations,
+    EVALUATION_COLUMNS, EvaluationRow, REBA_COLUMNS, append_evaluations, evaluation_header,
+    read_evaluations_csv, truncate_evaluations,
 };
 pub use font::{FONT_FAMILY, ensure_fonts};
 pub use layout::{MapLayout, Margins};
