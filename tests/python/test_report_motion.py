@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import base64
 import json
+import os
 import shutil
 import subprocess
 import tempfile
@@ -36,10 +37,16 @@ def chromium() -> str:
 
 
 def wsm(*args: str) -> None:
-    cargo = shutil.which("cargo")
-    assert cargo, "cargo is needed to run the wsm binary"
-    subprocess.run([cargo, "run", "--release", "--locked", "--quiet", "--bin", "wsm", "--",
-                    *args], cwd=ROOT, check=True, timeout=3600, stdout=subprocess.DEVNULL)
+    """Runs the wsm binary: ``$WSM_BIN`` when set (a built binary), else ``cargo run``."""
+    binary = os.environ.get("WSM_BIN")
+    if binary:
+        command = [binary]
+    else:
+        cargo = shutil.which("cargo")
+        assert cargo, "cargo is needed to run the wsm binary"
+        command = [cargo, "run", "--release", "--locked", "--quiet", "--bin", "wsm", "--"]
+    subprocess.run([*command, *args], cwd=ROOT, check=True, timeout=3600,
+                   stdout=subprocess.DEVNULL)
 
 
 @pytest.fixture(scope="module")
@@ -47,6 +54,9 @@ def run_dir(tmp_path_factory):
     """Scenario B on a 2 x 2 grid with a short timeline: the seed behaviour of every
     morphology (4 evaluations), then the 4 elites replayed for their motions."""
     chromium()
+    reuse = os.environ.get("WSM_MOTION_RUN")  # a run directory made by this same command
+    if reuse:
+        return Path(reuse)
     out = tmp_path_factory.mktemp("motion") / "run"
     wsm("campaign", str(ROOT / "assets" / "scenario_b.toml"),
         "--set", "population.heights={min=1.60,max=1.85,count=2}",
@@ -129,8 +139,9 @@ class Browser:
 
     def shot(self, selector: str) -> bytes:
         r = self.js(f"""(() => {{ const r = document.querySelector('{selector}')
-            .getBoundingClientRect(); return [r.x, r.y, r.width, r.height]; }})()""")
-        s = self.call("Page.captureScreenshot", format="png",
+            .getBoundingClientRect(); return [r.x + window.scrollX, r.y + window.scrollY,
+            r.width, r.height]; }})()""")
+        s = self.call("Page.captureScreenshot", format="png", captureBeyondViewport=True,
                       clip={"x": r[0], "y": r[1], "width": r[2], "height": r[3], "scale": 1})
         return base64.b64decode(s["data"])
 
@@ -160,7 +171,7 @@ def test_clicking_a_cell_plays_its_best_behaviour(run_dir):
         evaluated = [i for i, m in enumerate(archive["morphologies"])
                      if m["status"] != "not_evaluated"]
         assert cells == evaluated and len(cells) == 4
-        b.click("#suitability-map .cell[data-index='3']")
+        b.click('#suitability-map .cell[data-index="3"]')
         time.sleep(1.0)
         assert b.js("window.wsmMotion.playing") is True
         assert b.js("window.wsmMotion.index") == 3
@@ -195,7 +206,7 @@ def test_clicking_a_cell_plays_its_best_behaviour(run_dir):
             s.dispatchEvent(new Event('input')); })()""")
         n = b.js("window.wsmMotion.frames")
         assert abs(b.js("window.wsmMotion.frame") - (n - 1) / 2) <= 1.5
-        b.click("button[data-preset='side']")
+        b.click('button[data-preset="side"]')
         assert b.errors() == []
         ARTIFACTS.mkdir(exist_ok=True)
         (ARTIFACTS / "report_motion_view.png").write_bytes(b.shot("#motion"))
@@ -211,7 +222,7 @@ def test_the_comparison_plays_both_runs_in_step(run_dir, tmp_path):
         b.open(out)
         assert b.errors() == []
         assert b.js("document.querySelectorAll('.motion-canvas').length") == 2
-        b.click("#map-B .cell[data-index='1']")
+        b.click('#map-B .cell[data-index="1"]')
         time.sleep(1.0)
         loaded = b.js("window.wsmMotion.views.map(v => v.cell ? v.cell.index : null)")
         assert loaded == [1, 1]

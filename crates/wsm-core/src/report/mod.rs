@@ -472,8 +472,7 @@ pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputErr
     let links: Vec<String> = rec.iter().map(|n| relative(&dir.join(n), base)).collect();
     let series = series_section(dir, &rec);
     let motion = run_motion_section(dir, &run.results, &scenario);
-    let html =
-        report_html_with_motion(&run.results, &scenario, progress, &links, &series, &motion);
+    let html = report_html_with_motion(&run.results, &scenario, progress, &links, &series, &motion);
     write_atomic(&out, html.as_bytes())?;
     Ok(out)
 }

@@ -212,7 +212,11 @@ impl CellMotion {
             dt: src_dt * stride as f64,
             q: Quantised::encode(&chan(nq, &|c, k| ts.q[k][c])),
             effort: Quantised::encode(&chan(nj, &|c, k| {
-                ts.joint_effort.get(k).and_then(|e| e.get(c)).copied().unwrap_or(0.0)
+                ts.joint_effort
+                    .get(k)
+                    .and_then(|e| e.get(c))
+                    .copied()
+                    .unwrap_or(0.0)
             })),
             series: Quantised::encode(&series),
             tool_rest: pose7(&ts.tool_pose[0]),
@@ -233,7 +237,10 @@ impl CellMotion {
 
     /// The configuration at frame `k` (the pelvis quaternion renormalised).
     pub fn configuration(&self, k: usize) -> DVector<f64> {
-        let mut q = DVector::from_iterator(self.q.channels(), (0..self.q.channels()).map(|c| self.q.value(c, k)));
+        let mut q = DVector::from_iterator(
+            self.q.channels(),
+            (0..self.q.channels()).map(|c| self.q.value(c, k)),
+        );
         if q.len() >= 7 {
             let norm = q.rows(3, 4).norm();
             if norm > 0.0 {
@@ -354,7 +361,11 @@ pub fn base64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
         let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
         for i in 0..4 {
             if i <= chunk.len() {
@@ -529,7 +540,13 @@ fn cell_json(s: &Scenario, m: &MorphologyResult, cm: &CellMotion) -> Option<Valu
     }
     let bytes = gzip(&delta_bytes(&ch)).ok()?;
     let series: Vec<Value> = (0..SERIES.len())
-        .map(|c| Value::Array((0..cm.frames()).map(|k| r4(cm.series.value(c, k))).collect()))
+        .map(|c| {
+            Value::Array(
+                (0..cm.frames())
+                    .map(|k| r4(cm.series.value(c, k)))
+                    .collect(),
+            )
+        })
         .collect();
     let bodies: Vec<Value> = model
         .bodies
@@ -538,7 +555,13 @@ fn cell_json(s: &Scenario, m: &MorphologyResult, cm: &CellMotion) -> Option<Valu
         .collect();
     let hole_errors: Vec<Value> = hole_sum
         .iter()
-        .map(|&(sum, n)| if n > 0 { r4(sum / n as f64) } else { Value::Null })
+        .map(|&(sum, n)| {
+            if n > 0 {
+                r4(sum / n as f64)
+            } else {
+                Value::Null
+            }
+        })
         .collect();
     Some(json!({
         "index": cm.index,
@@ -562,8 +585,7 @@ pub fn viewer_json(results: &CampaignResults, s: &Scenario, motions: &Motions) -
         .filter_map(|cm| {
             let m = results.morphologies.get(cm.index)?;
             let same = m.parameters.len() == cm.parameters.len()
-                && m
-                    .parameters
+                && m.parameters
                     .iter()
                     .zip(&cm.parameters)
                     .all(|(a, b)| (a - b).abs() <= 1e-9 * a.abs().max(1.0));

@@ -347,7 +347,7 @@
     var jobs = player.views.map(function (v) {
       var cell = v.run.cells[String(index)];
       v.cell = null;
-      v.labelEl.textContent = v.label + (cell ? ' — ' + cell.label : '');
+      v.labelEl.textContent = [v.label, cell ? cell.label : ''].filter(Boolean).join(' — ');
       v.message = cell ? 'loading…' : 'No motion kept for this cell (not evaluated, or the archive changed since).';
       v.errEl.textContent = '';
       if (!cell) return Promise.resolve();
