@@ -57,6 +57,8 @@ pub struct Elimination {
     kt: Vec<f64>,
     /// Scratch of one z row.
     scratch: Vec<f64>,
+    /// Scratch of a Householder vector (|S|).
+    hv: Vec<f64>,
     /// Scratch: M_b Z + h_b − J₂,bᵀ f₂ rows (6 × nz, row-major).
     base: Vec<f64>,
 }
@@ -68,7 +70,8 @@ impl Elimination {
         let feet = layout.feet.clone();
         let nc = feet.len();
         let ny = nv + 6 * nc;
-        let actuated = |s: &[usize]| -> Vec<usize> { s.iter().copied().filter(|&c| c >= 6).collect() };
+        let actuated =
+            |s: &[usize]| -> Vec<usize> { s.iter().copied().filter(|&c| c >= 6).collect() };
         let foot1_cols = actuated(&foot_support[feet[0]]);
         let legs: Vec<usize> = if nc == 2 {
             let mut s = actuated(&foot_support[feet[0]]);
@@ -115,6 +118,7 @@ impl Elimination {
             q: vec![0.0; s * s],
             kt: vec![0.0; s * 6],
             scratch: vec![0.0; nz],
+            hv: vec![0.0; s],
             base: vec![0.0; 6 * nz],
         }
     }
@@ -183,7 +187,13 @@ impl Elimination {
     }
 
     /// f₁ = Pᵀ (M_b ν̇ + h_b − J₂,bᵀ f₂) (the rows of f₁ in Z).
-    fn wrench_rows(&mut self, p: &Matrix6<f64>, mass: &DMatrix<f64>, bias: &DVector<f64>, t: &Terms) {
+    fn wrench_rows(
+        &mut self,
+        p: &Matrix6<f64>,
+        mass: &DMatrix<f64>,
+        bias: &DVector<f64>,
+        t: &Terms,
+    ) {
         let (nv, nz) = (self.nv, self.nz);
         let mut base = std::mem::take(&mut self.base);
         let mut base0 = Vector6::zeros();
@@ -233,7 +243,7 @@ impl Elimination {
                 self.kt[i + s * r] = k[r];
             }
         }
-        if !householder_qr(&mut self.kt, &mut self.q, s, 6) {
+        if !householder_qr(&mut self.kt, &mut self.q, &mut self.hv, s, 6) {
             return false;
         }
         // u = R⁻ᵀ e (Rᵀ lower triangular), ν̇_S,0 = Q₁ u.
@@ -260,17 +270,22 @@ impl Elimination {
 }
 
 /// Householder QR of the column-major m × n matrix `a` (m ≥ n): R in its upper triangle,
-/// the full orthogonal Q (m × m, column-major) in `q`. False when a diagonal entry of R
+/// the full orthogonal Q (m × m, column-major) in `q`; `v` is a scratch of m entries. False when a diagonal entry of R
 /// is below [`RANK_TOLERANCE`] relative to the largest column.
-fn householder_qr(a: &mut [f64], q: &mut [f64], m: usize, n: usize) -> bool {
+fn householder_qr(a: &mut [f64], q: &mut [f64], v: &mut [f64], m: usize, n: usize) -> bool {
     let scale = (0..n)
-        .map(|c| a[c * m..(c + 1) * m].iter().map(|x| x * x).sum::<f64>().sqrt())
+        .map(|c| {
+            a[c * m..(c + 1) * m]
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt()
+        })
         .fold(0.0, f64::max);
     q.fill(0.0);
     for i in 0..m {
         q[i + m * i] = 1.0;
     }
-    let mut v = [0.0; 64];
     for k in 0..n {
         let col = &a[k * m..(k + 1) * m];
         let norm = col[k..].iter().map(|x| x * x).sum::<f64>().sqrt();

@@ -12,7 +12,8 @@
 //! * [`constraints`]: dynamics, rigid foot contacts with friction/CoP/unilateral
 //!   constraints, torque bounds, joint limits as acceleration bounds;
 //! * [`formulation`]: one QP with diagonal P and a fixed sparse pattern of A, and on
-//!   request its exactly reduced dense form ([`reduced`]: τ substituted, task rows in H);
+//!   request its exactly reduced dense form ([`reduced`]: τ substituted, the 18
+//!   equalities eliminated ([`elimination`]), task rows in H);
 //! * [`solver`]: the [`QpSolver`] trait, Clarabel ([`ClarabelQp`], the reference solver,
 //!   on the sparse QP) and the choice between solvers ([`AnyQp`], [`QpMethod`]);
 //! * [`dual_active_set`]: a dense Goldfarb–Idnani dual active-set solver on the reduced
