@@ -111,6 +111,9 @@ CASES = [
     ("unknown_top_level_table", [("[panel]", "[pannel]")], "parse", "[pannel]", "pannel"),
     ("wrong_type", [("mass = 2.0", "mass = \"heavy\"")], "parse", "mass = \"heavy\"", "mass"),
     ("missing_required_table", [("[stance]\norigin = [-0.45, -0.35, 0.0]    # feet midpoint = origin + (x_root, y_root)\n", "")], "parse", None, "stance"),
+    # --- physics keys added later (appended: the numbers above stay) ---
+    ("prediction_distance_zero", [("solver_iterations = 1", "solver_iterations = 1\nprediction_distance = 0.0")], "simulation.physics.prediction_distance", "prediction_distance = 0.0", "outside"),
+    ("max_ccd_substeps_negative", [("solver_iterations = 1", "solver_iterations = 1\nmax_ccd_substeps = -1")], "parse", "max_ccd_substeps = -1", "max_ccd_substeps"),
 ]
 
 
