@@ -1,6 +1,8 @@
-//! A small real campaign end to end (issue #5): the 4 morphologies of the short scenario,
-//! a few dozen MTME evaluations, every output file written and readable; `wsm compare` of
-//! two runs.
+//! A small real campaign end to end (issue #5): 4 morphologies of scenario B, a few dozen
+//! MTME evaluations, every output file written and readable; `wsm compare` of two runs.
+//! On scenario B itself, not on the short scenario (`crate::short`): the checks of the
+//! elites' REBA and time series and of the best evaluation of each morphology need
+//! behaviours that complete the activity, which the short one's 3.4 s may not give.
 
 use std::path::{Path, PathBuf};
 
@@ -9,16 +11,19 @@ use wsm_core::outputs;
 use wsm_core::results::Status;
 use wsm_core::scenario::Scenario;
 
-/// The short scenario (`crate::short`: 4 morphologies, a 3.4 s activity) with B's three
-/// recordings of the best behaviours at the end of a campaign.
 fn small_scenario() -> Scenario {
-    let text = crate::short::text().replace(
-        "record = []",
-        "record = [\"smallest\", \"largest\", \"middle\"]",
-    );
-    let s = Scenario::from_toml_str(&text, "short scenario B, recorded").unwrap();
-    assert_eq!(s.campaign.record.len(), 3, "the replacement must apply");
-    assert_eq!(s.morphologies().len(), 4);
+    let text = std::fs::read_to_string("assets/scenario_b.toml").unwrap();
+    let text = text
+        .replace(
+            "heights = { min = 1.50, max = 1.95, count = 10 }",
+            "heights = { min = 1.60, max = 1.85, count = 2 }",
+        )
+        .replace(
+            "bmis = { min = 16.0, max = 34.0, count = 10 }",
+            "bmis = { min = 20.0, max = 28.0, count = 2 }",
+        );
+    let s = Scenario::from_toml_str(&text, "small scenario B").unwrap();
+    assert_eq!(s.morphologies().len(), 4, "the grid replacement must apply");
     s
 }
 
@@ -272,13 +277,14 @@ fn unknown_algorithms_and_empty_budgets_are_errors() {
 
 #[test]
 fn a_campaign_of_both_sexes_gives_the_same_archive_on_one_and_two_threads() {
-    let text = crate::short::text()
+    let text = std::fs::read_to_string("assets/scenario_b.toml").unwrap();
+    let text = text
         .replace(
-            "heights = { min = 1.60, max = 1.85, count = 2 }",
+            "heights = { min = 1.50, max = 1.95, count = 10 }",
             "heights = [1.60, 1.80]",
         )
         .replace(
-            "bmis = { min = 20.0, max = 28.0, count = 2 }",
+            "bmis = { min = 16.0, max = 34.0, count = 10 }",
             "bmis = [24.0]",
         )
         .replace(
