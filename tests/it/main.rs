@@ -22,6 +22,7 @@ mod population;
 mod reba;
 mod recording;
 mod reference;
+mod report_motion;
 mod scenario;
 mod short;
 mod sweep;

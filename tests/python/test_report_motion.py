@@ -23,6 +23,8 @@ from pathlib import Path
 import pytest
 import websocket  # websocket-client
 
+from conftest import wsm_command
+
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "test-artifacts"
 
@@ -36,10 +38,8 @@ def chromium() -> str:
 
 
 def wsm(*args: str) -> None:
-    cargo = shutil.which("cargo")
-    assert cargo, "cargo is needed to run the wsm binary"
-    subprocess.run([cargo, "run", "--release", "--locked", "--quiet", "--bin", "wsm", "--",
-                    *args], cwd=ROOT, check=True, timeout=3600, stdout=subprocess.DEVNULL)
+    subprocess.run([*wsm_command(), *args], cwd=ROOT, check=True, timeout=3600,
+                   stdout=subprocess.DEVNULL)
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,7 @@
 //! joint angles — the tool tip recomputed with dhm's forward kinematics from the stored,
 //! quantised, file-round-tripped angles lands within 1 mm of the tip the simulation
 //! recorded, frame after frame, while the tip travels tens of centimetres.
-//! Run with `cargo test --release --test report_motion`.
+//! Run with `cargo test --release --test it report_motion`.
 
 use wsm_core::recording::evaluate_and_record;
 use wsm_core::report::motion::{self, CellMotion, HAND_BODY};
@@ -28,7 +28,11 @@ fn a_kept_frame_gives_the_simulated_tool_tip_through_dhm() {
     let ts = outcome.series.expect("series");
     let grasp = motion::grasp_time(&s);
     let kept = CellMotion::from_series(0, phys.to_vec(), &ts, s.tool.mass, grasp).unwrap();
-    assert!((kept.dt - 1.0 / motion::RATE_HZ).abs() < 1e-9, "dt {}", kept.dt);
+    assert!(
+        (kept.dt - 1.0 / motion::RATE_HZ).abs() < 1e-9,
+        "dt {}",
+        kept.dt
+    );
     assert!(kept.hand_to_tool.is_some(), "the tool was grasped");
     // Through the file, as the report reads it.
     let dir = std::env::temp_dir().join(format!("wsm-motion-{}", std::process::id()));
@@ -59,7 +63,10 @@ fn a_kept_frame_gives_the_simulated_tool_tip_through_dhm() {
         if t <= grasp + 0.05 {
             continue;
         }
-        let i = ts.t.iter().position(|&x| (x - t).abs() < 1e-9).expect("a kept sample");
+        let i =
+            ts.t.iter()
+                .position(|&x| (x - t).abs() < 1e-9)
+                .expect("a kept sample");
         dhm::forward_kinematics(&model, &mut data, &cm.configuration(k));
         let hand_pose = dhm::frame_placement(&model, &data, hand);
         let ours = cm.tool_pose(k, &hand_pose) * tip;
