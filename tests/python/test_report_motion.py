@@ -24,6 +24,8 @@ from pathlib import Path
 import pytest
 import websocket  # websocket-client
 
+from conftest import wsm_command
+
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "test-artifacts"
 
@@ -37,15 +39,7 @@ def chromium() -> str:
 
 
 def wsm(*args: str) -> None:
-    """Runs the wsm binary: ``$WSM_BIN`` when set (a built binary), else ``cargo run``."""
-    binary = os.environ.get("WSM_BIN")
-    if binary:
-        command = [binary]
-    else:
-        cargo = shutil.which("cargo")
-        assert cargo, "cargo is needed to run the wsm binary"
-        command = [cargo, "run", "--release", "--locked", "--quiet", "--bin", "wsm", "--"]
-    subprocess.run([*command, *args], cwd=ROOT, check=True, timeout=3600,
+    subprocess.run([*wsm_command(), *args], cwd=ROOT, check=True, timeout=3600,
                    stdout=subprocess.DEVNULL)
 
 

@@ -2,7 +2,7 @@
 //! joint angles — the tool tip recomputed with dhm's forward kinematics from the stored,
 //! quantised, file-round-tripped angles lands within 1 mm of the tip the simulation
 //! recorded, frame after frame, while the tip travels tens of centimetres.
-//! Run with `cargo test --release --test report_motion`.
+//! Run with `cargo test --release --test it report_motion`.
 
 use wsm_core::recording::evaluate_and_record;
 use wsm_core::report::motion::{self, CellMotion, HAND_BODY};
