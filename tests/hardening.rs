@@ -47,16 +47,17 @@ fn resuming_a_run_whose_scenario_was_edited_is_refused_naming_the_key() {
     let s = Scenario::from_toml_str(&small_scenario_text(), "small").unwrap();
     let mut config = CampaignConfig::from_scenario(&s);
     config.evaluations = 1;
-    config.progress = false;
     let dir = tmp("edited");
     run(s, &config, &dir).unwrap();
     // Unchanged: the resume is accepted (and has nothing left to do).
-    assert!(wsm_core::campaign::resume(&dir, 1, false).is_ok());
+    assert!(wsm_core::campaign::resume(&dir, 1, &Default::default()).is_ok());
     let path = dir.join("resolved_scenario.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("eps_p = 0.05"));
     std::fs::write(&path, text.replace("eps_p = 0.05", "eps_p = 0.6")).unwrap();
-    let e = wsm_core::campaign::resume(&dir, 1, false).err().unwrap();
+    let e = wsm_core::campaign::resume(&dir, 1, &Default::default())
+        .err()
+        .unwrap();
     assert!(
         e.contains("thresholds.eps_p") && e.contains("edited"),
         "{e}"
@@ -467,15 +468,14 @@ fn strip_reba(value: &mut serde_json::Value) {
 // checked file by file.
 fn a_run_directory_from_before_reba_reads_and_resumes() {
     use wsm_core::campaign::{
-        CHECKPOINT, EVALUATIONS, RESOLVED_SCENARIO, RunWriter, load, new_campaign, progress_bar,
-        read_run_dir, resume,
+        CHECKPOINT, EVALUATIONS, RESOLVED_SCENARIO, RunWriter, load, new_campaign, read_run_dir,
+        resume,
     };
     use wsm_core::outputs::read_evaluations_csv;
     let s = Scenario::from_toml_str(&small_scenario_text(), "small").unwrap();
     let mut config = CampaignConfig::from_scenario(&s);
     config.algorithm = mtme::AlgorithmConfig::named("mtme").unwrap();
     config.evaluations = 8;
-    config.progress = false;
     // A campaign stopped after its first batch (the 4 seed evaluations), resumable.
     let dir = tmp("before-reba");
     std::fs::create_dir_all(&dir).unwrap();
@@ -489,7 +489,7 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
         &dir,
         &c.evaluator,
         mtme::Optimizer::name(&c.state.optimizer),
-        progress_bar(false, 8, 0),
+        Default::default(),
     );
     let options = mtme::CampaignOptions {
         threads: 2,
@@ -554,7 +554,7 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
     }
     // It resumes with this binary: the log gets the REBA columns (NaN for the 4 old rows,
     // measured for the 4 new ones), the archive the REBA of the elites found since.
-    let done = resume(&dir, 2, false).unwrap();
+    let done = resume(&dir, 2, &Default::default()).unwrap();
     assert_eq!((done.state.evaluations, done.state.finished), (8, true));
     let rows = read_evaluations_csv(&dir.join(EVALUATIONS)).unwrap();
     assert_eq!(

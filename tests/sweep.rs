@@ -34,7 +34,15 @@ fn spec(axis: SweepAxis) -> SweepSpec {
 fn a_tiny_sweep_writes_its_report_warm_starts_and_continues() {
     let out = tmp("depth");
     let spec = spec(parse_axis("conveyor.depth=0.80:0.90:2").unwrap());
-    let points = run_sweep(&spec, &out, 0, false, &Default::default(), |_, _, _| {}).unwrap();
+    let points = run_sweep(
+        &spec,
+        &out,
+        0,
+        &Default::default(),
+        &Default::default(),
+        |_, _, _| {},
+    )
+    .unwrap();
     assert_eq!(points.len(), 2);
     assert!(points.iter().all(|p| p.finished && p.evaluations == 4));
     assert_eq!(
@@ -104,7 +112,15 @@ fn a_tiny_sweep_writes_its_report_warm_starts_and_continues() {
     assert_eq!(table.matches("<tr><td>").count(), differ);
     // The same sweep again: nothing evaluated, the same results.
     let before = std::fs::read(points[1].dir.join("evaluations.csv")).unwrap();
-    let again = run_sweep(&spec, &out, 0, false, &Default::default(), |_, _, _| {}).unwrap();
+    let again = run_sweep(
+        &spec,
+        &out,
+        0,
+        &Default::default(),
+        &Default::default(),
+        |_, _, _| {},
+    )
+    .unwrap();
     assert_eq!(
         std::fs::read(points[1].dir.join("evaluations.csv")).unwrap(),
         before
@@ -118,7 +134,15 @@ fn a_tiny_sweep_writes_its_report_warm_starts_and_continues() {
     }
     // Another sweep in the same directory is refused.
     let other = self::spec(parse_axis("conveyor.depth=0.80:1.00:3").unwrap());
-    let err = run_sweep(&other, &out, 0, false, &Default::default(), |_, _, _| {}).unwrap_err();
+    let err = run_sweep(
+        &other,
+        &out,
+        0,
+        &Default::default(),
+        &Default::default(),
+        |_, _, _| {},
+    )
+    .unwrap_err();
     assert!(err.contains("holds another sweep"), "{err}");
     let _ = std::fs::remove_dir_all(&out);
 }

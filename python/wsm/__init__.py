@@ -6,7 +6,8 @@ whole-body controller, Multi-Task MAP-Elites tunes the controller per morphology
 result is a suitability map.
 
 * :class:`Scenario` — a scenario file (workstation, activity, population grid, search
-  space): ``Scenario.from_toml``, ``Scenario.from_dict``.
+  space): ``Scenario.from_toml``, ``Scenario.from_dict``; ``Scenario.from_toml("scenario_b")``
+  loads a scenario built into the package (:data:`SCENARIOS`) from any folder.
 * :func:`evaluate` — one behaviour of one worker (:class:`EvaluationResult`: costs,
   termination, time series as numpy arrays, optional MCAP recording).
 * :func:`evaluate_batch` — genomes × morphologies in parallel (GIL released): a
@@ -40,6 +41,7 @@ from ._human import HumanModel
 from ._native import (
     ALGORITHMS,
     PARAMETER_NAMES,
+    SCENARIOS,
     Archive,
     BatchResult,
     Campaign,
@@ -57,6 +59,7 @@ __all__ = [
     "EvaluationResult",
     "HumanModel",
     "PARAMETER_NAMES",
+    "SCENARIOS",
     "ParameterSpace",
     "Scenario",
     "__version__",

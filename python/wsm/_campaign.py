@@ -39,7 +39,8 @@ def run_campaign(
     stops it after the current batch with its checkpoint written and raises
     :class:`KeyboardInterrupt` (``wsm campaign --resume out_dir`` continues it). Without,
     nothing is written, and Ctrl-C stops the campaign after the current batch
-    (:class:`KeyboardInterrupt`). ``progress`` shows the progress bar on stderr.
+    (:class:`KeyboardInterrupt`). ``progress`` writes one line per batch to ``sys.stderr``
+    (evaluations, fail rate, mean f_suit, elapsed time, ETA); warnings show in any case.
     """
     s = _native.as_scenario(scenario)
     out = None if out_dir is None else fspath(out_dir, "out_dir")

@@ -28,6 +28,7 @@ __version__: str
 QUATERNION_NORM_TOLERANCE: float
 PARAMETER_NAMES: List[str]
 ALGORITHMS: List[str]
+SCENARIOS: List[str]
 METADATA: List[str]
 
 _FloatArray = npt.NDArray[np.float64]

@@ -16,12 +16,14 @@ pub use mtme;
 pub use wbc;
 
 pub mod activity;
+pub mod assets;
 pub mod campaign;
 pub mod convergence;
 pub mod human_summary;
 pub mod outputs;
 pub mod physics;
 pub mod population;
+pub mod progress;
 pub mod reba;
 pub mod recording;
 pub mod reference;

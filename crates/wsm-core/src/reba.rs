@@ -82,7 +82,7 @@ pub struct Tables {
 pub fn tables() -> &'static Tables {
     static T: OnceLock<Tables> = OnceLock::new();
     T.get_or_init(|| {
-        toml::from_str(include_str!("../../../assets/reba/tables.toml"))
+        toml::from_str(crate::assets::REBA_TABLES)
             .expect("assets/reba/tables.toml is valid (tests/reba.rs)")
     })
 }

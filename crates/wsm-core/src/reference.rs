@@ -129,9 +129,12 @@ pub fn write_reference_csv(rows: &[ReferenceRow], path: &Path) -> Result<(), Out
     write_atomic(path, &bytes)
 }
 
-/// Reads a reference CSV written by [`write_reference_csv`].
+/// Reads a reference CSV written by [`write_reference_csv`]; a bare name (`scenario_b` or
+/// `scenario_b.csv`) that is no file on disk is a shipped scenario's ([`crate::assets`]).
 pub fn read_reference_csv(path: &Path) -> Result<Vec<ReferenceRow>, OutputError> {
-    let mut reader = csv::Reader::from_path(path)?;
+    let (text, _) = crate::assets::open(path, crate::assets::Kind::Reference)
+        .map_err(|e| OutputError::io(path, e))?;
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
     let header: Vec<String> = reader.headers()?.iter().map(String::from).collect();
     if header != columns() {
         return Err(OutputError::Invalid(format!(

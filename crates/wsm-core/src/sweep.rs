@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::campaign::{self, Campaign, CampaignConfig, StopRequest};
 use crate::outputs::{OutputError, status_counts, write_atomic};
+use crate::progress::Reporter;
 use crate::report::{STYLE, escape, svg_line_plot, svg_suitability_map};
 use crate::results::CampaignResults;
 use crate::scenario::Scenario;
@@ -173,7 +174,7 @@ fn campaign_of(
     dir: &Path,
     previous: Option<&Path>,
     threads: usize,
-    progress: bool,
+    progress: &Reporter,
     stop: &StopRequest,
 ) -> Result<(Campaign, bool), String> {
     if dir.join(campaign::CHECKPOINT).exists() {
@@ -193,7 +194,7 @@ fn campaign_of(
         config.seed = s;
     }
     config.threads = threads;
-    config.progress = progress;
+    config.progress = progress.clone();
     config.init_from = previous.map(Path::to_path_buf);
     config.stop = stop.clone();
     campaign::run(scenario, &config, dir).map(|c| (c, true))
@@ -202,12 +203,13 @@ fn campaign_of(
 /// Runs (or continues) the sweep `spec` in directory `out`, then writes `sweep.csv` and
 /// `sweep.html`. `on_value` is told each value's index and campaign when it is done.
 /// When `stop` asks to, the campaign in progress stops after its batch (with its
-/// checkpoint) and so does the sweep: running it again continues it.
+/// checkpoint) and so does the sweep: running it again continues it. Every campaign
+/// reports to `progress`, and so do the outputs that could not be written.
 pub fn run_sweep(
     spec: &SweepSpec,
     out: &Path,
     threads: usize,
-    progress: bool,
+    progress: &Reporter,
     stop: &StopRequest,
     mut on_value: impl FnMut(usize, &Campaign, &Path),
 ) -> Result<Vec<SweepPoint>, String> {
@@ -223,7 +225,7 @@ pub fn run_sweep(
         if (ran || !dir.join(crate::report::REPORT).exists()) && !stop.fired() {
             let written = campaign::write_outputs(&c, &dir);
             for f in &written.failures {
-                eprintln!("warning: output skipped: {f}");
+                progress.warning(&format!("output skipped: {f}"));
             }
         }
         if let Some(e) = &c.state.checkpoint_error {

@@ -5,6 +5,7 @@
 
 use std::ops::ControlFlow;
 use std::path::PathBuf;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use numpy::{PyArray1, PyArray2};
@@ -14,6 +15,7 @@ use pyo3::types::{PyDict, PyMapping, PyString};
 use wsm_core::campaign::{Campaign, CampaignConfig, RunRecord};
 use wsm_core::mtme::{AlgorithmConfig, CampaignOptions, LogRow};
 use wsm_core::outputs::{LOG_COLUMNS, OutputError, status_counts};
+use wsm_core::progress::{BatchClock, Progress, Reporter};
 use wsm_core::results::{CampaignResults, MorphologyResult, Status};
 use wsm_core::scenario::{Scenario, Search};
 
@@ -117,7 +119,7 @@ pub(crate) fn run_campaign(
     let s = scenario.scenario();
     let mut config = campaign_config(s, algorithm, None, evaluations, seed)?;
     config.threads = threads.unwrap_or(0);
-    config.progress = progress;
+    config.progress = Reporter::new(StderrProgress::new(progress));
     if let Some(dir) = out_dir {
         // resolved_scenario.toml (which --resume reads) stores the algorithm's name only.
         let name = config.algorithm.name();
@@ -139,7 +141,7 @@ pub(crate) fn run_campaign(
             let c = wsm_core::campaign::run(s.clone(), &config, &dir)?;
             if !stop.fired() {
                 for f in wsm_core::campaign::write_outputs(&c, &dir).failures {
-                    eprintln!("warning: output skipped: {f}");
+                    config.progress.warning(&format!("output skipped: {f}"));
                 }
             }
             Ok::<_, String>(c)
@@ -158,12 +160,12 @@ pub(crate) fn run_campaign(
         threads: config.threads,
         ..CampaignOptions::default()
     };
-    let bar = wsm_core::campaign::progress_bar(progress, state.budget, 0);
-    let mut show = wsm_core::campaign::on_batch(&bar);
+    let progress = &config.progress;
+    progress.start(state.budget, 0);
     let mut interrupted: Option<PyErr> = None;
     let result = py.detach(|| {
         wsm_core::mtme::continue_campaign(state, &evaluator, &options, |row: &LogRow| {
-            let _ = show(row);
+            progress.batch(row);
             match Python::attach(|py| py.check_signals()) {
                 Ok(()) => ControlFlow::Continue(()),
                 Err(e) => {
@@ -173,7 +175,7 @@ pub(crate) fn run_campaign(
             }
         })
     });
-    bar.finish_and_clear();
+    progress.finish();
     if let Some(e) = interrupted {
         return Err(e);
     }
@@ -184,6 +186,51 @@ pub(crate) fn run_campaign(
         wall_time: start.elapsed().as_secs_f64(),
     };
     Ok(PyCampaign::of(&c, c.wall_time))
+}
+
+/// A campaign's progress on Python's `sys.stderr` (so that a notebook shows it): one line
+/// per batch ([`BatchClock::line`]) when `lines`, and the warnings in any case.
+struct StderrProgress {
+    lines: bool,
+    clock: Mutex<Option<BatchClock>>,
+}
+
+impl StderrProgress {
+    fn new(lines: bool) -> Self {
+        StderrProgress {
+            lines,
+            clock: Mutex::new(None),
+        }
+    }
+
+    /// Writes `line` to `sys.stderr` (a failure to write is ignored: it must not stop
+    /// the campaign).
+    fn write(line: &str) {
+        Python::attach(|py| {
+            let _ = py.import("sys").and_then(|sys| {
+                let err = sys.getattr("stderr")?;
+                err.call_method1("write", (format!("{line}\n"),))?;
+                err.call_method0("flush")
+            });
+        });
+    }
+}
+
+impl Progress for StderrProgress {
+    fn start(&self, budget: u64, done: u64) {
+        *self.clock.lock().expect("the clock's lock") = Some(BatchClock::start(budget, done));
+    }
+
+    fn batch(&self, row: &LogRow) {
+        let clock = *self.clock.lock().expect("the clock's lock");
+        if let Some(clock) = clock.filter(|_| self.lines) {
+            Self::write(&clock.line(row));
+        }
+    }
+
+    fn warning(&self, message: &str) {
+        Self::write(&format!("warning: {message}"));
+    }
 }
 
 /// Each task's elite genome (`None`: no elite) of a campaign's archive.

@@ -109,6 +109,11 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(write_report, m)?)?;
     m.add("PARAMETER_NAMES", wsm_core::wbc::OPTIMISED_NAMES.to_vec())?;
     m.add("ALGORITHMS", wsm_core::mtme::ALGORITHM_NAMES.to_vec())?;
+    // The scenarios built into the wheel: `Scenario.from_toml` finds them by bare name.
+    m.add(
+        "SCENARIOS",
+        wsm_core::assets::SCENARIOS.map(|s| s.name).to_vec(),
+    )?;
     m.add("METADATA", evaluation::METADATA.to_vec())?;
     m.add(
         "QUATERNION_NORM_TOLERANCE",

@@ -147,8 +147,9 @@ impl PyScenario {
 
 #[pymethods]
 impl PyScenario {
-    /// Reads a scenario file; a bare name such as `"scenario_b.toml"` is also looked up in
-    /// the shipped `assets/` directory.
+    /// Reads a scenario file; a bare name such as `"scenario_b"` or `"scenario_b.toml"` that
+    /// is no file on disk is the scenario of that name built into the package
+    /// (`wsm.SCENARIOS`), from any folder.
     #[staticmethod]
     fn from_toml(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Self> {
         let path: PathBuf = path

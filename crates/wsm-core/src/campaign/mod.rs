@@ -19,11 +19,9 @@ mod evaluator;
 pub mod run_dir;
 mod stop;
 
-use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use mtme::{
     AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, Candidate, LogRow, Optimizer,
 };
@@ -37,6 +35,7 @@ pub use stop::StopRequest;
 
 use crate::activity::evaluate::params_from_genome;
 use crate::outputs;
+use crate::progress::Reporter;
 use crate::results::{CampaignResults, CurvePoint, Grid, MorphologyResult, Status, Workforce};
 use crate::scenario::Scenario;
 use run_dir::write_archive_outputs;
@@ -56,8 +55,8 @@ pub struct CampaignConfig {
     pub seed: u64,
     /// Evaluation threads (0: all cores).
     pub threads: usize,
-    /// Show a progress bar on stderr.
-    pub progress: bool,
+    /// Told of the campaign's progress (default: silent).
+    pub progress: Reporter,
     /// Warm start: a run directory whose elites are evaluated first, each target
     /// morphology getting the elites of the source's nearest morphology
     /// ([`warm_start_candidates`]).
@@ -79,7 +78,7 @@ impl CampaignConfig {
             evaluations: s.campaign.evaluations as u64,
             seed: s.campaign.seed,
             threads: 0,
-            progress: true,
+            progress: Reporter::silent(),
             init_from: None,
             seeds_extra: false,
             stop: StopRequest::default(),
@@ -211,35 +210,6 @@ fn options(s: &Scenario, dir: &Path, threads: usize) -> CampaignOptions {
         checkpoint_every: Some(s.campaign.checkpoint_every.max(1) as u64),
         checkpoint_path: Some(checkpoint_path(dir)),
         stop_after: None,
-    }
-}
-
-/// A progress bar (evaluations, evaluations/s, ETA, fail rate, mean f_suit) fed by the
-/// campaign's per-batch log ([`on_batch`]); hidden unless `show`. `done` evaluations are
-/// already counted (a resumed campaign).
-pub fn progress_bar(show: bool, budget: u64, done: u64) -> ProgressBar {
-    if !show {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(budget);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {pos}/{len} evals, {per_sec}, ETA {eta} | {msg}",
-        )
-        .expect("a valid template")
-        .progress_chars("=> "),
-    );
-    bar.set_position(done);
-    bar.reset_eta();
-    bar
-}
-
-/// The per-batch callback of a campaign that moves `bar` and shows the fail rate and the
-/// mean f_suit.
-pub fn on_batch(bar: &ProgressBar) -> impl FnMut(&LogRow) -> ControlFlow<()> + '_ {
-    move |row: &LogRow| {
-        run_dir::show_row(bar, row);
-        ControlFlow::Continue(())
     }
 }
 
@@ -390,8 +360,9 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
         evaluator.scenario().to_toml_string().as_bytes(),
     )
     .map_err(|e| e.to_string())?;
-    let bar = progress_bar(config.progress, state.budget, 0);
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
+    let progress = &config.progress;
+    progress.start(state.budget, 0);
+    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
         .with_budget(state.budget)
         .with_stop(config.stop.clone());
     let mut state = mtme::continue_campaign(
@@ -402,7 +373,7 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     )
     .map_err(|e| e.to_string())?;
     rescue(&mut state, dir);
-    bar.finish_and_clear();
+    progress.finish();
     Ok(Campaign {
         evaluator,
         state,
@@ -428,7 +399,7 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
 
 /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
 /// had never stopped.
-pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, String> {
+pub fn resume(dir: &Path, threads: usize, progress: &Reporter) -> Result<Campaign, String> {
     resume_to(dir, threads, progress, None, &StopRequest::default())
 }
 
@@ -439,7 +410,7 @@ pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, St
 pub fn resume_to(
     dir: &Path,
     threads: usize,
-    progress: bool,
+    progress: &Reporter,
     budget: Option<u64>,
     stop: &StopRequest,
 ) -> Result<Campaign, String> {
@@ -455,8 +426,8 @@ pub fn resume_to(
     // The evaluations past the checkpoint are regenerated exactly: drop their rows.
     outputs::truncate_evaluations(&dir.join(EVALUATIONS), state.evaluations)
         .map_err(|e| e.to_string())?;
-    let bar = progress_bar(progress, state.budget, state.evaluations);
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
+    progress.start(state.budget, state.evaluations);
+    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
         .with_budget(state.budget)
         .with_stop(stop.clone());
     let mut state = mtme::continue_campaign(
@@ -467,7 +438,7 @@ pub fn resume_to(
     )
     .map_err(|e| e.to_string())?;
     rescue(&mut state, dir);
-    bar.finish_and_clear();
+    progress.finish();
     Ok(Campaign {
         evaluator,
         state,

@@ -5,11 +5,11 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use indicatif::ProgressBar;
 use mtme::{BatchReport, CampaignObserver, LogRow};
 
 use super::{ActivityEvaluator, CampaignOptimizer, EvalMeta, StopRequest, results_of};
 use crate::outputs::{self, EvaluationRow};
+use crate::progress::Reporter;
 use crate::results::{CampaignResults, Status};
 
 /// The scenario as run (written first; `--resume` reads it).
@@ -231,8 +231,9 @@ pub fn evaluation_rows(
 }
 
 /// The observer of a campaign with a run directory: after every batch it appends the
-/// batch to `evaluations.csv` and rewrites [`ARCHIVE_OUTPUTS`]; it moves the progress bar
-/// per evaluation. A write that fails is reported on stderr and the campaign goes on
+/// batch to `evaluations.csv` and rewrites [`ARCHIVE_OUTPUTS`]; it tells its [`Reporter`]
+/// of every evaluation and batch. A write that fails is reported to it as a warning (and
+/// kept in [`RunWriter::failures`]) and the campaign goes on
 /// (evaluation rows that could not be appended are kept and appended with the next batch;
 /// the checkpoint holds the archive in any case). It stops the campaign after the batch
 /// when its [`StopRequest`] asks to.
@@ -240,7 +241,7 @@ pub struct RunWriter<'a> {
     dir: PathBuf,
     evaluator: &'a ActivityEvaluator,
     algorithm: &'static str,
-    bar: ProgressBar,
+    progress: Reporter,
     pending: Vec<EvaluationRow>,
     parameter_names: Vec<String>,
     /// The campaign's budget, shown in the report ([`RunWriter::with_budget`]).
@@ -257,13 +258,13 @@ impl<'a> RunWriter<'a> {
         dir: &Path,
         evaluator: &'a ActivityEvaluator,
         algorithm: &'static str,
-        bar: ProgressBar,
+        progress: Reporter,
     ) -> Self {
         RunWriter {
             dir: dir.to_path_buf(),
             evaluator,
             algorithm,
-            bar,
+            progress,
             pending: Vec::new(),
             parameter_names: wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()).collect(),
             budget: None,
@@ -285,7 +286,7 @@ impl<'a> RunWriter<'a> {
     }
 
     fn report(&mut self, message: String) {
-        self.bar.suspend(|| eprintln!("warning: {message}"));
+        self.progress.warning(&message);
         self.failures.push(message);
     }
 }
@@ -319,7 +320,7 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
         ) {
             self.report(format!("{}: {e}", crate::report::REPORT));
         }
-        show_row(&self.bar, batch.row);
+        self.progress.batch(batch.row);
         if self.stop.requested() {
             ControlFlow::Break(())
         } else {
@@ -328,8 +329,8 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
     }
 
     fn evaluation_done(&self) -> Option<Arc<dyn Fn() + Send + Sync>> {
-        let bar = self.bar.clone();
-        Some(Arc::new(move || bar.inc(1)))
+        let progress = self.progress.clone();
+        Some(Arc::new(move || progress.evaluation()))
     }
 
     fn checkpoint_failed(&mut self, error: &mtme::MtmeError) {
@@ -370,16 +371,4 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
         self.pending.clear();
         self.report(message);
     }
-}
-
-/// Moves `bar` to the row's evaluation count and shows its fail rate and mean f_suit.
-pub(crate) fn show_row(bar: &ProgressBar, row: &LogRow) {
-    bar.set_position(row.evaluations);
-    bar.set_message(format!(
-        "fail rate {:.0} %, mean f_suit {}",
-        100.0 * row.stats.fail_rate,
-        row.stats
-            .mean_cost
-            .map_or("-".to_string(), |c| format!("{c:.3}"))
-    ));
 }

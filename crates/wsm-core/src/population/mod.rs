@@ -69,7 +69,7 @@ impl ReferencePopulation {
         static NHANES: OnceLock<ReferencePopulation> = OnceLock::new();
         match name {
             "nhanes_2021_2023" => Some(NHANES.get_or_init(|| {
-                let text = include_str!("../../../../assets/populations/nhanes_2021_2023.toml");
+                let text = crate::assets::population(name).expect("a shipped population");
                 let p: ReferencePopulation =
                     toml::from_str(text).expect("the shipped population parses (tests)");
                 p.check()

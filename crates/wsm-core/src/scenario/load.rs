@@ -1,7 +1,8 @@
 //! Reading a scenario file: TOML syntax and schema errors from `toml` (which give the
 //! line), semantic checks from [`super::validate`] (which look the key's line up).
 
-use std::path::{Path, PathBuf};
+use std::borrow::Cow;
+use std::path::Path;
 
 use super::Scenario;
 
@@ -97,12 +98,7 @@ impl Scenario {
         if overrides.is_empty() {
             return Scenario::from_file(path);
         }
-        let resolved = find_scenario_file(path);
-        let origin = resolved.display().to_string();
-        let text = std::fs::read_to_string(&resolved).map_err(|source| ScenarioError::Io {
-            path: origin.clone(),
-            source,
-        })?;
+        let (text, origin) = read_scenario_file(path)?;
         let mut doc: toml::Value = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
             path: origin.clone(),
             message: e.to_string().trim_end().replace('\n', " | "),
@@ -148,14 +144,10 @@ impl Scenario {
         Ok(scenario)
     }
 
-    /// Reads a scenario file (see [`find_scenario_file`] for bare names).
+    /// Reads a scenario file (see [`read_scenario_file`] for bare names).
     pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
-        let resolved = find_scenario_file(path);
-        let text = std::fs::read_to_string(&resolved).map_err(|source| ScenarioError::Io {
-            path: resolved.display().to_string(),
-            source,
-        })?;
-        Scenario::from_toml_str(&text, &resolved.display().to_string())
+        let (text, origin) = read_scenario_file(path)?;
+        Scenario::from_toml_str(&text, &origin)
     }
 
     /// The scenario as TOML text (the `resolved_scenario.toml` of a run). The optimised
@@ -235,20 +227,12 @@ fn set_dotted(doc: &mut toml::Value, key: &str, value: toml::Value) -> Result<()
     Ok(())
 }
 
-/// A path as given when it exists; otherwise, a bare file name is looked up in the
-/// shipped `assets/` directory (next to the crate, then in the working directory).
-pub fn find_scenario_file(path: &Path) -> PathBuf {
-    if path.exists() {
-        return path.to_path_buf();
-    }
-    let candidates = [
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("assets")
-            .join(path),
-        Path::new("assets").join(path),
-    ];
-    candidates
-        .into_iter()
-        .find(|p| p.exists())
-        .unwrap_or_else(|| path.to_path_buf())
+/// The text of scenario file `path` and its name for messages: the file when it exists,
+/// else the shipped scenario when `path` is a bare name of one (`scenario_a` or
+/// `scenario_a.toml`, [`crate::assets`]), from whatever folder.
+pub fn read_scenario_file(path: &Path) -> Result<(Cow<'static, str>, String), ScenarioError> {
+    crate::assets::open(path, crate::assets::Kind::Scenario).map_err(|source| ScenarioError::Io {
+        path: path.display().to_string(),
+        source,
+    })
 }

@@ -13,7 +13,7 @@ mod validate;
 use serde::{Deserialize, Serialize};
 
 pub use bounds::{BOUNDS, Bound, MAX_DURATION, MAX_MORPHOLOGIES, SEARCH_LIMITS};
-pub use load::{ScenarioError, find_scenario_file};
+pub use load::{ScenarioError, read_scenario_file};
 
 pub use spans::KeyLines;
 pub use validate::RECORDABLE;

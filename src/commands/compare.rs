@@ -1,0 +1,30 @@
+//! `wsm compare RUN_A RUN_B`: side-by-side and difference maps and a text summary.
+
+use std::path::{Path, PathBuf};
+
+/// Arguments of `wsm compare`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Run directory A.
+    pub run_a: PathBuf,
+    /// Run directory B.
+    pub run_b: PathBuf,
+    /// Output directory (default: RUN_B/compare).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `wsm compare`.
+pub fn run(args: &Args) -> Result<(), String> {
+    let read = |d: &Path| {
+        wsm_core::outputs::read_archive_json(&d.join("archive.json"))
+            .map_err(|e| format!("{}: {e}", d.display()))
+    };
+    let (ra, rb) = (read(&args.run_a)?, read(&args.run_b)?);
+    let dir = (args.out.clone()).unwrap_or_else(|| args.run_b.join("compare"));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let summary = wsm_core::outputs::compare(&ra, &rb, &dir).map_err(|e| e.to_string())?;
+    print!("{summary}");
+    println!("written to {}", dir.display());
+    Ok(())
+}
