@@ -16,9 +16,12 @@ pub struct Args {
 
 /// Runs `wsm compare`.
 pub fn run(args: &Args) -> Result<(), String> {
+    // The run directory read whole: its archive.json checked against its scenario and
+    // checkpoint; errors name the file.
     let read = |d: &Path| {
-        wsm_core::outputs::read_archive_json(&d.join("archive.json"))
-            .map_err(|e| format!("{}: {e}", d.display()))
+        wsm_core::campaign::read_run_dir(d)
+            .map(|r| r.results)
+            .map_err(|e| e.to_string())
     };
     let (ra, rb) = (read(&args.run_a)?, read(&args.run_b)?);
     let dir = (args.out.clone()).unwrap_or_else(|| args.run_b.join("compare"));

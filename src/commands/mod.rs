@@ -64,7 +64,7 @@ pub fn warn_about_threads(threads: usize) {
 /// signal stopped `run` (`command` resumes it); else its outputs written into `dir` (those
 /// that could not be, warned about), its summary printed (`done_before` evaluations were in
 /// its checkpoint when the command started), and an `Err` when its last checkpoint could
-/// not be written.
+/// not be written or some of its work was rescued outside its run directory.
 pub fn conclude(
     run: &Campaign,
     dir: &Path,
@@ -79,12 +79,18 @@ pub fn conclude(
         eprintln!("warning: output skipped: {f}");
     }
     print_summary(run, dir, written.files.len(), done_before);
-    match &run.state.checkpoint_error {
-        Some(e) => Err(format!(
+    if let Some(e) = &run.state.checkpoint_error {
+        return Err(format!(
             "the campaign ran, but its checkpoint could not be written: {e}"
-        )),
-        None => Ok(()),
+        ));
     }
+    if !run.rescued.is_empty() {
+        return Err(format!(
+            "the campaign ran, but some of its work is outside its run directory: {}",
+            run.rescued.join("; ")
+        ));
+    }
+    Ok(())
 }
 
 /// Prints the summary of a campaign; `done_before` evaluations were in its checkpoint
@@ -112,12 +118,16 @@ fn print_summary(run: &Campaign, dir: &Path, n_files: usize, done_before: u64) {
             .by_sex
             .iter()
             .map(|(sex, can, of)| {
-                format!(
-                    "{} {:.1} % (of {:.0} % of the workforce)",
-                    wsm_core::results::sex_plural(*sex),
-                    100.0 * can,
-                    100.0 * of
-                )
+                let who = wsm_core::results::sex_plural(*sex);
+                if *of > 0.0 {
+                    format!(
+                        "{who} {:.1} % (of {:.0} % of the workforce)",
+                        100.0 * can,
+                        100.0 * of
+                    )
+                } else {
+                    format!("no {who} in the workforce (population.female_share)")
+                }
             })
             .collect();
         println!(
