@@ -11,6 +11,7 @@ mod physics_common;
 
 mod activity;
 mod campaign;
+mod cli;
 mod hardening;
 mod malformed_scenarios;
 mod outputs;
