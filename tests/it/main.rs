@@ -26,6 +26,7 @@ mod reference;
 mod report_motion;
 mod scenario;
 mod short;
+mod statics;
 mod sweep;
 
 /// Every file of tests/it/ is a module of this binary: a file added without its `mod`

@@ -1,7 +1,7 @@
 //! Statics per morphology (issue #29): the reach bound holds for every configuration,
 //! proves a hole far beyond the belt out of reach, and a hole in front of the chest is
 //! reachable at rest by a posture that passes an independent check with dhm.
-//! Run with `cargo test --release --test statics`.
+//! Run with `cargo test --release --test it statics::`.
 
 use dhm::{Data, frame_placement};
 use nalgebra::{DVector, Point3, Vector3};
