@@ -112,7 +112,6 @@ fn fixtures() -> &'static Fixtures {
         let s = wsm_core::scenario::Scenario::from_file(&tiny).unwrap();
         let mut config = wsm_core::campaign::CampaignConfig::from_scenario(&s);
         config.threads = 1;
-        config.progress = false;
         config.stop = wsm_core::campaign::StopRequest::new(|| true);
         let c = wsm_core::campaign::run(s, &config, &stopped).unwrap();
         assert!(!c.state.finished && c.state.evaluations > 0);

@@ -84,9 +84,9 @@ impl Elimination {
         };
         let mut unit = vec![DENSE; ny];
         let mut k = 0;
-        for c in 6..nv {
+        for (c, slot) in unit.iter_mut().enumerate().take(nv).skip(6) {
             if legs.binary_search(&c).is_err() {
-                unit[c] = k;
+                *slot = k;
                 k += 1;
             }
         }
