@@ -6,6 +6,7 @@
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use numpy::{PyArray1, PyArray2};
@@ -134,7 +135,7 @@ pub(crate) fn run_campaign(
         // Ctrl-C (Python's signal check, asked after every batch) stops the campaign
         // after that batch with its checkpoint; `wsm campaign --resume` continues it.
         config.stop = wsm_core::campaign::StopRequest::new(|| {
-            Python::attach(|py| py.check_signals().is_err())
+            Python::attach(|py| check_interrupt(py).is_err())
         });
         let stop = config.stop.clone();
         let c = py.detach(|| {
@@ -166,7 +167,7 @@ pub(crate) fn run_campaign(
     let result = py.detach(|| {
         wsm_core::mtme::continue_campaign(state, &evaluator, &options, |row: &LogRow| {
             progress.batch(row);
-            match Python::attach(|py| py.check_signals()) {
+            match Python::attach(check_interrupt) {
                 Ok(()) => ControlFlow::Continue(()),
                 Err(e) => {
                     interrupted = Some(e);
@@ -190,6 +191,21 @@ pub(crate) fn run_campaign(
     Ok(PyCampaign::of(&c, c.wall_time))
 }
 
+/// A Ctrl-C whose `KeyboardInterrupt` was raised inside a progress write
+/// ([`StderrProgress::write`]) and has not been acted on yet.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Python's signal check (Ctrl-C), including an interrupt caught by a progress write.
+fn check_interrupt(py: Python<'_>) -> PyResult<()> {
+    py.check_signals()?;
+    if INTERRUPTED.swap(false, Ordering::SeqCst) {
+        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            "interrupted",
+        ));
+    }
+    Ok(())
+}
+
 /// A campaign's progress on Python's `sys.stderr` (so that a notebook shows it): one line
 /// per batch ([`BatchClock::line`]) when `lines`, and the warnings in any case.
 struct StderrProgress {
@@ -206,14 +222,20 @@ impl StderrProgress {
     }
 
     /// Writes `line` to `sys.stderr` (a failure to write is ignored: it must not stop
-    /// the campaign).
+    /// the campaign). Running Python code runs a pending Ctrl-C handler: its
+    /// `KeyboardInterrupt` is kept for [`check_interrupt`], not lost with the write.
     fn write(line: &str) {
         Python::attach(|py| {
-            let _ = py.import("sys").and_then(|sys| {
+            let written = py.import("sys").and_then(|sys| {
                 let err = sys.getattr("stderr")?;
                 err.call_method1("write", (format!("{line}\n"),))?;
                 err.call_method0("flush")
             });
+            if let Err(e) = written
+                && e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py)
+            {
+                INTERRUPTED.store(true, Ordering::SeqCst);
+            }
         });
     }
 }
