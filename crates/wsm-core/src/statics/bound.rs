@@ -11,7 +11,7 @@
 //! [`SLIDE_ALLOWANCE`] horizontally, the ground to `foot_lift` vertically, cut at the belt's
 //! front edge (a sole centre inside the belt box means a foot inside the belt). Hence
 //! dist(tip, hole) ≥ dist(hole, box) − R_sole, for each sole: the *reach gap* of the hole
-//! is the larger of the two. docs/method.md §8 proves the step from gaps to C_perf.
+//! is the larger of the two. docs/method.md §8.13 proves the step from gaps to C_perf.
 
 use dhm::{LinkId, Model};
 use nalgebra::Vector3;

@@ -9,7 +9,7 @@
 //!   standing starts), checked independently ([`check`]): when it passes every check the
 //!   cell is [`StaticVerdict::ReachableAtRest`], else [`StaticVerdict::Open`].
 //!
-//! docs/method.md §8 states what is proven.
+//! docs/method.md §8.13 states what is proven.
 
 pub mod bound;
 pub mod check;
