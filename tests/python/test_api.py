@@ -623,8 +623,12 @@ def test_ctrl_c_stops_a_run_directory_campaign_after_its_batch(scenario_b, tmp_p
         "wsm.run_campaign(wsm.Scenario.from_toml(sys.argv[1]), 'mtme', 6, 5,\n"
         "                 out_dir=sys.argv[2], threads=2, progress=False)\n"
     )
+    # As from a shell: Ctrl-C not ignored. A child inherits an ignored SIGINT from its
+    # parent, and Python then installs no KeyboardInterrupt handler (in the whole suite
+    # the child finished its 6 evaluations and exited 0; alone, the test passed).
     p = subprocess.Popen([sys.executable, "-c", script, str(scen), str(out)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     start = time.monotonic()
     while not (out / "resolved_scenario.toml").is_file():
         assert p.poll() is None, p.communicate()
