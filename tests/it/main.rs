@@ -11,6 +11,7 @@ mod physics_common;
 
 mod activity;
 mod campaign;
+mod cli;
 mod hardening;
 mod malformed_scenarios;
 mod outputs;
@@ -22,8 +23,10 @@ mod population;
 mod reba;
 mod recording;
 mod reference;
+mod report_motion;
 mod scenario;
 mod short;
+mod statics;
 mod sweep;
 
 /// Every file of tests/it/ is a module of this binary: a file added without its `mod`
