@@ -12,7 +12,9 @@ mod commands;
 mod interrupt;
 mod progress;
 
-use commands::{campaign, compare, curves, human, reference, report, scenarios, simulate, sweep};
+use commands::{
+    campaign, compare, curves, human, reach, reference, report, scenarios, simulate, sweep,
+};
 
 #[derive(Parser)]
 #[command(name = "wsm", version, about = "Workstation Suitability Maps")]
@@ -36,6 +38,11 @@ enum Command {
     /// panel alone; writes one CSV row per morphology with its best behaviour.
     #[command(allow_negative_numbers = true)]
     Reference(reference::Args),
+    /// The statics of every morphology of a scenario, in seconds: per morphology and hole,
+    /// proven unable (factor and margin), reachable at rest (stance, CoM margin, peak
+    /// torque ratio) or open; writes reach.csv, reach.json and the static map figure.
+    #[command(allow_negative_numbers = true)]
+    Reach(reach::Args),
     /// Convergence of several campaigns: fail rate and mean f_suit against evaluations
     /// (median and min–max band per algorithm), agreement with reference verdicts.
     Curves(curves::Args),
@@ -64,6 +71,7 @@ fn run(command: Command) -> Result<(), String> {
         Command::Human(args) => human::run(&args),
         Command::Campaign(args) => campaign::run(&args),
         Command::Reference(args) => reference::run(&args),
+        Command::Reach(args) => reach::run(&args),
         Command::Curves(args) => curves::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Report(args) => report::run(&args),

@@ -7,6 +7,7 @@ pub mod campaign;
 pub mod compare;
 pub mod curves;
 pub mod human;
+pub mod reach;
 pub mod reference;
 pub mod report;
 pub mod scenarios;

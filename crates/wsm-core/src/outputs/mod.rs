@@ -23,6 +23,7 @@ mod font;
 mod layout;
 mod map;
 mod params;
+mod reach;
 mod reba_map;
 mod series_plots;
 mod stats;
@@ -48,6 +49,10 @@ pub use map::{
     MAP_SIZE, map_caption, map_layout, map_size, render_suitability_map, suitability_map,
 };
 pub use params::{parameter_distributions, parameter_maps};
+pub use reach::{
+    REACH_COLUMNS, reach_map, read_reach_json, write_reach_csv, write_reach_json,
+    write_reach_outputs,
+};
 pub use reba_map::{
     REBA_MAP_SIZE, RebaLevel, RebaPanel, reba_level, reba_map, reba_map_layout, reba_map_panels,
     render_reba_map,

@@ -47,7 +47,7 @@ fn path_to_root(model: &Model, mut link: LinkId) -> Vec<LinkId> {
 /// Σ of the fixed edge lengths on the tree path between two links. At the common
 /// ancestor the two children's origins are both fixed in its frame: their distance is
 /// one edge.
-fn path_length(model: &Model, a: LinkId, b: LinkId) -> f64 {
+pub(crate) fn path_length(model: &Model, a: LinkId, b: LinkId) -> f64 {
     let (pa, pb) = (path_to_root(model, a), path_to_root(model, b));
     let common = pa.iter().find(|l| pb.contains(l)).copied().unwrap_or(0);
     let below =
@@ -76,13 +76,23 @@ pub fn sole_reach(sm: &StaticsModel, scenario: &Scenario) -> [f64; 2] {
     })
 }
 
-/// The boxes the left and right sole frames stay in (min, max corners, world).
+/// The boxes the left and right sole frames stay in (min, max corners, world), in
+/// motion: the stance ranges grown by [`SLIDE_ALLOWANCE`], up to `foot_lift`.
 pub fn sole_regions(scenario: &Scenario) -> [(Vector3<f64>, Vector3<f64>); 2] {
+    sole_regions_within(scenario, SLIDE_ALLOWANCE, scenario.thresholds.foot_lift)
+}
+
+/// The boxes the sole frames stay in with the stance ranges grown by `slide`
+/// horizontally and the soles up to `lift` above the ground.
+pub fn sole_regions_within(
+    scenario: &Scenario,
+    slide: f64,
+    lift: f64,
+) -> [(Vector3<f64>, Vector3<f64>); 2] {
     let s = &scenario.search;
     let o = scenario.stance.origin;
     let half = |r: [f64; 2]| [0.5 * r[0], 0.5 * r[1]];
     let (hx, hy) = (half(s.feet_dx), half(s.feet_dy));
-    let lift = scenario.thresholds.foot_lift;
     let (belt_lo, belt_hi) = belt_box(scenario);
     // left = mid + half, right = mid − half.
     [1.0, -1.0].map(|sign: f64| {
@@ -92,7 +102,7 @@ pub fn sole_regions(scenario: &Scenario) -> [(Vector3<f64>, Vector3<f64>); 2] {
             } else {
                 (mid[0] - h[1], mid[1] - h[0])
             };
-            (origin + a - SLIDE_ALLOWANCE, origin + b + SLIDE_ALLOWANCE)
+            (origin + a - slide, origin + b + slide)
         };
         let (x0, mut x1) = span(s.feet_x_root, hx, o[0]);
         let (y0, y1) = span(s.feet_y_root, hy, o[1]);

@@ -11,6 +11,7 @@
 //!
 //! docs/method.md §8.13 states what is proven.
 
+pub mod balance;
 pub mod bound;
 pub mod check;
 pub mod model;
@@ -21,6 +22,7 @@ use nalgebra::{DVector, Vector3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+pub use balance::{BalanceBound, balance_bound};
 pub use bound::{ReachBound, reach_bound};
 pub use check::{PostureCheck, check_posture};
 pub use model::StaticsModel;
@@ -153,10 +155,20 @@ pub struct CellStatics {
     pub verdict: StaticVerdict,
     /// Proven unable: the deciding factor; open: the first factor the best posture fails.
     pub factor: Option<Factor>,
-    /// Proven unable: how far the least possible mean tip error exceeds ε_p [m].
+    /// Proven unable: by how much the bound excludes the cell [m] (reach: the least
+    /// possible mean tip error beyond ε_p; balance: the least possible distance of the CoM
+    /// beyond the support polygon).
     pub margin: Option<f64>,
+    /// Proven unable: whether the proof holds for every motion (the reach bound against
+    /// C_perf), not only for postures at rest (the balance bound, or the reach bound of
+    /// one hole against the static tip tolerance).
+    #[serde(default)]
+    pub proven_in_motion: bool,
     /// The reach bound of each hole.
     pub bounds: Vec<ReachBound>,
+    /// The balance bound of each hole.
+    #[serde(default)]
+    pub balance: Vec<BalanceBound>,
     /// The best posture found (none when every start failed to stand).
     pub posture: Option<StaticPosture>,
 }
@@ -166,11 +178,20 @@ impl CellStatics {
     /// support polygon and right_shoulder_flexion at 61 % of capacity".
     pub fn sentence(&self) -> String {
         match self.verdict {
-            StaticVerdict::ProvenUnable => format!(
-                "proven unable ({}): the tool tip stays at least {:.0} mm beyond ε_p from the holes in every posture",
-                self.factor.map_or("reach", Factor::as_str),
-                self.margin.unwrap_or(0.0) * 1e3
-            ),
+            StaticVerdict::ProvenUnable => {
+                let mm = self.margin.unwrap_or(0.0) * 1e3;
+                match (self.factor, self.proven_in_motion) {
+                    (Some(Factor::Balance), _) => format!(
+                        "proven unable at rest (balance): with the tool tip on a hole the CoM is at least {mm:.0} mm beyond the support polygon in every posture"
+                    ),
+                    (_, true) => format!(
+                        "proven unable (reach): the mean tool-tip error exceeds ε_p by at least {mm:.0} mm in every motion"
+                    ),
+                    (_, false) => format!(
+                        "proven unable at rest (reach): the tool tip stays at least {mm:.0} mm from a hole in every posture"
+                    ),
+                }
+            }
             StaticVerdict::ReachableAtRest => {
                 let p = self.posture.as_ref();
                 let com = p.map_or(0.0, |p| p.com_margin());
@@ -274,7 +295,15 @@ pub fn cell_statics(
     let bounds: Vec<ReachBound> = (0..scenario.holes.len())
         .map(|h| reach_bound(&sm, scenario, h))
         .collect();
+    let balance: Vec<BalanceBound> = (0..scenario.holes.len())
+        .map(|h| balance_bound(&sm, scenario, h))
+        .collect();
     let least = bound::least_mean_error(&bounds);
+    let worst_gap = bounds.iter().map(|b| b.gap).fold(0.0, f64::max);
+    let worst_balance = balance
+        .iter()
+        .map(|b| b.gap)
+        .fold(f64::NEG_INFINITY, f64::max);
     let mut cell = CellStatics {
         height_m: morphology.height_m,
         bmi: morphology.bmi,
@@ -282,13 +311,26 @@ pub fn cell_statics(
         verdict: StaticVerdict::Open,
         factor: None,
         margin: None,
+        proven_in_motion: false,
         bounds,
+        balance,
         posture: None,
     };
-    if least > scenario.thresholds.eps_p {
+    // The proofs, strongest first: every motion (reach against C_perf), then at rest.
+    let proof = if least > scenario.thresholds.eps_p {
+        Some((Factor::Reach, least - scenario.thresholds.eps_p, true))
+    } else if worst_balance > 0.0 {
+        Some((Factor::Balance, worst_balance, false))
+    } else if worst_gap > check::TIP_TOLERANCE {
+        Some((Factor::Reach, worst_gap - check::TIP_TOLERANCE, false))
+    } else {
+        None
+    };
+    if let Some((factor, margin, in_motion)) = proof {
         cell.verdict = StaticVerdict::ProvenUnable;
-        cell.factor = Some(Factor::Reach);
-        cell.margin = Some(least - scenario.thresholds.eps_p);
+        cell.factor = Some(factor);
+        cell.margin = Some(margin);
+        cell.proven_in_motion = in_motion;
         return Ok(cell);
     }
     for feet in candidate_stances(scenario) {
@@ -323,4 +365,121 @@ pub fn static_map(scenario: &Scenario) -> Result<Vec<CellStatics>, StaticsError>
         .par_iter()
         .map(|m| cell_statics(scenario, m))
         .collect()
+}
+
+/// The statics of one hole of one morphology (a row of `reach.csv`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HoleStatics {
+    /// The hole's name.
+    pub hole: String,
+    /// The verdict for this hole alone: proven unable at rest (its reach gap beyond the
+    /// tip tolerance, or its balance gap), reachable at rest (this hole's posture passes
+    /// every check), else open.
+    pub verdict: StaticVerdict,
+    /// The deciding factor (proven) or the first failed check (open).
+    pub factor: Option<Factor>,
+    /// Proven: the bound's margin [m].
+    pub margin: Option<f64>,
+    /// The reach gap [m].
+    pub reach_gap: f64,
+    /// The balance gap [m] (> 0: proven unable at rest).
+    pub balance_gap: f64,
+    /// The check of the best posture found for this hole.
+    pub check: Option<PostureCheck>,
+}
+
+impl CellStatics {
+    /// The statics of each hole ([`HoleStatics`]), in the scenario's order.
+    pub fn holes(&self, scenario: &Scenario) -> Vec<HoleStatics> {
+        (0..scenario.holes.len())
+            .map(|h| {
+                let reach_gap = self.bounds.get(h).map_or(0.0, |b| b.gap);
+                let balance_gap = self.balance.get(h).map_or(f64::NEG_INFINITY, |b| b.gap);
+                let check = self.posture.as_ref().and_then(|p| p.checks.get(h)).cloned();
+                let (verdict, factor, margin) = if reach_gap > check::TIP_TOLERANCE {
+                    let m = reach_gap - check::TIP_TOLERANCE;
+                    (StaticVerdict::ProvenUnable, Some(Factor::Reach), Some(m))
+                } else if balance_gap > 0.0 {
+                    let m = balance_gap;
+                    (StaticVerdict::ProvenUnable, Some(Factor::Balance), Some(m))
+                } else {
+                    match check.as_ref().map(|c| c.failures(scenario)) {
+                        Some(f) if f.is_empty() => (StaticVerdict::ReachableAtRest, None, None),
+                        Some(f) => (StaticVerdict::Open, f.first().copied(), None),
+                        None => (StaticVerdict::Open, Some(Factor::Stance), None),
+                    }
+                };
+                HoleStatics {
+                    hole: scenario.holes[h].name.clone(),
+                    verdict,
+                    factor,
+                    margin,
+                    reach_gap,
+                    balance_gap,
+                    check,
+                }
+            })
+            .collect()
+    }
+}
+
+/// The static map of a scenario: every morphology's [`CellStatics`], in task order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StaticMap {
+    /// The scenario's name.
+    pub scenario: String,
+    /// ε_p of C_perf [m].
+    pub eps_p: f64,
+    /// The holes' names.
+    pub holes: Vec<String>,
+    /// The grid per sex: (sex, heights, BMIs); the cells are in this order.
+    pub grids: Vec<(dhm::Sex, Vec<f64>, Vec<f64>)>,
+    /// One per morphology, sex by sex, height-major then BMI.
+    pub cells: Vec<CellStatics>,
+    /// Wall time of the computation [s].
+    pub seconds: f64,
+}
+
+impl StaticMap {
+    /// Computes the static map of `scenario` on `threads` threads (0: every core; the
+    /// result does not depend on it).
+    pub fn compute(scenario: &Scenario, threads: usize) -> Result<Self, StaticsError> {
+        let start = std::time::Instant::now();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(crate::campaign::thread_count(threads).0)
+            .build()
+            .map_err(|e| StaticsError::Model(format!("thread pool: {e}")))?;
+        let cells = pool.install(|| static_map(scenario))?;
+        let grids = (scenario.population.sexes().into_iter())
+            .map(|sex| {
+                let (h, b) = scenario.population.grid(sex);
+                (sex, h, b)
+            })
+            .collect();
+        Ok(StaticMap {
+            scenario: scenario.scenario.name.clone(),
+            eps_p: scenario.thresholds.eps_p,
+            holes: scenario.holes.iter().map(|h| h.name.clone()).collect(),
+            grids,
+            cells,
+            seconds: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// The cell of a morphology (nearest height and BMI within 1e-9 of the grid).
+    pub fn cell(&self, height_m: f64, bmi: f64, sex: dhm::Sex) -> Option<&CellStatics> {
+        self.cells.iter().find(|c| {
+            c.sex == sex && (c.height_m - height_m).abs() < 1e-9 && (c.bmi - bmi).abs() < 1e-9
+        })
+    }
+
+    /// How many cells have each verdict: (proven unable, reachable at rest, open).
+    pub fn counts(&self) -> (usize, usize, usize) {
+        let n = |v: StaticVerdict| self.cells.iter().filter(|c| c.verdict == v).count();
+        (
+            n(StaticVerdict::ProvenUnable),
+            n(StaticVerdict::ReachableAtRest),
+            n(StaticVerdict::Open),
+        )
+    }
 }
