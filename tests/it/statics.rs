@@ -64,11 +64,30 @@ fn hole_far_beyond_the_belt_is_proven_unable() {
     let c = cell_statics(&s, &male(1.95, 25.0)).unwrap();
     assert_eq!(c.verdict, StaticVerdict::ProvenUnable, "{}", c.sentence());
     assert_eq!(c.factor, Some(Factor::Reach));
+    let c = c.clone();
     let margin = c.margin.unwrap();
     // The tallest worker's sole-to-tip reach is about 2.5 m; the hole is about 3.2 m
     // from the front of the feet region: a margin of several decimetres.
     assert!(margin > 0.05 && margin < 2.0, "{margin}");
     assert!(c.sentence().contains("reach"));
+    assert!(c.proven_in_motion);
+    // The outputs of `wsm reach` on a one-cell map of that scenario: a row per hole and
+    // an `all` row, and the JSON read back.
+    s.population.heights = wsm_core::scenario::Axis::List(vec![1.95]);
+    s.population.bmis = wsm_core::scenario::Axis::List(vec![25.0]);
+    let map = statics::StaticMap::compute(&s, 1).unwrap();
+    assert_eq!(map.cells, vec![c.clone()]);
+    let dir = std::env::temp_dir().join(format!("wsm-statics-reach-{}", std::process::id()));
+    wsm_core::outputs::write_reach_outputs(&map, &s, &dir).unwrap();
+    let text = std::fs::read_to_string(dir.join("reach.csv")).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows[0], wsm_core::outputs::REACH_COLUMNS.join(","));
+    assert_eq!(rows.len(), 1 + s.holes.len() + 1);
+    assert!(rows[3].contains(",all,proven_unable,reach,") && rows[3].contains(",true,"));
+    let back = wsm_core::outputs::read_reach_json(&dir.join("reach.json")).unwrap();
+    assert_eq!(back.cells[0].verdict, StaticVerdict::ProvenUnable);
+    assert!(std::fs::metadata(dir.join("reach_map.png")).unwrap().len() > 1000);
+    let _ = std::fs::remove_dir_all(&dir);
     // The scenario's own holes are not excluded by the bound.
     let c = cell_statics(&scenario_b(), &male(1.50, 16.0)).unwrap();
     assert_ne!(c.verdict, StaticVerdict::ProvenUnable);
@@ -162,10 +181,48 @@ fn hole_in_front_of_the_chest_is_reachable_at_rest() {
             }
         }
     }
+    // The balance bound is sound on this posture: along its direction, the CoM is at
+    // least `com_ahead` ahead of each sole frame, and the bound proves nothing here.
+    for (h, qv) in p.q.iter().enumerate() {
+        let b = &c.balance[h];
+        assert!(b.gap < 0.0, "{b:?}");
+        let q = DVector::from_column_slice(qv);
+        let mut data = Data::new(&sm.model);
+        let com = dhm::center_of_mass(&sm.model, &mut data, &q);
+        let u = Vector3::new(b.direction[0], b.direction[1], 0.0);
+        for sole in sm.sole_placements(&data) {
+            let ahead = (com - sole.translation.vector).dot(&u);
+            assert!(ahead >= b.com_ahead - 1e-9, "{ahead} < {}", b.com_ahead);
+        }
+    }
     let feet: Vec<[f64; 4]> = p.checks.iter().map(|c| c.feet).collect();
     for k in 0..4 {
         assert!((feet[0][k] - feet[1][k]).abs() < 2e-3, "{feet:?}");
     }
     assert!(c.sentence().starts_with("reachable at rest"));
     let _ = statics::StaticVerdict::Open;
+}
+
+/// A low hole 1.8 m beyond the belt's front edge: within the reach bound of a 1.75 m
+/// worker, but no posture holding the tip on it keeps the CoM over the feet: proven
+/// unable at rest by balance, not in motion.
+#[test]
+fn hole_far_over_a_deep_belt_is_proven_unable_by_balance() {
+    let mut s = scenario_b();
+    s.conveyor.depth = 1.8;
+    s.holes.truncate(1);
+    s.holes[0].position = [1.8, 0.0, 0.9];
+    let c = cell_statics(&s, &male(1.75, 25.0)).unwrap();
+    assert_eq!(c.verdict, StaticVerdict::ProvenUnable, "{}", c.sentence());
+    assert_eq!(c.factor, Some(Factor::Balance));
+    assert!(!c.proven_in_motion);
+    assert_eq!(c.bounds[0].gap, 0.0, "the reach bound does not decide it");
+    let margin = c.margin.unwrap();
+    // The CoM at least 1 cm and at most 30 cm beyond the support polygon.
+    assert!(margin > 0.01 && margin < 0.3, "{margin}");
+    assert!(c.sentence().starts_with("proven unable at rest (balance)"));
+    // 20 cm nearer, the bound no longer decides.
+    s.holes[0].position[0] = 1.6;
+    let b = statics::balance_bound(&StaticsModel::new(&s, &male(1.75, 25.0)).unwrap(), &s, 0);
+    assert!(b.gap < 0.0, "{b:?}");
 }
