@@ -161,6 +161,10 @@ impl<M: Meta> Optimizer<M> for AnyOptimizer<M> {
         dispatch!(self, o => o.splits_budget())
     }
 
+    fn exclude_tasks(&mut self, excluded: &[bool]) -> bool {
+        dispatch!(self, o => o.exclude_tasks(excluded))
+    }
+
     fn genome_dim(&self) -> usize {
         dispatch!(self, o => o.genome_dim())
     }

@@ -18,13 +18,18 @@
 //! transfers that found nothing to transfer). Emitters ask in this order, all from the one
 //! seeded generator; results enter the archive in batch order, then each emitter is told
 //! its own slice.
+//!
+//! **Where the budget goes**: every emitter draws its tasks from one pool per batch
+//! ([`crate::emitters::task_pool`]): never a task the campaign excluded
+//! ([`Optimizer::exclude_tasks`], e.g. a worker proven unable by the statics), and, with
+//! `focus_open` (the default), only the tasks without a feasible elite while any is left.
 
 use serde::{Deserialize, Serialize};
 
 use crate::archive::Archive;
 use crate::emitters::{
     AnyEmitter, CmaEmitter, CmaEmitterConfig, Context, Emitter, IsoLineEmitter, RandomEmitter,
-    TransferEmitter, neighbour_lists,
+    TransferEmitter, neighbour_lists, task_pool,
 };
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
@@ -56,6 +61,11 @@ pub struct MtCmaMeConfig {
     pub sigma_line: f64,
     /// Tournament sizes of the iso+line variation's bandit (default {1, 10, 50, 100, 500}).
     pub tournament_sizes: Vec<usize>,
+    /// Whether the emitters draw their tasks from the *open* ones (no feasible elite, not
+    /// excluded) while any is open (default true): the budget goes where the verdict can
+    /// still change; once every task not excluded has a feasible elite, they draw from all
+    /// of those ([`crate::emitters::task_pool`]).
+    pub focus_open: bool,
 }
 
 impl Default for MtCmaMeConfig {
@@ -71,6 +81,7 @@ impl Default for MtCmaMeConfig {
             sigma_iso: 0.01,
             sigma_line: 0.2,
             tournament_sizes: vec![1, 10, 50, 100, 500],
+            focus_open: true,
         }
     }
 }
@@ -95,6 +106,10 @@ pub struct MtCmaMe<M> {
     /// CMA emitters, then transfer, iso+line and random (fixed order: the draw order).
     emitters: Vec<AnyEmitter>,
     slices: Vec<Slice>,
+    /// Tasks on which no candidate is proposed ([`Optimizer::exclude_tasks`]; empty:
+    /// none).
+    #[serde(default)]
+    excluded: Vec<bool>,
 }
 
 impl<M: Meta> MtCmaMe<M> {
@@ -146,6 +161,7 @@ impl<M: Meta> MtCmaMe<M> {
             rng: rng_from_seed(seed),
             emitters,
             slices: Vec::new(),
+            excluded: Vec::new(),
         })
     }
 
@@ -175,6 +191,7 @@ impl<M: Meta> MtCmaMe<M> {
         let n_emitters = self.emitters.len();
         let mut batch: Vec<Candidate> = Vec::new();
         let mut slices = Vec::new();
+        let pool = task_pool(&self.base.archive, &self.excluded, self.config.focus_open);
         for i in 0..n_emitters {
             let n = match (&self.emitters[i], initial) {
                 (AnyEmitter::Random(_), true) => self.config.initial_random.max(1),
@@ -197,6 +214,7 @@ impl<M: Meta> MtCmaMe<M> {
                 neighbours: &self.neighbours,
                 genome_dim: self.base.genome_dim,
                 busy: &busy,
+                pool: &pool,
             };
             let proposed = self.emitters[i].ask(&ctx, n, &mut self.rng);
             slices.push(Slice {
@@ -231,12 +249,14 @@ impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
     ) -> Result<TellReport, MtmeError> {
         let (told, report) = self.base.tell(&candidates, results)?;
         let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
+        let pool = task_pool(&self.base.archive, &self.excluded, self.config.focus_open);
         let ctx = Context {
             archive: &self.base.archive,
             task_coords: &self.task_coords,
             neighbours: &self.neighbours,
             genome_dim: self.base.genome_dim,
             busy: &busy,
+            pool: &pool,
         };
         for s in std::mem::take(&mut self.slices) {
             let start = s.start.min(told.len());
@@ -244,6 +264,11 @@ impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
             self.emitters[s.emitter].tell(&ctx, &told[start..end], &mut self.rng);
         }
         Ok(report)
+    }
+
+    fn exclude_tasks(&mut self, excluded: &[bool]) -> bool {
+        self.excluded = excluded.to_vec();
+        true
     }
 
     crate::optimizer::base_methods!();

@@ -156,6 +156,7 @@ impl<M: Meta> Mtme<M> {
                     &self.task_coords,
                     (self.config.sigma_iso, self.config.sigma_line),
                     t_size,
+                    None,
                 )
             })
             .collect()
@@ -164,7 +165,8 @@ impl<M: Meta> Mtme<M> {
 
 /// One child of MTME's variation: parents `x`, `y` drawn uniformly among the `filled`
 /// tasks' elites, `clip(x + σ_iso·N(0, I) + σ_line·N(0, 1)·(y − x), 0, 1)`, evaluated on
-/// the task closest to `x`'s among `t_size` uniform draws (ties: first drawn). Draw order:
+/// the task closest to `x`'s among `t_size` uniform draws (from `pool` when given and not
+/// empty, else from every task; ties: first drawn). Draw order:
 /// `x`, `y`, the `d` iso normals, the line normal, the `t_size` task draws.
 pub(crate) fn iso_line_child<M>(
     rng: &mut ChaCha8Rng,
@@ -173,8 +175,13 @@ pub(crate) fn iso_line_child<M>(
     task_coords: &[Vec<f64>],
     (sigma_iso, sigma_line): (f64, f64),
     t_size: usize,
+    pool: Option<&[usize]>,
 ) -> Candidate {
     let n_tasks = archive.n_tasks();
+    let draw = |rng: &mut ChaCha8Rng| match pool {
+        Some(p) if !p.is_empty() => p[index(rng, p.len())],
+        _ => index(rng, n_tasks),
+    };
     let px = filled[index(rng, filled.len())];
     let py = filled[index(rng, filled.len())];
     let (x, y) = match (archive.get(px), archive.get(py)) {
@@ -189,7 +196,7 @@ pub(crate) fn iso_line_child<M>(
     let origin = &task_coords[px];
     let mut best = (px, f64::INFINITY);
     for _ in 0..t_size {
-        let t = index(rng, n_tasks);
+        let t = draw(rng);
         let d2 = squared_distance(origin, &task_coords[t]);
         if d2 < best.1 {
             best = (t, d2);

@@ -82,6 +82,15 @@ pub trait Optimizer<M: Meta> {
     fn splits_budget(&self) -> bool {
         false
     }
+
+    /// Asks the optimiser never to propose a candidate on the tasks marked `true` (one
+    /// flag per task; e.g. workers proven unable, whose verdict no evaluation can change).
+    /// Returns whether it honours the request (default: no; MT-CMA-ME does). The flags
+    /// are part of the optimiser's state (its checkpoint).
+    fn exclude_tasks(&mut self, excluded: &[bool]) -> bool {
+        let _ = excluded;
+        false
+    }
 }
 
 /// The batch returned by the last `ask`, awaiting its `tell`.

@@ -499,3 +499,44 @@ fn a_finished_campaign_extended_goes_on_to_the_new_budget() {
     let e = s.extend_budget(1_000).unwrap_err().to_string();
     assert!(e.contains("split its budget"), "{e}");
 }
+
+/// MT-CMA-ME never proposes a candidate on an excluded task, and while a task without a
+/// feasible elite is left, every candidate goes to such an open task; once all are
+/// settled, the search goes on over the tasks not excluded. The exclusion survives a
+/// checkpoint (it is part of the optimiser's state).
+#[test]
+fn mt_cma_me_spends_nothing_on_excluded_tasks_and_prefers_open_ones() {
+    let sphere = MultiSphere::new(4, [5, 5], 0.02);
+    let mut opt = build(&AlgorithmConfig::MtCmaMe(MtCmaMeConfig::default()), &sphere, 4000, 7);
+    let excluded: Vec<bool> = (0..25).map(|t| t % 6 == 0).collect();
+    assert!(opt.exclude_tasks(&excluded));
+    let json = serde_json::to_string(&opt).unwrap();
+    let mut opt: AnyOptimizer<()> = serde_json::from_str(&json).unwrap();
+    let (mut on_settled, mut settled_phase) = (0usize, false);
+    for _ in 0..40 {
+        let open: Vec<bool> = (0..25)
+            .map(|t| !excluded[t] && !opt.archive().get(t).is_some_and(|e| e.feasible))
+            .collect();
+        let any_open = open.iter().any(|&o| o);
+        let batch = opt.ask();
+        for c in &batch {
+            assert!(!excluded[c.task], "candidate on excluded task {}", c.task);
+            if any_open {
+                assert!(open[c.task], "candidate on settled task {}", c.task);
+            } else {
+                on_settled += 1;
+            }
+        }
+        settled_phase |= !any_open;
+        let results: Vec<Evaluation<()>> = batch
+            .iter()
+            .map(|c| sphere.evaluate(&c.genome, c.task))
+            .collect();
+        opt.tell(batch, results).unwrap();
+    }
+    assert!(settled_phase, "the search never settled every allowed task");
+    assert!(on_settled > 0);
+    for t in 0..25 {
+        assert_eq!(opt.archive().get(t).is_some(), !excluded[t], "task {t}");
+    }
+}

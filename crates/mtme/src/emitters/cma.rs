@@ -128,7 +128,9 @@ struct Run {
 /// home, ranked by (cost, secondary cost). When the run stalls (no point better than its
 /// best for `patience` generations), converges (`min_std`) or reaches `max_generations`,
 /// the next `ask` restarts it on a new home: the worst of a small tournament of the tasks
-/// no other CMA emitter works on, from the best elite (feasible first, then lowest cost)
+/// of the scheduler's pool ([`Context::pool`]) that no other CMA emitter works on (a run
+/// whose home leaves the pool, e.g. because it became feasible while others are open, is
+/// given up at the next `ask`), from the best elite (feasible first, then lowest cost)
 /// of that home and its nearest tasks.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CmaEmitter {
@@ -165,10 +167,11 @@ impl CmaEmitter {
     }
 
     fn pick_home<M>(&self, ctx: &Context<'_, M>, rng: &mut ChaCha8Rng) -> usize {
-        let n = ctx.archive.n_tasks();
-        let free: Vec<usize> = (0..n).filter(|t| !ctx.busy.contains(t)).collect();
+        let free: Vec<usize> = (ctx.pool.iter().copied())
+            .filter(|t| !ctx.busy.contains(t))
+            .collect();
         let pool = if free.is_empty() {
-            (0..n).collect()
+            ctx.pool.to_vec()
         } else {
             free
         };
@@ -216,6 +219,10 @@ impl CmaEmitter {
 
 impl<M> Emitter<M> for CmaEmitter {
     fn ask(&mut self, ctx: &Context<'_, M>, _n: usize, rng: &mut ChaCha8Rng) -> Vec<Candidate> {
+        // A home that left the pool (settled, or excluded) is given up for another.
+        if self.run.as_ref().is_some_and(|r| !ctx.pool.contains(&r.home)) {
+            self.run = None;
+        }
         if self.run.is_none() {
             self.run = Some(self.start(ctx, rng));
         }

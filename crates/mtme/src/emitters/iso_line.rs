@@ -9,7 +9,8 @@ use crate::mtme::iso_line_child;
 use crate::sampling::ChaCha8Rng;
 
 /// Children by iso+line variation between two uniformly drawn elites, each evaluated on
-/// the task nearest its first parent's among `t_size` uniform draws; `t_size` is chosen
+/// the task nearest its first parent's among `t_size` uniform draws from the scheduler's
+/// pool ([`Context::pool`]); `t_size` is chosen
 /// per `ask` by a UCB1 bandit over `tournament_sizes`, rewarded by the improvements per
 /// 100 candidates (exactly [`crate::Mtme`]'s variation batch).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,6 +57,7 @@ impl<M> Emitter<M> for IsoLineEmitter {
                     ctx.task_coords,
                     (self.sigma_iso, self.sigma_line),
                     t_size,
+                    Some(ctx.pool),
                 )
             })
             .collect()

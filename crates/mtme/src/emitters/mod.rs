@@ -49,6 +49,39 @@ pub struct Context<'a, M> {
     pub genome_dim: usize,
     /// Tasks that a [`CmaEmitter`] is working on now.
     pub busy: &'a [usize],
+    /// The tasks the emitters draw from (never empty): every task, or the scheduler's
+    /// focus ([`task_pool`]).
+    pub pool: &'a [usize],
+}
+
+impl<M> Context<'_, M> {
+    /// A task drawn uniformly from [`Context::pool`] (one draw).
+    pub fn draw_task(&self, rng: &mut ChaCha8Rng) -> usize {
+        self.pool[crate::sampling::index(rng, self.pool.len())]
+    }
+}
+
+/// The tasks a scheduler's emitters draw from: with `focus_open`, the *open* tasks (not
+/// `excluded`, and without a feasible elite), else, when none is open, every task not
+/// excluded; without it, every task not excluded. When every task is excluded, every task
+/// (a scheduler must propose something; the campaign decides whether to run it).
+pub fn task_pool<M>(archive: &Archive<M>, excluded: &[bool], focus_open: bool) -> Vec<usize> {
+    let n = archive.n_tasks();
+    let allowed: Vec<usize> = (0..n)
+        .filter(|&t| !excluded.get(t).copied().unwrap_or(false))
+        .collect();
+    if allowed.is_empty() {
+        return (0..n).collect();
+    }
+    if focus_open {
+        let open: Vec<usize> = (allowed.iter().copied())
+            .filter(|&t| !archive.get(t).is_some_and(|e| e.feasible))
+            .collect();
+        if !open.is_empty() {
+            return open;
+        }
+    }
+    allowed
 }
 
 /// One result handed back to the emitter that proposed the candidate.
@@ -171,6 +204,7 @@ mod tests {
             neighbours,
             genome_dim: 2,
             busy,
+            pool: &[0, 1, 2, 3],
         }
     }
 

@@ -7,7 +7,7 @@ use crate::eval::Candidate;
 use crate::sampling::{ChaCha8Rng, index, uniform};
 
 /// Random genomes, `n` at a time as a Latin hypercube ([`latin_hypercube`]), each on a
-/// uniformly drawn task. It keeps no state: the exploration share of a scheduler.
+/// task drawn uniformly from the scheduler's pool ([`Context::pool`]). It keeps no state: the exploration share of a scheduler.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RandomEmitter {}
 
@@ -31,12 +31,11 @@ pub fn latin_hypercube(rng: &mut ChaCha8Rng, n: usize, dim: usize) -> Vec<Vec<f6
 
 impl<M> Emitter<M> for RandomEmitter {
     fn ask(&mut self, ctx: &Context<'_, M>, n: usize, rng: &mut ChaCha8Rng) -> Vec<Candidate> {
-        let n_tasks = ctx.archive.n_tasks();
         latin_hypercube(rng, n, ctx.genome_dim)
             .into_iter()
             .map(|genome| Candidate {
                 genome,
-                task: index(rng, n_tasks),
+                task: ctx.draw_task(rng),
             })
             .collect()
     }

@@ -7,10 +7,10 @@ use serde::{Deserialize, Serialize};
 
 use super::{Context, Emitter, Told, better};
 use crate::eval::Candidate;
-use crate::sampling::{ChaCha8Rng, index};
+use crate::sampling::ChaCha8Rng;
 
 /// Elites evaluated unchanged on neighbouring tasks. For each candidate: a task `t` is
-/// drawn uniformly; among its `neighbours` nearest tasks, the first (nearest) whose elite
+/// drawn uniformly from the scheduler's pool ([`Context::pool`]); among its `neighbours` nearest tasks, the first (nearest) whose elite
 /// is feasible, else the first whose elite ranks better than `t`'s own
 /// ([`super::elite_key`]), and that was never tried on `t`, gives its genome. A task with
 /// no such neighbour is drawn again, up to `attempts` times; then the emitter proposes
@@ -56,11 +56,10 @@ impl TransferEmitter {
 
 impl<M> Emitter<M> for TransferEmitter {
     fn ask(&mut self, ctx: &Context<'_, M>, n: usize, rng: &mut ChaCha8Rng) -> Vec<Candidate> {
-        let n_tasks = ctx.archive.n_tasks();
         let mut out = Vec::with_capacity(n);
         'candidates: for _ in 0..n {
             for _ in 0..self.attempts {
-                let t = index(rng, n_tasks);
+                let t = ctx.draw_task(rng);
                 if let Some((found_at, genome)) = self.source(ctx, t) {
                     self.tried.insert((found_at, t));
                     out.push(Candidate { genome, task: t });
