@@ -42,6 +42,11 @@ pub struct Args {
     /// learnt on the previous one).
     #[arg(long, value_name = "RUN_DIR")]
     pub init_from: Option<PathBuf>,
+    /// Stop at the budget (`budget`) or as soon as the map is settled (`settled`: every
+    /// cell suitable or proven unable, or the archive's update rate below 5 % for
+    /// `campaign.settle_batches` batches); default: the scenario's `campaign.until`.
+    #[arg(long, value_parser = ["budget", "settled"], conflicts_with = "resume")]
+    pub until: Option<String>,
     #[command(flatten)]
     pub overrides: Overrides,
 }
@@ -68,8 +73,11 @@ pub fn run(args: &Args) -> Result<(), String> {
                 .scenario
                 .as_ref()
                 .ok_or("a scenario file is needed (or --resume DIR)")?;
-            let scenario =
-                Scenario::from_file_with(path, &args.overrides.set).map_err(|e| e.to_string())?;
+            let mut set = args.overrides.set.clone();
+            if let Some(u) = &args.until {
+                set.push(("campaign.until".into(), format!("\"{u}\"")));
+            }
+            let scenario = Scenario::from_file_with(path, &set).map_err(|e| e.to_string())?;
             let mut config = CampaignConfig::from_scenario(&scenario);
             if let Some(a) = &args.algorithm {
                 config.algorithm =

@@ -113,6 +113,16 @@ fn print_summary(run: &Campaign, dir: &Path, n_files: usize, done_before: u64) {
         this_call as f64 / run.wall_time.max(1e-9),
         counts.fail_text()
     );
+    if let Some(m) = &run.statics {
+        let (proven, rest, open) = m.counts();
+        println!(
+            "statics ({:.1} s): {proven} cells proven unable, {rest} reachable at rest, {open} open",
+            m.seconds
+        );
+    }
+    if let Some(why) = &run.settled {
+        println!("{why}");
+    }
     if let Some(w) = &r.workforce {
         let per_sex: Vec<String> = w
             .share

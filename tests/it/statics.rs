@@ -226,3 +226,127 @@ fn hole_far_over_a_deep_belt_is_proven_unable_by_balance() {
     let b = statics::balance_bound(&StaticsModel::new(&s, &male(1.75, 25.0)).unwrap(), &s, 0);
     assert!(b.gap < 0.0, "{b:?}");
 }
+
+/// The balance relaxation holds for every configuration: for random joint angles, with
+/// the "hole" at the configuration's own tool tip and each sole box a 2 cm cube around
+/// the configuration's own sole frame, the bound on (CoM − sole)·u never exceeds the
+/// configuration's value, along random horizontal directions.
+#[test]
+fn balance_bound_holds_for_random_configurations() {
+    let s = scenario_b();
+    let mut state: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for m in [male(1.50, 16.0), male(1.95, 34.0)] {
+        let sm = StaticsModel::new(&s, &m).unwrap();
+        let mut data = Data::new(&sm.model);
+        let (mut slack_sum, mut n, mut tightest) = (0.0, 0usize, f64::INFINITY);
+        for _ in 0..60 {
+            let mut q = sm.model.neutral.clone();
+            for d in &sm.model.dofs {
+                q[d.idx_q] = d.lower + (d.upper - d.lower) * uniform();
+            }
+            let com = dhm::center_of_mass(&sm.model, &mut data, &q);
+            let tip = dhm::algorithms::kinematics::frame_position(&sm.model, &data, sm.tip);
+            let soles = sm.sole_placements(&data).map(|p| p.translation.vector);
+            let cube = Vector3::repeat(0.01);
+            let regions = soles.map(|p| (p - cube, p + cube));
+            let body = statics::balance::RelaxedBody::new(&sm, &tip, &regions);
+            for _ in 0..2 {
+                let a = std::f64::consts::TAU * uniform();
+                let u = nalgebra::Vector2::new(a.cos(), a.sin());
+                let least = body.least_com_ahead(u);
+                for k in 0..2 {
+                    assert!(least[k].is_finite(), "unsolved");
+                    let actual = (com - soles[k]).xy().dot(&u);
+                    assert!(actual >= least[k], "{actual} < {}", least[k]);
+                    slack_sum += actual - least[k];
+                    tightest = tightest.min(actual - least[k]);
+                    n += 1;
+                }
+            }
+        }
+        // Not vacuous, though loose on arbitrary configurations (each length relaxed to
+        // "at most" lets the relaxed body fold its CoM back towards the sole: measured
+        // mean slack 0.49 H, tightest 0.24–0.26 H for H = 1.50 and 1.95 m); its power
+        // where it matters is the deep-belt proof below.
+        let mean = slack_sum / n as f64;
+        let h = m.height_m;
+        assert!(
+            mean < 0.6 * h && tightest < 0.3 * h,
+            "mean slack {mean}, tightest {tightest}"
+        );
+    }
+}
+
+/// A campaign starts with the statics: on a hole that only the tallest worker can reach,
+/// the shorter one is proven unable in every motion, gets no seed and no candidate of the
+/// search, while the taller one is searched.
+#[test]
+fn a_campaign_spends_nothing_on_a_worker_proven_unable() {
+    let mut s = scenario_b();
+    s.population.heights = wsm_core::scenario::Axis::List(vec![1.50, 1.95]);
+    s.population.bmis = wsm_core::scenario::Axis::List(vec![25.0]);
+    // The holes moved ahead until the short worker's reach gap exceeds ε_p by 15 cm on
+    // each; the tall worker still reaches them.
+    let short = StaticsModel::new(&s, &male(1.50, 25.0)).unwrap();
+    let tall = StaticsModel::new(&s, &male(1.95, 25.0)).unwrap();
+    let y: Vec<f64> = s.holes.iter().map(|h| h.position[1]).collect();
+    let mut x = s.conveyor.front_x;
+    loop {
+        for (h, &yh) in s.holes.iter_mut().zip(&y) {
+            h.position = [x, yh, 1.0];
+        }
+        let gap = |sm: &StaticsModel| {
+            (0..s.holes.len())
+                .map(|h| bound::reach_bound(sm, &s, h).gap)
+                .fold(f64::INFINITY, f64::min)
+        };
+        if gap(&short) > s.thresholds.eps_p + 0.15 {
+            assert_eq!(gap(&tall), 0.0, "x = {x}");
+            break;
+        }
+        x += 0.01;
+        assert!(x < 5.0);
+    }
+    let config = wsm_core::campaign::CampaignConfig {
+        algorithm: mtme::AlgorithmConfig::named("mt-cma-me").unwrap(),
+        evaluations: 300,
+        seed: 1,
+        threads: 1,
+        progress: Default::default(),
+        init_from: None,
+        seeds_extra: false,
+        stop: Default::default(),
+    };
+    let mut c = wsm_core::campaign::new_campaign(&s, &config).unwrap();
+    let map = c.statics.as_ref().unwrap();
+    assert!(
+        map.cells[0].proven_in_every_motion(),
+        "{}",
+        map.cells[0].sentence()
+    );
+    assert!(
+        !map.cells[1].proven_in_every_motion(),
+        "{}",
+        map.cells[1].sentence()
+    );
+    assert!(!c.state.seeds.is_empty());
+    assert!(c.state.seeds.iter().all(|k| k.task == 1));
+    use mtme::Optimizer;
+    let batch = c.state.optimizer.ask();
+    assert!(!batch.is_empty() && batch.iter().all(|k| k.task == 1));
+    // The settle rule: with the tall worker suitable, every cell is settled.
+    let rule = wsm_core::campaign::SettleRule {
+        batches: 3,
+        excluded: vec![true, false],
+    };
+    let mut archive: mtme::Archive<()> = mtme::Archive::new(2);
+    assert_eq!(rule.settled(&archive, &[]), None);
+    archive.insert(1, &[0.5; 10], mtme::Evaluation::new(1.0, true, ()), 1);
+    assert!(rule.settled(&archive, &[]).unwrap().contains("every cell"));
+}

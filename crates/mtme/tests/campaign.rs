@@ -507,7 +507,12 @@ fn a_finished_campaign_extended_goes_on_to_the_new_budget() {
 #[test]
 fn mt_cma_me_spends_nothing_on_excluded_tasks_and_prefers_open_ones() {
     let sphere = MultiSphere::new(4, [5, 5], 0.02);
-    let mut opt = build(&AlgorithmConfig::MtCmaMe(MtCmaMeConfig::default()), &sphere, 4000, 7);
+    let mut opt = build(
+        &AlgorithmConfig::MtCmaMe(MtCmaMeConfig::default()),
+        &sphere,
+        4000,
+        7,
+    );
     let excluded: Vec<bool> = (0..25).map(|t| t % 6 == 0).collect();
     assert!(opt.exclude_tasks(&excluded));
     let json = serde_json::to_string(&opt).unwrap();

@@ -155,7 +155,10 @@ pub(crate) fn run_campaign(
     }
     let start = Instant::now();
     let Campaign {
-        evaluator, state, ..
+        evaluator,
+        state,
+        statics,
+        ..
     } = wsm_core::campaign::new_campaign(s, &config).map_err(value_error)?;
     let options = CampaignOptions {
         threads: config.threads,
@@ -187,6 +190,8 @@ pub(crate) fn run_campaign(
         wall_time: start.elapsed().as_secs_f64(),
         rescued: Vec::new(),
         lock: None,
+        statics,
+        settled: None,
     };
     Ok(PyCampaign::of(&c, c.wall_time))
 }

@@ -143,6 +143,8 @@ impl PyOptimizer {
             wall_time: 0.0,
             rescued: Vec::new(),
             lock: None,
+            statics: None,
+            settled: None,
         })
     }
 }

@@ -220,7 +220,11 @@ impl CmaEmitter {
 impl<M> Emitter<M> for CmaEmitter {
     fn ask(&mut self, ctx: &Context<'_, M>, _n: usize, rng: &mut ChaCha8Rng) -> Vec<Candidate> {
         // A home that left the pool (settled, or excluded) is given up for another.
-        if self.run.as_ref().is_some_and(|r| !ctx.pool.contains(&r.home)) {
+        if self
+            .run
+            .as_ref()
+            .is_some_and(|r| !ctx.pool.contains(&r.home))
+        {
             self.run = None;
         }
         if self.run.is_none() {

@@ -18,6 +18,7 @@
 
 mod evaluator;
 pub mod run_dir;
+mod settle;
 mod stop;
 
 use std::path::{Path, PathBuf};
@@ -33,6 +34,7 @@ pub use run_dir::{
     RESOLVED_SCENARIO, RunDirError, RunLock, RunRecord, RunWriter, read_run_dir,
     reconcile_evaluations, write_run_outputs,
 };
+pub use settle::{SettleRule, UPDATE_RATE};
 pub use stop::StopRequest;
 
 use crate::activity::evaluate::params_from_genome;
@@ -40,6 +42,7 @@ use crate::outputs;
 use crate::progress::Reporter;
 use crate::results::{CampaignResults, CurvePoint, Grid, MorphologyResult, Status, Workforce};
 use crate::scenario::Scenario;
+use crate::statics::{CellStatics, StaticMap, StaticVerdict};
 use run_dir::write_archive_outputs;
 
 /// The optimiser type of a campaign.
@@ -86,6 +89,58 @@ impl CampaignConfig {
             stop: StopRequest::default(),
         }
     }
+}
+
+/// The file of the static map a campaign computes at its start (`campaign.statics`).
+pub const REACH_JSON: &str = "reach.json";
+
+/// Per task, whether the statics prove it unable in every motion (no evaluation can change
+/// its verdict); all false without statics.
+pub fn excluded_tasks(statics: Option<&StaticMap>, n_tasks: usize) -> Vec<bool> {
+    match statics {
+        Some(m) => m
+            .cells
+            .iter()
+            .map(CellStatics::proven_in_every_motion)
+            .collect(),
+        None => vec![false; n_tasks],
+    }
+}
+
+/// The stance seeds of the statics: for every cell reachable at rest whose stance no seed
+/// behaviour already has (every feet parameter within 2 cm), the scenario's first seed with
+/// the feet parameters of the cell's static posture, on that cell.
+pub fn stance_seed_candidates(ev: &ActivityEvaluator, statics: &StaticMap) -> Vec<Candidate> {
+    let s = &ev.scenario().search;
+    let Ok(genomes) = s.seed_genomes() else {
+        return Vec::new();
+    };
+    let Some(first) = genomes.first() else {
+        return Vec::new();
+    };
+    let seeds: Vec<[f64; 10]> = genomes.iter().map(|g| s.to_physical(g)).collect();
+    let mut out = Vec::new();
+    for (task, cell) in statics.cells.iter().enumerate() {
+        let Some(p) = cell.posture.as_ref() else {
+            continue;
+        };
+        if cell.verdict != StaticVerdict::ReachableAtRest {
+            continue;
+        }
+        let known = seeds
+            .iter()
+            .any(|q| (0..4).all(|k| (q[6 + k] - p.feet[k]).abs() <= 0.02));
+        if known {
+            continue;
+        }
+        let mut physical = s.to_physical(first);
+        physical[6..10].copy_from_slice(&p.feet);
+        out.push(Candidate {
+            genome: s.to_genome(&physical).map(|g| g.clamp(0.0, 1.0)).to_vec(),
+            task,
+        });
+    }
+    out
 }
 
 /// The scenario's seed behaviours ([`crate::scenario::Search::seeds`]) as candidates:
@@ -181,6 +236,12 @@ pub struct Campaign {
     /// The run directory's lock, held while the campaign's outputs are written
     /// (`None`: a campaign without a run directory).
     pub lock: Option<RunLock>,
+    /// The static map computed at the start (`campaign.statics`; `reach.json` of the run
+    /// directory).
+    pub statics: Option<StaticMap>,
+    /// Why the campaign stopped before its budget because its map was settled
+    /// (`campaign.until = "settled"`), if it did.
+    pub settled: Option<String>,
 }
 
 fn checkpoint_path(dir: &Path) -> PathBuf {
@@ -227,7 +288,7 @@ pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Camp
     if mtme::Evaluator::n_tasks(&evaluator) == 0 {
         return Err("the population grid has no morphology".into());
     }
-    let optimizer: CampaignOptimizer = config
+    let mut optimizer: CampaignOptimizer = config
         .algorithm
         .build(
             mtme::Evaluator::genome_dim(&evaluator),
@@ -236,10 +297,28 @@ pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Camp
             config.seed,
         )
         .map_err(|e| e.to_string())?;
-    let mut seeds = seed_candidates(&evaluator)?;
+    let statics = if evaluator.scenario().campaign.statics {
+        let map =
+            StaticMap::compute(evaluator.scenario(), config.threads).map_err(|e| e.to_string())?;
+        Some(map)
+    } else {
+        None
+    };
+    let n_tasks = mtme::Evaluator::n_tasks(&evaluator);
+    let excluded = excluded_tasks(statics.as_ref(), n_tasks);
+    // Every task proven unable: nothing to exclude from (the search has nothing else).
+    if excluded.iter().any(|&e| e) && !excluded.iter().all(|&e| e) {
+        optimizer.exclude_tasks(&excluded);
+    }
+    let allowed = |c: &Candidate| !excluded[c.task] || excluded.iter().all(|&e| e);
+    let mut seeds: Vec<Candidate> = seed_candidates(&evaluator)?;
+    if let Some(map) = &statics {
+        seeds.extend(stance_seed_candidates(&evaluator, map));
+    }
     if let Some(source) = &config.init_from {
         seeds.extend(warm_start_candidates(&evaluator, source)?);
     }
+    seeds.retain(allowed);
     let budget = config.evaluations
         + if config.seeds_extra {
             seeds.len() as u64
@@ -254,6 +333,8 @@ pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Camp
         wall_time: 0.0,
         rescued: Vec::new(),
         lock: None,
+        statics,
+        settled: None,
     })
 }
 
@@ -365,7 +446,10 @@ fn rescue(state: &mut CampaignState<CampaignOptimizer>, dir: &Path) {
 pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Campaign, String> {
     let start = Instant::now();
     let Campaign {
-        evaluator, state, ..
+        evaluator,
+        state,
+        statics,
+        ..
     } = new_campaign(&scenario, config)?;
     let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
     if checkpoint_path(dir).exists() {
@@ -389,12 +473,18 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
         evaluator.scenario().to_toml_string().as_bytes(),
     )
     .map_err(|e| e.to_string())?;
+    if let Some(map) = &statics {
+        outputs::write_reach_outputs(map, evaluator.scenario(), dir).map_err(|e| e.to_string())?;
+    }
     let progress = &config.progress;
     progress.start(state.budget, 0);
+    let settle = SettleRule::of(evaluator.scenario(), statics.as_ref());
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
         .with_budget(state.budget)
-        .with_stop(config.stop.clone());
+        .with_stop(config.stop.clone())
+        .with_settle(settle);
     let rescued = writer.rescues();
+    let settled = writer.settled();
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -410,7 +500,17 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
         wall_time: start.elapsed().as_secs_f64(),
         rescued: take(&rescued),
         lock: Some(lock),
+        statics,
+        settled: settled.lock().unwrap_or_else(|p| p.into_inner()).take(),
     })
+}
+
+/// The static map of run directory `dir` (`reach.json`), when it has one that reads.
+pub fn read_statics(dir: &Path) -> Option<StaticMap> {
+    let path = dir.join(REACH_JSON);
+    path.exists()
+        .then(|| outputs::read_reach_json(&path).ok())
+        .flatten()
 }
 
 /// The optimised parameters' names (the parameter columns of `evaluations.csv`).
@@ -438,6 +538,8 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
         wall_time: 0.0,
         rescued: Vec::new(),
         lock: None,
+        statics: read_statics(dir),
+        settled: None,
     })
 }
 
@@ -466,6 +568,7 @@ pub fn resume_to(
     let Campaign {
         evaluator,
         mut state,
+        statics,
         ..
     } = load(dir)?;
     if let Some(b) = budget {
@@ -475,10 +578,13 @@ pub fn resume_to(
     reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
         .map_err(|e| e.to_string())?;
     progress.start(state.budget, state.evaluations);
+    let settle = SettleRule::of(evaluator.scenario(), statics.as_ref());
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
         .with_budget(state.budget)
-        .with_stop(stop.clone());
+        .with_stop(stop.clone())
+        .with_settle(settle);
     let rescued = writer.rescues();
+    let settled = writer.settled();
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -494,6 +600,8 @@ pub fn resume_to(
         wall_time: start.elapsed().as_secs_f64(),
         rescued: take(&rescued),
         lock: Some(lock),
+        statics,
+        settled: settled.lock().unwrap_or_else(|p| p.into_inner()).take(),
     })
 }
 

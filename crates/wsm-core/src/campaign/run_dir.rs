@@ -630,6 +630,10 @@ pub struct RunWriter<'a> {
     budget: Option<u64>,
     /// Asked after every batch ([`RunWriter::with_stop`]).
     stop: StopRequest,
+    /// When the map is settled ([`RunWriter::with_settle`]).
+    settle: Option<super::SettleRule>,
+    /// Why the campaign stopped settled ([`RunWriter::settled`]).
+    settled: Arc<Mutex<Option<String>>>,
     /// Every failed write so far.
     pub failures: Vec<String>,
     /// The work saved outside the run directory ([`RunWriter::rescues`]).
@@ -653,6 +657,8 @@ impl<'a> RunWriter<'a> {
             parameter_names: wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()).collect(),
             budget: None,
             stop: StopRequest::default(),
+            settle: None,
+            settled: Arc::default(),
             failures: Vec::new(),
             rescued: Arc::default(),
         }
@@ -675,6 +681,19 @@ impl<'a> RunWriter<'a> {
     pub fn with_stop(mut self, stop: StopRequest) -> Self {
         self.stop = stop;
         self
+    }
+
+    /// The same writer, stopping the campaign once its map is settled by `rule` (none:
+    /// never).
+    pub fn with_settle(mut self, rule: Option<super::SettleRule>) -> Self {
+        self.settle = rule;
+        self
+    }
+
+    /// Where the writer records why the campaign stopped settled (shared, since the
+    /// campaign takes the writer).
+    pub fn settled(&self) -> Arc<Mutex<Option<String>>> {
+        Arc::clone(&self.settled)
     }
 
     fn report(&mut self, message: String) {
@@ -714,9 +733,16 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
         }
         self.progress.batch(batch.row);
         if self.stop.requested() {
-            ControlFlow::Break(())
-        } else {
-            ControlFlow::Continue(())
+            return ControlFlow::Break(());
+        }
+        let why = (self.settle.as_ref()).and_then(|r| r.settled(batch.archive, batch.log));
+        match why {
+            Some(why) => {
+                let message = format!("settled after {} evaluations: {why}", batch.row.evaluations);
+                *self.settled.lock().unwrap_or_else(|p| p.into_inner()) = Some(message);
+                ControlFlow::Break(())
+            }
+            None => ControlFlow::Continue(()),
         }
     }
 

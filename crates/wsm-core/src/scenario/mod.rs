@@ -581,6 +581,18 @@ pub struct CampaignDefaults {
     /// Morphologies whose best behaviour is recorded as MCAP at the end: `smallest`,
     /// `largest`, `middle`. Default all three.
     pub record: Vec<String>,
+    /// Whether the campaign starts with the statics of every morphology
+    /// ([`crate::statics`], written to `reach.json`): the cells proven unable in every
+    /// motion get no evaluation, and a reachable-at-rest stance seeds a behaviour for its
+    /// cell. Default true (seconds against the campaign's minutes).
+    pub statics: bool,
+    /// When the campaign stops: `budget` (default: after `evaluations`) or `settled`
+    /// (also as soon as its map is settled, [`crate::campaign::SettleRule`]). The
+    /// default spends what was asked, so that campaigns of one budget compare.
+    pub until: String,
+    /// `until = "settled"`: the archive's update rate must stay below 5 % for this many
+    /// consecutive batches (default 3).
+    pub settle_batches: usize,
 }
 
 impl Default for CampaignDefaults {
@@ -591,6 +603,9 @@ impl Default for CampaignDefaults {
             seed: 1,
             checkpoint_every: 1,
             record: vec!["smallest".into(), "largest".into(), "middle".into()],
+            statics: true,
+            until: "budget".into(),
+            settle_batches: 3,
         }
     }
 }

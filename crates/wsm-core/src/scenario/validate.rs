@@ -34,6 +34,9 @@ const MAX_REACH_FRACTION_OF_HEIGHT: f64 = 1.0;
 /// Largest angle between a hole's normal and the panel's outward normal (−x) [deg].
 const MAX_HOLE_TILT_DEG: f64 = 60.0;
 
+/// When a campaign may stop (`campaign.until`).
+pub const UNTIL: [&str; 2] = ["budget", "settled"];
+
 /// Morphology names a campaign can record.
 pub const RECORDABLE: [&str; 3] = ["smallest", "largest", "middle"];
 
@@ -401,6 +404,22 @@ impl Scenario {
         }
         if let Err(e) = mtme::AlgorithmConfig::named(&self.campaign.algorithm) {
             return fail("campaign.algorithm", e.to_string());
+        }
+        if !UNTIL.contains(&self.campaign.until.as_str()) {
+            return fail(
+                "campaign.until",
+                format!(
+                    "unknown `{}`; known: {}",
+                    self.campaign.until,
+                    UNTIL.join(", ")
+                ),
+            );
+        }
+        if !(1..=1000).contains(&self.campaign.settle_batches) {
+            return fail(
+                "campaign.settle_batches",
+                format!("must be in 1..=1000, got {}", self.campaign.settle_batches),
+            );
         }
         for (i, which) in self.campaign.record.iter().enumerate() {
             if !RECORDABLE.contains(&which.as_str()) {

@@ -25,7 +25,7 @@ use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::bound::sole_regions_within;
-use super::check::TIP_TOLERANCE;
+use super::check::{SOLE_HEIGHT_TOLERANCE, TIP_TOLERANCE};
 use super::model::StaticsModel;
 use crate::scenario::Scenario;
 
@@ -43,13 +43,21 @@ pub struct BalanceBound {
     /// The horizontal direction (unit, world x, y) that decides the bound.
     pub direction: [f64; 2],
     /// Least possible (CoM − sole frame)·direction with the tip on the hole, the smaller
-    /// over the two soles [m].
+    /// over the two soles [m] (−∞, `null` in JSON: the solver proved nothing).
+    #[serde(deserialize_with = "null_is_minus_infinity")]
     pub com_ahead: f64,
     /// How far a sole corner reaches from its sole frame [m].
     pub corner_radius: f64,
     /// `com_ahead − corner_radius` [m]: > 0 proves no posture at rest holds the tip on
-    /// the hole (the CoM is at least this far beyond the support polygon).
+    /// the hole (the CoM is at least this far beyond the support polygon); −∞ (`null`)
+    /// when no direction's program was solved.
+    #[serde(deserialize_with = "null_is_minus_infinity")]
     pub gap: f64,
+}
+
+/// JSON has no infinities: serde_json writes −∞ as `null`, read back as −∞.
+fn null_is_minus_infinity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NEG_INFINITY))
 }
 
 /// A second-order cone program in Clarabel's form, assembled row by row.
@@ -116,64 +124,103 @@ impl Socp {
     }
 }
 
-/// The relaxed body of `sm` with the tip within [`TIP_TOLERANCE`] of `hole` and the sole
-/// frames in `regions`: the program, the first index of each link's CoM (with its
-/// mass), and the indices of the two sole frames.
-fn relaxed_body(
-    sm: &StaticsModel,
-    hole: &Vector3<f64>,
-    regions: &[(Vector3<f64>, Vector3<f64>); 2],
-) -> (Socp, Vec<(usize, f64)>, [usize; 2]) {
-    let model = &sm.model;
-    let nl = model.links.len();
-    let origin = |l: usize| 3 * l;
-    let massive: Vec<usize> = (0..nl)
-        .filter(|&l| model.links[l].inertia.mass > 0.0)
-        .collect();
-    let com_at = |k: usize| 3 * nl + 3 * k;
-    let tip = 3 * (nl + massive.len());
-    let soles = [tip + 3, tip + 6];
-    let mut p = Socp {
-        n: tip + 9,
-        rows: Vec::new(),
-        cones: Vec::new(),
-    };
-    for (l, link) in model.links.iter().enumerate() {
-        if let Some(parent) = link.parent {
-            let len = link.placement.translation.vector.norm();
-            p.within(origin(l), Some(origin(parent)), Vector3::zeros(), len);
+/// The relaxed body of a model: every configuration with the tool tip within
+/// [`TIP_TOLERANCE`] of a point and the two sole frames in two boxes lies in this convex
+/// set (second-order cones), so the least value of a linear function of the positions
+/// over it is at most the function's value at any such configuration.
+pub struct RelaxedBody {
+    program: Socp,
+    /// The first index of each massive link's CoM, and its mass.
+    coms: Vec<(usize, f64)>,
+    /// The first index of each sole frame (left, right).
+    soles: [usize; 2],
+    /// The model's mass (the tool included).
+    mass: f64,
+}
+
+impl RelaxedBody {
+    /// The relaxed body of `sm` with the tip within [`TIP_TOLERANCE`] of `hole` and the
+    /// sole frames in `regions` (min, max corners, world).
+    pub fn new(
+        sm: &StaticsModel,
+        hole: &Vector3<f64>,
+        regions: &[(Vector3<f64>, Vector3<f64>); 2],
+    ) -> Self {
+        let model = &sm.model;
+        let nl = model.links.len();
+        let origin = |l: usize| 3 * l;
+        let massive: Vec<usize> = (0..nl)
+            .filter(|&l| model.links[l].inertia.mass > 0.0)
+            .collect();
+        let com_at = |k: usize| 3 * nl + 3 * k;
+        let tip = 3 * (nl + massive.len());
+        let soles = [tip + 3, tip + 6];
+        let mut p = Socp {
+            n: tip + 9,
+            rows: Vec::new(),
+            cones: Vec::new(),
+        };
+        for (l, link) in model.links.iter().enumerate() {
+            if let Some(parent) = link.parent {
+                let len = link.placement.translation.vector.norm();
+                p.within(origin(l), Some(origin(parent)), Vector3::zeros(), len);
+            }
+        }
+        let mut coms = Vec::new();
+        for (k, &l) in massive.iter().enumerate() {
+            let len = model.links[l].inertia.com.norm();
+            p.within(com_at(k), Some(origin(l)), Vector3::zeros(), len);
+            coms.push((com_at(k), model.links[l].inertia.mass));
+        }
+        let tf = &model.frames[sm.tip];
+        let len = tf.placement.translation.vector.norm();
+        p.within(tip, Some(origin(tf.link)), Vector3::zeros(), len);
+        p.within(tip, None, *hole, TIP_TOLERANCE);
+        for (k, &f) in sm.soles.iter().enumerate() {
+            let fr = &model.frames[f];
+            let len = fr.placement.translation.vector.norm();
+            p.within(soles[k], Some(origin(fr.link)), Vector3::zeros(), len);
+            p.boxed(soles[k], &regions[k].0, &regions[k].1);
+        }
+        let mass = coms.iter().map(|c| c.1).sum();
+        RelaxedBody {
+            program: p,
+            coms,
+            soles,
+            mass,
         }
     }
-    let mut coms = Vec::new();
-    for (k, &l) in massive.iter().enumerate() {
-        let len = model.links[l].inertia.com.norm();
-        p.within(com_at(k), Some(origin(l)), Vector3::zeros(), len);
-        coms.push((com_at(k), model.links[l].inertia.mass));
+
+    /// For each sole k (left, right), a lower bound of (CoM − s_k)·u over every
+    /// configuration of the set, u a horizontal direction (world x, y): the solver's
+    /// bound less [`SOLVER_SAFETY`], or −∞ when Clarabel does not solve the program.
+    pub fn least_com_ahead(&self, u: Vector2<f64>) -> [f64; 2] {
+        self.soles.map(|sole| {
+            // (Σ m c / M − s)·u
+            let mut q = vec![0.0; self.program.n];
+            for &(c, m) in &self.coms {
+                q[c] += m / self.mass * u.x;
+                q[c + 1] += m / self.mass * u.y;
+            }
+            q[sole] -= u.x;
+            q[sole + 1] -= u.y;
+            self.program
+                .minimise(&q)
+                .map_or(f64::NEG_INFINITY, |v| v - SOLVER_SAFETY)
+        })
     }
-    let tf = &model.frames[sm.tip];
-    let len = tf.placement.translation.vector.norm();
-    p.within(tip, Some(origin(tf.link)), Vector3::zeros(), len);
-    p.within(tip, None, *hole, TIP_TOLERANCE);
-    for (k, &f) in sm.soles.iter().enumerate() {
-        let fr = &model.frames[f];
-        let len = fr.placement.translation.vector.norm();
-        p.within(soles[k], Some(origin(fr.link)), Vector3::zeros(), len);
-        p.boxed(soles[k], &regions[k].0, &regions[k].1);
-    }
-    (p, coms, soles)
 }
 
 /// The balance bound of hole `hole` for the static question: the feet inside the stance
-/// ranges (no sliding, soles on the ground), the tip within [`TIP_TOLERANCE`] of the
-/// hole. The direction with the largest gap is kept; a direction whose program Clarabel
-/// does not solve proves nothing (gap −∞).
+/// ranges (no sliding, soles on the ground within the check's height tolerance), the tip
+/// within [`TIP_TOLERANCE`] of the hole. The direction with the largest gap is kept; a
+/// direction whose program Clarabel does not solve proves nothing (gap −∞).
 pub fn balance_bound(sm: &StaticsModel, scenario: &Scenario, hole: usize) -> BalanceBound {
-    let regions = sole_regions_within(scenario, 0.0, 0.0);
+    let regions = sole_regions_within(scenario, 0.0, SOLE_HEIGHT_TOLERANCE);
     let (hl, hw) = sm.sole_half;
     let corner_radius = (hl * hl + hw * hw).sqrt();
     let target = Vector3::from(scenario.holes[hole].position);
-    let (program, coms, soles) = relaxed_body(sm, &target, &regions);
-    let mass: f64 = coms.iter().map(|c| c.1).sum();
+    let body = RelaxedBody::new(sm, &target, &regions);
     let middle = (regions[0].0 + regions[0].1 + regions[1].0 + regions[1].1) / 4.0;
     let towards = (target - middle).xy();
     let base = towards.y.atan2(towards.x);
@@ -187,21 +234,10 @@ pub fn balance_bound(sm: &StaticsModel, scenario: &Scenario, hole: usize) -> Bal
     for k in -spread..=spread {
         let a = base + (k as f64 * DIRECTION_STEP_DEG).to_radians();
         let u = Vector2::new(a.cos(), a.sin());
-        let mut ahead = f64::INFINITY;
-        for sole in soles {
-            // (Σ m c / M − s)·u
-            let mut q = vec![0.0; program.n];
-            for &(c, m) in &coms {
-                q[c] += m / mass * u.x;
-                q[c + 1] += m / mass * u.y;
-            }
-            q[sole] -= u.x;
-            q[sole + 1] -= u.y;
-            let least = program
-                .minimise(&q)
-                .map_or(f64::NEG_INFINITY, |v| v - SOLVER_SAFETY);
-            ahead = ahead.min(least);
-        }
+        let ahead = body
+            .least_com_ahead(u)
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
         if ahead - corner_radius > best.gap {
             best = BalanceBound {
                 direction: [u.x, u.y],

@@ -174,6 +174,12 @@ pub struct CellStatics {
 }
 
 impl CellStatics {
+    /// Whether the statics prove that no behaviour of this worker can meet C_perf (the
+    /// reach bound against ε_p): a campaign spends no evaluation on it.
+    pub fn proven_in_every_motion(&self) -> bool {
+        self.verdict == StaticVerdict::ProvenUnable && self.proven_in_motion
+    }
+
     /// One sentence for a designer, e.g. "reachable at rest with the CoM 21 mm inside the
     /// support polygon and right_shoulder_flexion at 61 % of capacity".
     pub fn sentence(&self) -> String {
