@@ -183,8 +183,9 @@ fn hole_in_front_of_the_chest_is_reachable_at_rest() {
     }
     // The balance bound is sound on this posture: along its direction, the CoM is at
     // least `com_ahead` ahead of each sole frame, and the bound proves nothing here.
+    assert!(c.balance.is_empty(), "not computed for a cell at rest");
     for (h, qv) in p.q.iter().enumerate() {
-        let b = &c.balance[h];
+        let b = &statics::balance_bound(&sm, &s, h);
         assert!(b.gap < 0.0, "{b:?}");
         let q = DVector::from_column_slice(qv);
         let mut data = Data::new(&sm.model);

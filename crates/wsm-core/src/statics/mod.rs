@@ -255,7 +255,8 @@ fn search_stance(sm: &StaticsModel, scenario: &Scenario, feet: [f64; 4]) -> Opti
     let n = scenario.holes.len();
     let orders: Vec<Vec<usize>> = vec![(0..n).collect(), (0..n).rev().collect()];
     let mut best: Option<StaticPosture> = None;
-    for order in orders.iter().take(if n > 1 { 2 } else { 1 }) {
+    let tried = if n > 1 { 2 } else { 1 };
+    for order in orders.iter().take(tried) {
         let mut qs: Vec<Option<DVector<f64>>> = vec![None; n];
         let mut held = None;
         let mut start = q0.clone();
@@ -297,19 +298,25 @@ pub fn cell_statics(
     scenario: &Scenario,
     morphology: &dhm::Morphology,
 ) -> Result<CellStatics, StaticsError> {
+    cell_statics_from(scenario, morphology, None)
+}
+
+/// The statics of one morphology, the posture search trying the stance `neighbour` (a
+/// neighbouring cell's stance at rest) first. The order of the work: the reach bound
+/// (cheap; a proof for every motion, or at rest for one hole), then the posture search,
+/// then, only when no posture at rest was found, the balance bound (a posture that passes
+/// every check is balanced, so the bound cannot exclude it: computing it would be waste).
+pub fn cell_statics_from(
+    scenario: &Scenario,
+    morphology: &dhm::Morphology,
+    neighbour: Option<[f64; 4]>,
+) -> Result<CellStatics, StaticsError> {
     let sm = StaticsModel::new(scenario, morphology)?;
     let bounds: Vec<ReachBound> = (0..scenario.holes.len())
         .map(|h| reach_bound(&sm, scenario, h))
         .collect();
-    let balance: Vec<BalanceBound> = (0..scenario.holes.len())
-        .map(|h| balance_bound(&sm, scenario, h))
-        .collect();
     let least = bound::least_mean_error(&bounds);
     let worst_gap = bounds.iter().map(|b| b.gap).fold(0.0, f64::max);
-    let worst_balance = balance
-        .iter()
-        .map(|b| b.gap)
-        .fold(f64::NEG_INFINITY, f64::max);
     let mut cell = CellStatics {
         height_m: morphology.height_m,
         bmi: morphology.bmi,
@@ -319,27 +326,42 @@ pub fn cell_statics(
         margin: None,
         proven_in_motion: false,
         bounds,
-        balance,
+        balance: Vec::new(),
         posture: None,
     };
-    // The proofs, strongest first: every motion (reach against C_perf), then at rest.
-    let proof = if least > scenario.thresholds.eps_p {
-        Some((Factor::Reach, least - scenario.thresholds.eps_p, true))
-    } else if worst_balance > 0.0 {
-        Some((Factor::Balance, worst_balance, false))
-    } else if worst_gap > check::TIP_TOLERANCE {
-        Some((Factor::Reach, worst_gap - check::TIP_TOLERANCE, false))
-    } else {
-        None
-    };
-    if let Some((factor, margin, in_motion)) = proof {
+    let prove = |cell: &mut CellStatics, factor: Factor, margin: f64, in_motion: bool| {
         cell.verdict = StaticVerdict::ProvenUnable;
         cell.factor = Some(factor);
         cell.margin = Some(margin);
         cell.proven_in_motion = in_motion;
+    };
+    // The proofs, strongest first: every motion (reach against C_perf), then at rest.
+    if least > scenario.thresholds.eps_p {
+        prove(
+            &mut cell,
+            Factor::Reach,
+            least - scenario.thresholds.eps_p,
+            true,
+        );
         return Ok(cell);
     }
-    for feet in candidate_stances(scenario) {
+    if worst_gap > check::TIP_TOLERANCE {
+        prove(
+            &mut cell,
+            Factor::Reach,
+            worst_gap - check::TIP_TOLERANCE,
+            false,
+        );
+        return Ok(cell);
+    }
+    let mut stances: Vec<[f64; 4]> = neighbour.into_iter().collect();
+    for f in candidate_stances(scenario) {
+        let near = |g: &[f64; 4]| (0..4).all(|k| (g[k] - f[k]).abs() < 1e-3);
+        if !stances.iter().any(near) {
+            stances.push(f);
+        }
+    }
+    for feet in stances {
         let Some(p) = search_stance(&sm, scenario, feet) else {
             continue;
         };
@@ -356,21 +378,62 @@ pub fn cell_statics(
         }
     }
     match cell.posture.as_ref().map(|p| p.failures(scenario)) {
-        Some(f) if f.is_empty() => cell.verdict = StaticVerdict::ReachableAtRest,
+        Some(f) if f.is_empty() => {
+            cell.verdict = StaticVerdict::ReachableAtRest;
+            return Ok(cell);
+        }
         Some(f) => cell.factor = f.first().copied(),
         None => cell.factor = Some(Factor::Stance),
+    }
+    cell.balance = (0..scenario.holes.len())
+        .map(|h| balance_bound(&sm, scenario, h))
+        .collect();
+    let worst_balance = (cell.balance.iter())
+        .map(|b| b.gap)
+        .fold(f64::NEG_INFINITY, f64::max);
+    if worst_balance > 0.0 {
+        prove(&mut cell, Factor::Balance, worst_balance, false);
     }
     Ok(cell)
 }
 
-/// The statics of every morphology of the scenario, in task order (in parallel; each
-/// cell is independent, so the result does not depend on the thread count).
+/// The statics of every morphology of the scenario, in task order. The rows of the grid
+/// (one sex and height, BMIs in order) run in parallel; along a row each cell's posture
+/// search first tries the stance at rest of the cell before it (a warm start). Each row
+/// is computed alone, in a fixed order, so the result does not depend on the thread
+/// count.
 pub fn static_map(scenario: &Scenario) -> Result<Vec<CellStatics>, StaticsError> {
-    scenario
-        .morphologies()
+    let morphologies = scenario.morphologies();
+    let mut rows: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, m) in morphologies.iter().enumerate() {
+        match rows.last_mut() {
+            Some(r)
+                if {
+                    let p = &morphologies[r.end - 1];
+                    p.sex == m.sex && p.height_m == m.height_m
+                } =>
+            {
+                r.end = i + 1
+            }
+            _ => rows.push(i..i + 1),
+        }
+    }
+    let cells: Vec<Vec<CellStatics>> = rows
         .par_iter()
-        .map(|m| cell_statics(scenario, m))
-        .collect()
+        .map(|r| {
+            let mut out = Vec::with_capacity(r.len());
+            let mut stance: Option<[f64; 4]> = None;
+            for m in &morphologies[r.clone()] {
+                let c = cell_statics_from(scenario, m, stance)?;
+                if c.verdict == StaticVerdict::ReachableAtRest {
+                    stance = c.posture.as_ref().map(|p| p.feet);
+                }
+                out.push(c);
+            }
+            Ok(out)
+        })
+        .collect::<Result<_, StaticsError>>()?;
+    Ok(cells.into_iter().flatten().collect())
 }
 
 /// The statics of one hole of one morphology (a row of `reach.csv`).

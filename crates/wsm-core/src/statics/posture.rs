@@ -32,7 +32,7 @@ const DAMPING: f64 = 1e-2;
 /// Weight of the pull of the joints towards the standing start.
 const PULL: f64 = 1e-3;
 /// Iterations per hole.
-const ITERATIONS: usize = 40;
+const ITERATIONS: usize = 25;
 
 /// Points (link, point in the link frame, radius) that must stay behind the belt.
 pub fn belt_points(sm: &StaticsModel) -> Vec<(usize, Vector3<f64>, f64)> {
@@ -120,15 +120,16 @@ pub fn solve_hole(
         for d in &model.dofs {
             q[d.idx_q] = q[d.idx_q].clamp(d.lower, d.upper);
         }
-        if dq.amax() < 1e-6 || (dq.amax() < 1e-2 && settled(sm, scenario, hole, &mut data, &q)) {
+        if dq.amax() < 1e-6 || (dq.amax() < 5e-2 && settled(sm, scenario, hole, &mut data, &q)) {
             break;
         }
     }
     q
 }
 
-/// Whether `q` holds the tip within 0.2 mm of the hole with the soles on the ground to
-/// 1 µm: the search has converged well within the check's tolerances.
+/// Whether `q` holds the tip within 1 mm of the hole (the check's tolerance: 5 mm) with
+/// the soles on the ground to 10 µm and flat to 1e-4 rad (the check's: 1 mm, 0.5°): the
+/// search has converged well within the check's tolerances.
 fn settled(
     sm: &StaticsModel,
     scenario: &Scenario,
@@ -141,8 +142,8 @@ fn settled(
     let on_ground = sm
         .sole_placements(data)
         .iter()
-        .all(|p| p.translation.vector.z.abs() < 1e-6 && p.rotation.angle() < 1e-5);
-    on_ground && (tip - Vector3::from(scenario.holes[hole].position)).norm() < 2e-4
+        .all(|p| p.translation.vector.z.abs() < 1e-5 && p.rotation.angle() < 1e-4);
+    on_ground && (tip - Vector3::from(scenario.holes[hole].position)).norm() < 1e-3
 }
 
 // long: one QP assembled from groups of rows, each short and commented

@@ -58,6 +58,14 @@ impl DenseQp {
 
     /// The minimiser, or `None` when Clarabel does not report it solved.
     pub fn solve(&self) -> Option<DVector<f64>> {
+        self.solve_with(DefaultSettings {
+            verbose: false,
+            max_iter: 100,
+            ..DefaultSettings::default()
+        })
+    }
+
+    fn solve_with(&self, settings: DefaultSettings<f64>) -> Option<DVector<f64>> {
         let n = self.c.len();
         let (mut pc, mut pr, mut pv) = (vec![0usize], Vec::new(), Vec::new());
         for col in 0..n {
@@ -95,11 +103,6 @@ impl DenseQp {
             ZeroConeT(self.a_eq.len()),
             NonnegativeConeT(self.a_in.len()),
         ];
-        let settings = DefaultSettings {
-            verbose: false,
-            max_iter: 100,
-            ..DefaultSettings::default()
-        };
         let c: Vec<f64> = self.c.iter().copied().collect();
         let mut solver = DefaultSolver::new(&p, &c, &a, &b, &cones, settings).ok()?;
         solver.solve();
