@@ -541,7 +541,7 @@ fn mt_cma_me_spends_nothing_on_excluded_tasks_and_prefers_open_ones() {
     }
     assert!(settled_phase, "the search never settled every allowed task");
     assert!(on_settled > 0);
-    for t in 0..25 {
-        assert_eq!(opt.archive().get(t).is_some(), !excluded[t], "task {t}");
+    for (t, &ex) in excluded.iter().enumerate() {
+        assert_eq!(opt.archive().get(t).is_some(), !ex, "task {t}");
     }
 }

@@ -20,6 +20,7 @@ pub mod assets;
 pub mod campaign;
 pub mod convergence;
 pub mod human_summary;
+pub mod labels;
 pub mod outputs;
 pub mod physics;
 pub mod population;

@@ -430,13 +430,23 @@ pub fn write_run_report(
 ) -> Result<PathBuf, OutputError> {
     let path = dir.join(REPORT);
     let rec = recordings(dir);
+    // Why each unsuitable cell is not suitable, from the run's static map, before the
+    // viewer.
+    let statics = crate::campaign::read_statics(dir);
+    let why = crate::labels::section_html(
+        results,
+        statics.as_ref(),
+        progress.finished,
+        scenario.thresholds.eps_p,
+        scenario.thresholds.eps_r_deg,
+    );
     let html = report_html_with_motion(
         results,
         scenario,
         progress,
         &rec,
         &series_section(dir, &rec),
-        &run_motion_section(dir, results, scenario),
+        &format!("{why}{}", run_motion_section(dir, results, scenario)),
     );
     write_atomic(&path, html.as_bytes())?;
     Ok(path)
