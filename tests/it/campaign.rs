@@ -308,15 +308,23 @@ fn a_campaign_of_both_sexes_gives_the_same_archive_on_one_and_two_threads() {
         let c = run(s.clone(), &config, &dir).unwrap();
         let r = results(&c);
         let _ = std::fs::remove_dir_all(&dir);
-        serde_json::to_string(&r).unwrap()
+        (serde_json::to_string(&r).unwrap(), r)
     };
-    let one = archive(1);
+    let (one, r) = archive(1);
     assert_eq!(
         one,
-        archive(2),
+        archive(2).0,
         "the archive must not depend on the thread count"
     );
-    let r: wsm_core::results::CampaignResults = serde_json::from_str(&one).unwrap();
+    // (JSON has no infinity: a terminated cell's ε_p is written as null, so the results
+    // are compared as text and read from the run itself.)
+    let statuses: Vec<_> = r.morphologies.iter().map(|m| m.status).collect();
+    assert!(
+        statuses
+            .iter()
+            .all(|s| *s != wsm_core::results::Status::NotEvaluated),
+        "{statuses:?}"
+    );
     // Men first, then women; each carries its weight; the weights sum to 1.
     let sexes: Vec<_> = r.morphologies.iter().map(|m| m.sex).collect();
     use wsm_core::dhm::Sex::{Female, Male};
