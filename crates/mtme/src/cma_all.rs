@@ -10,9 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::archive::{Archive, mean};
 use crate::cmaes::{CmaConfig, CmaEs};
+use crate::emitters::Told;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta, WORST_COST};
-use crate::optimizer::{Base, Optimizer, TellReport};
+use crate::optimizer::{Base, Optimizer, Strategy, TellReport};
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
 /// One CMA-ES for all tasks (see the module documentation).
@@ -50,47 +51,49 @@ impl<M: Meta> CmaAll<M> {
     }
 }
 
+impl<M: Meta> Strategy<M> for CmaAll<M> {
+    fn base_mut(&mut self) -> &mut Base<M> {
+        &mut self.base
+    }
+
+    fn next_batch(&mut self) -> Vec<Candidate> {
+        let n_tasks = self.base.archive.n_tasks();
+        self.es
+            .ask(&mut self.rng)
+            .into_iter()
+            .flat_map(|genome| {
+                (0..n_tasks).map(move |task| Candidate {
+                    genome: genome.clone(),
+                    task,
+                })
+            })
+            .collect()
+    }
+
+    /// One CMA-ES generation per whole batch: a genome's cost is its mean over the tasks.
+    fn learn(
+        &mut self,
+        _: &[Candidate],
+        told: &[Told<'_>],
+        _: &mut TellReport,
+        complete: bool,
+    ) -> Result<(), MtmeError> {
+        if !complete {
+            self.es.discard();
+            return Ok(());
+        }
+        let costs: Vec<f64> = told.iter().map(|t| t.cost).collect();
+        let per_genome: Vec<f64> = costs
+            .chunks(self.base.archive.n_tasks())
+            .map(|c| mean(c).unwrap_or(WORST_COST))
+            .collect();
+        self.es.tell(&per_genome)
+    }
+}
+
 impl<M: Meta> Optimizer<M> for CmaAll<M> {
     fn name(&self) -> &'static str {
         "cma-all"
-    }
-
-    fn ask(&mut self) -> Vec<Candidate> {
-        if !self.base.pending.is_active() {
-            let n_tasks = self.base.archive.n_tasks();
-            self.base.pending.candidates = self
-                .es
-                .ask(&mut self.rng)
-                .into_iter()
-                .flat_map(|genome| {
-                    (0..n_tasks).map(move |task| Candidate {
-                        genome: genome.clone(),
-                        task,
-                    })
-                })
-                .collect();
-        }
-        self.base.pending.candidates.clone()
-    }
-
-    fn tell(
-        &mut self,
-        candidates: Vec<Candidate>,
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        let complete = candidates.len() == self.base.pending.candidates.len();
-        let (told, report) = self.base.tell(&candidates, results)?;
-        if complete {
-            let costs: Vec<f64> = told.iter().map(|t| t.cost).collect();
-            let per_genome: Vec<f64> = costs
-                .chunks(self.base.archive.n_tasks())
-                .map(|c| mean(c).unwrap_or(WORST_COST))
-                .collect();
-            self.es.tell(&per_genome)?;
-        } else {
-            self.es.discard();
-        }
-        Ok(report)
     }
 
     crate::optimizer::base_methods!();

@@ -20,10 +20,12 @@
 use serde::{Deserialize, Serialize};
 
 use crate::archive::Archive;
-use crate::emitters::{CmaEmitterConfig, CmaRun, latin_hypercube};
+use crate::emitters::{CmaEmitterConfig, CmaRun, Told, latin_hypercube};
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::optimizer::{Base, Optimizer, TaskGroup, TellReport, round_robin, within_budget};
+use crate::optimizer::{
+    Base, Optimizer, Strategy, TaskGroup, TellReport, round_robin, within_budget,
+};
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
 /// Parameters of [`CmaRestarts`].
@@ -208,50 +210,43 @@ impl<M: Meta> CmaRestarts<M> {
     }
 }
 
-impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
-    fn splits_budget(&self) -> bool {
-        true
+impl<M: Meta> Strategy<M> for CmaRestarts<M> {
+    fn base_mut(&mut self) -> &mut Base<M> {
+        &mut self.base
     }
 
-    fn name(&self) -> &'static str {
-        "cma-restarts"
+    fn next_batch(&mut self) -> Vec<Candidate> {
+        let mut starts = Vec::new();
+        let (batch, groups, cursor) = round_robin(
+            self.tasks.len(),
+            self.cursor,
+            self.config.batch_size,
+            |task| {
+                let budget = self.tasks[task].budget_left;
+                if budget == 0 {
+                    return None;
+                }
+                let (points, are_starts) = self.group(task);
+                starts.push(are_starts);
+                within_budget(points, budget)
+            },
+        );
+        self.cursor = cursor;
+        self.groups = groups
+            .into_iter()
+            .zip(starts)
+            .map(|(group, starts)| Group { group, starts })
+            .collect();
+        batch
     }
 
-    fn ask(&mut self) -> Vec<Candidate> {
-        if !self.base.pending.is_active() {
-            let mut starts = Vec::new();
-            let (batch, groups, cursor) = round_robin(
-                self.tasks.len(),
-                self.cursor,
-                self.config.batch_size,
-                |task| {
-                    let budget = self.tasks[task].budget_left;
-                    if budget == 0 {
-                        return None;
-                    }
-                    let (points, are_starts) = self.group(task);
-                    starts.push(are_starts);
-                    within_budget(points, budget)
-                },
-            );
-            self.cursor = cursor;
-            let groups = groups
-                .into_iter()
-                .zip(starts)
-                .map(|(group, starts)| Group { group, starts })
-                .collect();
-            self.base.pending.candidates = batch;
-            self.groups = groups;
-        }
-        self.base.pending.candidates.clone()
-    }
-
-    fn tell(
+    fn learn(
         &mut self,
-        candidates: Vec<Candidate>,
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        let (told, report) = self.base.tell(&candidates, results)?;
+        candidates: &[Candidate],
+        told: &[Told<'_>],
+        _: &mut TellReport,
+        _: bool,
+    ) -> Result<(), MtmeError> {
         let scores: Vec<(f64, f64)> = told.iter().map(|t| (t.cost, t.secondary)).collect();
         for Group { group: g, starts } in std::mem::take(&mut self.groups) {
             let told = g.told(candidates.len());
@@ -267,14 +262,8 @@ impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
             }
             let Some(run) = t.run.as_mut() else { continue };
             if told == run.lambda() {
-                let costs: Vec<f64> = scores[g.start..g.start + told]
-                    .iter()
-                    .map(|s| s.0)
-                    .collect();
-                let sec: Vec<f64> = scores[g.start..g.start + told]
-                    .iter()
-                    .map(|s| s.1)
-                    .collect();
+                let (costs, sec): (Vec<f64>, Vec<f64>) =
+                    scores[g.start..g.start + told].iter().copied().unzip();
                 if !run.tell(&costs, &sec, &self.config.cma) {
                     t.run = None;
                 }
@@ -282,7 +271,17 @@ impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
                 run.discard();
             }
         }
-        Ok(report)
+        Ok(())
+    }
+}
+
+impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
+    fn splits_budget(&self) -> bool {
+        true
+    }
+
+    fn name(&self) -> &'static str {
+        "cma-restarts"
     }
 
     /// Injected evaluations (seeds) enter the archive and become starting points of their

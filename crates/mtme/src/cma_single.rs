@@ -11,9 +11,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::archive::Archive;
 use crate::cmaes::{CmaConfig, CmaEs};
+use crate::emitters::Told;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::optimizer::{Base, Optimizer, TaskGroup, TellReport, round_robin, within_budget};
+use crate::optimizer::{
+    Base, Optimizer, Strategy, TaskGroup, TellReport, round_robin, within_budget,
+};
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
 /// Parameters of [`CmaSingle`].
@@ -68,12 +71,7 @@ impl<M: Meta> CmaSingle<M> {
         total_budget: u64,
         seed: u64,
     ) -> Result<Self, MtmeError> {
-        let base = Base::new(genome_dim, n_tasks)?;
-        if config.batch_size == 0 {
-            return Err(MtmeError::InvalidConfig(
-                "batch size must be positive".into(),
-            ));
-        }
+        let base = Base::with_batches(genome_dim, n_tasks, config.batch_size)?;
         let es = CmaEs::new(genome_dim, &config.cma)?;
         let (share, extra) = (total_budget / n_tasks as u64, total_budget % n_tasks as u64);
         let runs = (0..n_tasks as u64)
@@ -103,39 +101,33 @@ impl<M: Meta> CmaSingle<M> {
     }
 }
 
-impl<M: Meta> Optimizer<M> for CmaSingle<M> {
-    fn splits_budget(&self) -> bool {
-        true
+impl<M: Meta> Strategy<M> for CmaSingle<M> {
+    fn base_mut(&mut self) -> &mut Base<M> {
+        &mut self.base
     }
 
-    fn name(&self) -> &'static str {
-        "cma-single"
+    fn next_batch(&mut self) -> Vec<Candidate> {
+        let (rng, runs) = (&mut self.rng, &mut self.runs);
+        let (batch, groups, cursor) =
+            round_robin(runs.len(), self.cursor, self.config.batch_size, |task| {
+                let run = &mut runs[task];
+                if run.budget_left == 0 {
+                    return None;
+                }
+                within_budget(run.es.ask(rng), run.budget_left)
+            });
+        self.cursor = cursor;
+        self.groups = groups;
+        batch
     }
 
-    fn ask(&mut self) -> Vec<Candidate> {
-        if !self.base.pending.is_active() {
-            let (rng, runs) = (&mut self.rng, &mut self.runs);
-            let (batch, groups, cursor) =
-                round_robin(runs.len(), self.cursor, self.config.batch_size, |task| {
-                    let run = &mut runs[task];
-                    if run.budget_left == 0 {
-                        return None;
-                    }
-                    within_budget(run.es.ask(rng), run.budget_left)
-                });
-            self.cursor = cursor;
-            self.base.pending.candidates = batch;
-            self.groups = groups;
-        }
-        self.base.pending.candidates.clone()
-    }
-
-    fn tell(
+    fn learn(
         &mut self,
-        candidates: Vec<Candidate>,
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        let (told, report) = self.base.tell(&candidates, results)?;
+        candidates: &[Candidate],
+        told: &[Told<'_>],
+        _: &mut TellReport,
+        _: bool,
+    ) -> Result<(), MtmeError> {
         let costs: Vec<f64> = told.iter().map(|t| t.cost).collect();
         for g in core::mem::take(&mut self.groups) {
             let told = g.told(candidates.len());
@@ -147,7 +139,17 @@ impl<M: Meta> Optimizer<M> for CmaSingle<M> {
                 run.es.discard();
             }
         }
-        Ok(report)
+        Ok(())
+    }
+}
+
+impl<M: Meta> Optimizer<M> for CmaSingle<M> {
+    fn splits_budget(&self) -> bool {
+        true
+    }
+
+    fn name(&self) -> &'static str {
+        "cma-single"
     }
 
     crate::optimizer::base_methods!();

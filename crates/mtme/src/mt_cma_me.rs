@@ -24,11 +24,11 @@ use serde::{Deserialize, Serialize};
 use crate::archive::Archive;
 use crate::emitters::{
     AnyEmitter, CmaEmitter, CmaEmitterConfig, Context, Emitter, IsoLineEmitter, RandomEmitter,
-    TransferEmitter, neighbour_lists,
+    Told, TransferEmitter, neighbour_lists,
 };
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::optimizer::{Base, Optimizer, TellReport};
+use crate::optimizer::{Base, Optimizer, Strategy, TellReport};
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
 /// Parameters of [`MtCmaMe`]; every default is documented on its field.
@@ -210,26 +210,24 @@ impl<M: Meta> MtCmaMe<M> {
     }
 }
 
-impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
-    fn name(&self) -> &'static str {
-        "mt-cma-me"
+impl<M: Meta> Strategy<M> for MtCmaMe<M> {
+    fn base_mut(&mut self) -> &mut Base<M> {
+        &mut self.base
     }
 
-    fn ask(&mut self) -> Vec<Candidate> {
-        if !self.base.pending.is_active() {
-            let (batch, slices) = self.compose();
-            self.base.pending.candidates = batch;
-            self.slices = slices;
-        }
-        self.base.pending.candidates.clone()
+    fn next_batch(&mut self) -> Vec<Candidate> {
+        let (batch, slices) = self.compose();
+        self.slices = slices;
+        batch
     }
 
-    fn tell(
+    fn learn(
         &mut self,
-        candidates: Vec<Candidate>,
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        let (told, report) = self.base.tell(&candidates, results)?;
+        _: &[Candidate],
+        told: &[Told<'_>],
+        _: &mut TellReport,
+        _: bool,
+    ) -> Result<(), MtmeError> {
         let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
         let ctx = Context {
             archive: &self.base.archive,
@@ -243,7 +241,13 @@ impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
             let end = (s.start + s.len).min(told.len());
             self.emitters[s.emitter].tell(&ctx, &told[start..end], &mut self.rng);
         }
-        Ok(report)
+        Ok(())
+    }
+}
+
+impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
+    fn name(&self) -> &'static str {
+        "mt-cma-me"
     }
 
     crate::optimizer::base_methods!();

@@ -19,9 +19,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::archive::Archive;
 use crate::bandit::Ucb1;
+use crate::emitters::Told;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::optimizer::{Base, Optimizer, TellReport};
+use crate::optimizer::{Base, Optimizer, Strategy, TellReport};
 use crate::sampling::{ChaCha8Rng, index, normal, rng_from_seed, uniform_genome};
 
 /// Parameters of [`Mtme`]; the defaults are those of the paper and of pymap_elites.
@@ -201,31 +202,30 @@ pub(crate) fn iso_line_child<M>(
     }
 }
 
-impl<M: Meta> Optimizer<M> for Mtme<M> {
-    fn name(&self) -> &'static str {
-        "mtme"
+impl<M: Meta> Strategy<M> for Mtme<M> {
+    fn base_mut(&mut self) -> &mut Base<M> {
+        &mut self.base
     }
 
-    fn ask(&mut self) -> Vec<Candidate> {
-        if !self.base.pending.is_active() {
-            self.base.pending.candidates = if self.initialising() {
-                self.pending_arm = None;
-                self.init_batch()
-            } else {
-                let arm = self.bandit.select(&mut self.rng);
-                self.pending_arm = Some(arm);
-                self.variation_batch(self.bandit.arms()[arm])
-            };
+    fn next_batch(&mut self) -> Vec<Candidate> {
+        if self.initialising() {
+            self.pending_arm = None;
+            self.init_batch()
+        } else {
+            let arm = self.bandit.select(&mut self.rng);
+            self.pending_arm = Some(arm);
+            self.variation_batch(self.bandit.arms()[arm])
         }
-        self.base.pending.candidates.clone()
     }
 
-    fn tell(
+    /// The bandit's reward: the batch's improvements per evaluation, in percent.
+    fn learn(
         &mut self,
-        candidates: Vec<Candidate>,
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        let (_, mut report) = self.base.tell(&candidates, results)?;
+        candidates: &[Candidate],
+        _: &[Told<'_>],
+        report: &mut TellReport,
+        _: bool,
+    ) -> Result<(), MtmeError> {
         report.t_size = self.pending_arm.take().map(|arm| {
             if !candidates.is_empty() {
                 let reward = 100.0 * report.improvements as f64 / candidates.len() as f64;
@@ -235,7 +235,13 @@ impl<M: Meta> Optimizer<M> for Mtme<M> {
             self.t_size_history.push(size);
             size
         });
-        Ok(report)
+        Ok(())
+    }
+}
+
+impl<M: Meta> Optimizer<M> for Mtme<M> {
+    fn name(&self) -> &'static str {
+        "mtme"
     }
 
     crate::optimizer::base_methods!();

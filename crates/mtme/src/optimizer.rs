@@ -121,9 +121,60 @@ impl Pending {
     }
 }
 
-/// The [`Optimizer`] methods that only read or record through the optimiser's `base: Base<M>`
-/// field: `genome_dim`, `archive`, `evaluations` and, unless the optimiser passes
-/// `custom_inject`, `inject` (results enter the archive and count as evaluations).
+/// What makes one optimiser differ from the others: how it proposes a batch and what it
+/// learns from the results. The shared bookkeeping (the pending batch, the prefix check, the
+/// archive, the evaluation counter) lives in [`Base`]; [`base_methods!`] writes the
+/// [`Optimizer`] methods from these two, so a new optimiser is a new `Strategy` (and a
+/// `name`), not another copy of ask/tell.
+pub(crate) trait Strategy<M: Meta> {
+    /// The shared bookkeeping.
+    fn base_mut(&mut self) -> &mut Base<M>;
+
+    /// Proposes a new batch (called by `ask` when no batch is pending); the strategy keeps
+    /// whatever it needs to learn from it (groups, slices, the bandit's arm).
+    fn next_batch(&mut self) -> Vec<Candidate>;
+
+    /// Learns from the results of `candidates` (the batch or a prefix of it, `complete`
+    /// when the whole batch was told), already recorded in the archive as `told`; may
+    /// complete the `report`.
+    ///
+    /// # Errors
+    /// What the strategy's own update returns (a CMA-ES told a wrong number of costs).
+    fn learn(
+        &mut self,
+        candidates: &[Candidate],
+        told: &[Told<'_>],
+        report: &mut TellReport,
+        complete: bool,
+    ) -> Result<(), MtmeError>;
+}
+
+/// [`Optimizer::ask`] for a [`Strategy`]: the pending batch, or a new one.
+pub(crate) fn ask_strategy<M: Meta, S: Strategy<M>>(s: &mut S) -> Vec<Candidate> {
+    if !s.base_mut().pending.is_active() {
+        let batch = s.next_batch();
+        s.base_mut().pending.candidates = batch;
+    }
+    s.base_mut().pending.candidates.clone()
+}
+
+/// [`Optimizer::tell`] for a [`Strategy`]: checks and records the results, then lets the
+/// strategy learn from them.
+pub(crate) fn tell_strategy<M: Meta, S: Strategy<M>>(
+    s: &mut S,
+    candidates: &[Candidate],
+    results: Vec<Evaluation<M>>,
+) -> Result<TellReport, MtmeError> {
+    let complete = candidates.len() == s.base_mut().pending.candidates.len();
+    let (told, mut report) = s.base_mut().tell(candidates, results)?;
+    s.learn(candidates, &told, &mut report, complete)?;
+    Ok(report)
+}
+
+/// The [`Optimizer`] methods every optimiser writes the same way: `ask` and `tell` from its
+/// [`Strategy`], and `genome_dim`, `archive`, `evaluations` and, unless the optimiser
+/// passes `custom_inject`, `inject` (results enter the archive and count as evaluations)
+/// from its `base: Base<M>` field.
 macro_rules! base_methods {
     () => {
         $crate::optimizer::base_methods!(custom_inject);
@@ -137,6 +188,18 @@ macro_rules! base_methods {
         }
     };
     (custom_inject) => {
+        fn ask(&mut self) -> Vec<Candidate> {
+            $crate::optimizer::ask_strategy(self)
+        }
+
+        fn tell(
+            &mut self,
+            candidates: Vec<Candidate>,
+            results: Vec<Evaluation<M>>,
+        ) -> Result<TellReport, MtmeError> {
+            $crate::optimizer::tell_strategy(self, &candidates, results)
+        }
+
         fn genome_dim(&self) -> usize {
             self.base.genome_dim
         }
@@ -189,6 +252,24 @@ impl<M: Meta> Base<M> {
             evaluations: 0,
             pending: Pending::default(),
         })
+    }
+
+    /// [`Base::new`] for an optimiser that proposes batches of `batch_size` candidates.
+    ///
+    /// # Errors
+    /// As [`Base::new`], and [`MtmeError::InvalidConfig`] for a zero batch size.
+    pub(crate) fn with_batches(
+        genome_dim: usize,
+        n_tasks: usize,
+        batch_size: usize,
+    ) -> Result<Self, MtmeError> {
+        let base = Self::new(genome_dim, n_tasks)?;
+        if batch_size == 0 {
+            return Err(MtmeError::InvalidConfig(
+                "batch size must be positive".into(),
+            ));
+        }
+        Ok(base)
     }
 
     /// The shared part of [`Optimizer::tell`]: checks that `candidates` is a prefix of the

@@ -3,9 +3,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::archive::Archive;
+use crate::emitters::Told;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
-use crate::optimizer::{Base, Optimizer, TellReport};
+use crate::optimizer::{Base, Optimizer, Strategy, TellReport};
 use crate::sampling::{ChaCha8Rng, index, rng_from_seed, uniform_genome};
 
 /// Parameters of [`RandomSearch`].
@@ -42,12 +43,7 @@ impl<M: Meta> RandomSearch<M> {
         n_tasks: usize,
         seed: u64,
     ) -> Result<Self, MtmeError> {
-        let base = Base::new(genome_dim, n_tasks)?;
-        if config.batch_size == 0 {
-            return Err(MtmeError::InvalidConfig(
-                "batch size must be positive".into(),
-            ));
-        }
+        let base = Base::with_batches(genome_dim, n_tasks, config.batch_size)?;
         Ok(Self {
             base,
             config,
@@ -56,33 +52,35 @@ impl<M: Meta> RandomSearch<M> {
     }
 }
 
+impl<M: Meta> Strategy<M> for RandomSearch<M> {
+    fn base_mut(&mut self) -> &mut Base<M> {
+        &mut self.base
+    }
+
+    fn next_batch(&mut self) -> Vec<Candidate> {
+        let n_tasks = self.base.archive.n_tasks();
+        (0..self.config.batch_size)
+            .map(|_| Candidate {
+                genome: uniform_genome(&mut self.rng, self.base.genome_dim),
+                task: index(&mut self.rng, n_tasks),
+            })
+            .collect()
+    }
+
+    fn learn(
+        &mut self,
+        _: &[Candidate],
+        _: &[Told<'_>],
+        _: &mut TellReport,
+        _: bool,
+    ) -> Result<(), MtmeError> {
+        Ok(())
+    }
+}
+
 impl<M: Meta> Optimizer<M> for RandomSearch<M> {
     fn name(&self) -> &'static str {
         "random"
-    }
-
-    fn ask(&mut self) -> Vec<Candidate> {
-        if !self.base.pending.is_active() {
-            let n_tasks = self.base.archive.n_tasks();
-            self.base.pending.candidates = (0..self.config.batch_size)
-                .map(|_| {
-                    let genome = uniform_genome(&mut self.rng, self.base.genome_dim);
-                    Candidate {
-                        genome,
-                        task: index(&mut self.rng, n_tasks),
-                    }
-                })
-                .collect();
-        }
-        self.base.pending.candidates.clone()
-    }
-
-    fn tell(
-        &mut self,
-        candidates: Vec<Candidate>,
-        results: Vec<Evaluation<M>>,
-    ) -> Result<TellReport, MtmeError> {
-        Ok(self.base.tell(&candidates, results)?.1)
     }
 
     crate::optimizer::base_methods!();
