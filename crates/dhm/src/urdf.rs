@@ -75,71 +75,97 @@ fn empty_link(name: &str) -> urdf_rs::Link {
     }
 }
 
+/// The geometry of a collision shape (a capsule is written as its cylinder).
+fn geometry(shape: &Shape) -> Geometry {
+    match *shape {
+        Shape::Capsule {
+            radius,
+            half_length,
+        } => Geometry::Cylinder {
+            radius,
+            length: 2.0 * half_length,
+        },
+        Shape::Box { half_extents: e } => Geometry::Box {
+            size: Vec3([2.0 * e.x, 2.0 * e.y, 2.0 * e.z]),
+        },
+        Shape::Sphere { radius } => Geometry::Sphere { radius },
+    }
+}
+
+/// Link `i` of the model with its inertia and the collision shapes of its bodies (also as
+/// visuals).
+fn link_of(model: &Model, i: usize) -> urdf_rs::Link {
+    let mut ul = empty_link(&model.links[i].name);
+    ul.inertial = inertial(&model.links[i].inertia);
+    for c in model.bodies.iter().filter(|b| b.link == i).flat_map(|b| &b.collision) {
+        ul.collision.push(Collision {
+            name: None,
+            origin: pose(&c.placement),
+            geometry: geometry(&c.shape),
+        });
+        ul.visual.push(Visual {
+            name: None,
+            origin: pose(&c.placement),
+            geometry: geometry(&c.shape),
+            material: None,
+        });
+    }
+    ul
+}
+
+/// A joint of `joint_type` from link `parent` to link `child` placed at `origin`.
+fn joint(
+    name: String,
+    joint_type: JointType,
+    origin: &Isometry3<f64>,
+    parent: &str,
+    child: &str,
+) -> urdf_rs::Joint {
+    urdf_rs::Joint {
+        name,
+        joint_type,
+        origin: pose(origin),
+        parent: LinkName {
+            link: parent.to_string(),
+        },
+        child: LinkName {
+            link: child.to_string(),
+        },
+        axis: Axis::default(),
+        limit: JointLimit::default(),
+        calibration: None,
+        dynamics: None,
+        mimic: None,
+        safety_controller: None,
+    }
+}
+
 /// The model as a urdf-rs [`Robot`].
 pub fn to_urdf(model: &Model) -> Robot {
     let mut links: Vec<urdf_rs::Link> = Vec::new();
     let mut joints: Vec<urdf_rs::Joint> = Vec::new();
-    let mut by_link: HashMap<usize, usize> = HashMap::new();
     for (i, l) in model.links.iter().enumerate() {
-        let mut ul = empty_link(&l.name);
-        ul.inertial = inertial(&l.inertia);
-        for b in model.bodies.iter().filter(|b| b.link == i) {
-            for c in &b.collision {
-                let geometry = match c.shape {
-                    Shape::Capsule {
-                        radius,
-                        half_length,
-                    } => Geometry::Cylinder {
-                        radius,
-                        length: 2.0 * half_length,
-                    },
-                    Shape::Box { half_extents: e } => Geometry::Box {
-                        size: Vec3([2.0 * e.x, 2.0 * e.y, 2.0 * e.z]),
-                    },
-                    Shape::Sphere { radius } => Geometry::Sphere { radius },
-                };
-                ul.collision.push(Collision {
-                    name: None,
-                    origin: pose(&c.placement),
-                    geometry: geometry.clone(),
-                });
-                ul.visual.push(Visual {
-                    name: None,
-                    origin: pose(&c.placement),
-                    geometry,
-                    material: None,
-                });
-            }
-        }
-        by_link.insert(i, links.len());
-        links.push(ul);
+        links.push(link_of(model, i));
         if let (Some(p), Some(d)) = (l.parent, l.dof) {
             let dof = &model.dofs[d];
-            joints.push(urdf_rs::Joint {
-                name: dof.name.clone(),
-                joint_type: JointType::Revolute,
-                origin: pose(&l.placement),
-                parent: LinkName {
-                    link: model.links[p].name.clone(),
-                },
-                child: LinkName {
-                    link: l.name.clone(),
-                },
-                axis: Axis {
-                    xyz: Vec3([l.axis.x, l.axis.y, l.axis.z]),
-                },
-                limit: JointLimit {
-                    lower: dof.lower,
-                    upper: dof.upper,
-                    effort: dof.tau_max,
-                    velocity: dof.velocity_max,
-                    ..JointLimit::default()
-                },
-                calibration: None,
-                dynamics: None,
-                mimic: None,
-                safety_controller: None,
-            });
+            let mut j = joint(
+                dof.name.clone(),
+                JointType::Revolute,
+                &l.placement,
+                &model.links[p].name,
+                &l.name,
+            );
+            j.axis = Axis {
+                xyz: Vec3([l.axis.x, l.axis.y, l.axis.z]),
+            };
+            j.limit = JointLimit {
+                lower: dof.lower,
+                upper: dof.upper,
+                effort: dof.tau_max,
+                velocity: dof.velocity_max,
+                ..JointLimit::default()
+            };
+            joints.push(j);
         }
     }
     for f in &model.frames {
@@ -149,23 +175,13 @@ pub fn to_urdf(model: &Model) -> Robot {
             continue;
         }
         links.push(empty_link(&f.name));
-        joints.push(urdf_rs::Joint {
-            name: format!("{}_fixed", f.name),
-            joint_type: JointType::Fixed,
-            origin: pose(&f.placement),
-            parent: LinkName {
-                link: model.links[f.link].name.clone(),
-            },
-            child: LinkName {
-                link: f.name.clone(),
-            },
-            axis: Axis::default(),
-            limit: JointLimit::default(),
-            calibration: None,
-            dynamics: None,
-            mimic: None,
-            safety_controller: None,
-        });
+        joints.push(joint(
+            format!("{}_fixed", f.name),
+            JointType::Fixed,
+            &f.placement,
+            &model.links[f.link].name,
+            &f.name,
+        ));
     }
     Robot {
         name: model.name.clone(),
