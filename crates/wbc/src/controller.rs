@@ -588,17 +588,7 @@ impl<S: QpSolver> Controller<S> {
         // τ from the QP, clamped onto its bounds (it may exceed them by the interior-point
         // residual only), then ν̇ polished so that M ν̇ + h = S τ + Σ Jᵀ f holds to
         // rounding: M δ = −r (δ is of the order of the solver tolerance).
-        let mut tau = DVector::from_column_slice(&self.x[l.c_tau..l.c_tau + na]);
-        for (k, tk) in tau.iter_mut().enumerate() {
-            let lim = t.tau_max[k];
-            if tk.abs() > lim * (1.0 + CLAMP_TOLERANCE) + 1e-6 {
-                return Err(WbcError::InvalidOutput(format!(
-                    "torque {} = {tk} beyond ±{lim}",
-                    model.dofs[k].name
-                )));
-            }
-            *tk = tk.clamp(-lim, lim);
-        }
+        let tau = clamped_torques(model, &self.x[l.c_tau..l.c_tau + na], &t.tau_max)?;
         let mass = &data.mass_matrix;
         crate::constraints::dynamics::residual_into(r, mass, &data.bias, &dv, &tau, jt_f);
         mass_factor(&mut self.mass_factor, mass)?.solve_mut(r);
@@ -610,21 +600,8 @@ impl<S: QpSolver> Controller<S> {
         for (task, rows) in self.tasks.list().into_iter().zip(&t.tasks) {
             task.record_residual(rows.residual(dvs), &mut errors);
         }
-        let mut sq = [0.0; 5];
-        let mut n = [0usize; 5];
-        for j in 0..na {
-            if let Some(g) = self.posture.group[j] {
-                sq[g] += (dv[6 + j] - self.a_post[j]).powi(2);
-                n[g] += 1;
-            }
-        }
-        errors.posture_acceleration = std::array::from_fn(|g| {
-            if n[g] > 0 {
-                (sq[g] / n[g] as f64).sqrt()
-            } else {
-                0.0
-            }
-        });
+        errors.posture_acceleration =
+            posture_acceleration_errors(&self.posture.group[..na], &self.a_post, &dv);
         errors.torque_cost = TorqueTask::cost(tau.as_slice(), t.tau_max.as_slice());
         Ok(StepOutput {
             tau,
@@ -639,6 +616,55 @@ impl<S: QpSolver> Controller<S> {
             timing: StepTiming::default(),
         })
     }
+}
+
+/// The QP's joint torques `x_tau` (na) clamped onto `±tau_max` (na): the interior-point
+/// solution may exceed a bound by its residual only.
+///
+/// # Errors
+/// [`WbcError::InvalidOutput`] for a torque beyond its bound by more than that.
+fn clamped_torques(
+    model: &Model,
+    x_tau: &[f64],
+    tau_max: &[f64],
+) -> Result<DVector<f64>, WbcError> {
+    let mut tau = DVector::from_column_slice(x_tau);
+    for (k, tk) in tau.iter_mut().enumerate() {
+        let lim = tau_max[k];
+        if tk.abs() > lim * (1.0 + CLAMP_TOLERANCE) + 1e-6 {
+            return Err(WbcError::InvalidOutput(format!(
+                "torque {} = {tk} beyond ±{lim}",
+                model.dofs[k].name
+            )));
+        }
+        *tk = tk.clamp(-lim, lim);
+    }
+    Ok(tau)
+}
+
+/// The RMS error of the posture task's joint accelerations per group: `group[j]` is joint
+/// j's group (of 5) or `None`, `a_post` (na) the task's reference, `dv` (nv = 6 + na) the
+/// returned ν̇. A group without a joint has error 0.
+fn posture_acceleration_errors(
+    group: &[Option<usize>],
+    a_post: &[f64],
+    dv: &DVector<f64>,
+) -> [f64; 5] {
+    let mut sq = [0.0; 5];
+    let mut n = [0usize; 5];
+    for (j, g) in group.iter().enumerate() {
+        if let Some(g) = *g {
+            sq[g] += (dv[6 + j] - a_post[j]).powi(2);
+            n[g] += 1;
+        }
+    }
+    std::array::from_fn(|g| {
+        if n[g] > 0 {
+            (sq[g] / n[g] as f64).sqrt()
+        } else {
+            0.0
+        }
+    })
 }
 
 /// The Cholesky factor of `mass`, from `cache` when it holds the factor of this very
