@@ -351,27 +351,33 @@ pub(crate) struct Links {
     pub welded: Vec<(usize, f64)>,
 }
 
-/// One Rapier body per dhm link (spherical joints merged, `welded` DoFs' links merged
-/// into their parent's body at their angle in `q0`), posed at configuration `q0` and
-/// jointed to its parent.
-fn add_links(
-    world: &mut PhysicsWorld,
+/// Which dhm links become Rapier links (see [`plan_links`]).
+struct LinkPlan {
+    /// Per dhm link: its joint kind if it is a Rapier link of its own, else `None`.
+    kinds: Vec<Option<LinkKind>>,
+    /// Per dhm link: its Rapier link (by index).
+    host: Vec<Option<usize>>,
+    /// Per dhm link: the pose of its frame in its Rapier body's frame.
+    offset: Vec<Isometry3<f64>>,
+    /// Per Rapier link: the inertia it carries (its own link's and its welded links').
+    mass: Vec<Inertia>,
+    /// Welded DoFs and their angle in `q0`.
+    welded_angles: Vec<(usize, f64)>,
+}
+
+/// The first pass of [`add_links`]: each dhm link's Rapier link, its offset in that body,
+/// and the mass each Rapier body carries; `link_pose(l)` is link l's pose at `q0`.
+///
+/// # Errors
+/// [`PhysicsError::InvalidModel`] if a DoF of `welded` is not a revolute joint of its own.
+fn plan_links(
     model: &Model,
     q0: &DVector<f64>,
     welded: &[usize],
     s: &PhysicsSettings,
-) -> Result<Links, PhysicsError> {
-    let mut data = Data::new(model);
-    forward_kinematics(model, &mut data, q0);
-    let link_pose = |l: usize| {
-        Isometry3::from_parts(
-            Translation3::from(data.pos[l]),
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(data.rot[l])),
-        )
-    };
+    link_pose: &dyn Fn(usize) -> Isometry3<f64>,
+) -> Result<LinkPlan, PhysicsError> {
     let spherical = spherical_joints(model, s);
-    // First pass: each dhm link's Rapier link (by index), its offset in that body, and the
-    // mass each Rapier body carries (its own link's and its welded links').
     let n = model.links.len();
     let mut kinds: Vec<Option<LinkKind>> = Vec::with_capacity(n);
     let mut host: Vec<Option<usize>> = vec![None; n];
@@ -410,6 +416,41 @@ fn add_links(
             "DoF {d} is not a revolute joint of its own and cannot be locked"
         )));
     }
+    Ok(LinkPlan {
+        kinds,
+        host,
+        offset,
+        mass,
+        welded_angles,
+    })
+}
+
+/// One Rapier body per dhm link (spherical joints merged, `welded` DoFs' links merged
+/// into their parent's body at their angle in `q0`), posed at configuration `q0` and
+/// jointed to its parent.
+fn add_links(
+    world: &mut PhysicsWorld,
+    model: &Model,
+    q0: &DVector<f64>,
+    welded: &[usize],
+    s: &PhysicsSettings,
+) -> Result<Links, PhysicsError> {
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q0);
+    let link_pose = |l: usize| {
+        Isometry3::from_parts(
+            Translation3::from(data.pos[l]),
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(data.rot[l])),
+        )
+    };
+    let LinkPlan {
+        kinds,
+        host,
+        offset,
+        mass,
+        welded_angles,
+    } = plan_links(model, q0, welded, s, &link_pose)?;
+    let n_links = mass.len();
     // Second pass: the bodies and joints.
     let mut links: Vec<RapierLink> = Vec::with_capacity(n_links);
     for (l, kind) in kinds.into_iter().enumerate() {
