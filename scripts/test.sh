@@ -119,6 +119,11 @@ step "cargo clippy --workspace --all-targets --release --locked -- -D warnings"
 cargo clippy --workspace --all-targets --release --locked -- -D warnings 2>&1 | tail -n 40 ||
     lint_rc=1
 
+# The wheel must reuse the dependencies `cargo test` compiles (crates/wsm-py/Cargo.toml,
+# "Feature unification"): a drift costs minutes of CPU, not a wrong result, so it is a lint.
+step "python scripts/check_features.py (the wheel shares the tests' dependency builds)"
+"$PYTHON" scripts/check_features.py 2>&1 | tail -n 20 || lint_rc=1
+
 # --- Rust -------------------------------------------------------------------------------
 # --workspace covers every member; wsm-py has no Rust test target (see its Cargo.toml):
 # it is built by maturin below and tested from Python.
