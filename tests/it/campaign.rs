@@ -291,8 +291,11 @@ fn a_campaign_of_both_sexes_gives_the_same_archive_on_one_and_two_threads() {
             "sex = \"male\"",
             "sex = \"both\"\nreference = \"nhanes_2021_2023\"\nfemale_share = 0.3",
         );
-    let s = Scenario::from_toml_str(&text, "both sexes").unwrap();
+    let mut s = Scenario::from_toml_str(&text, "both sexes").unwrap();
     assert_eq!(s.morphologies().len(), 4);
+    // The archive is the point: no recordings nor kept motions (14 evaluations saved).
+    s.campaign.record.clear();
+    s.campaign.motions = false;
     let archive = |threads: usize| {
         let config = CampaignConfig {
             algorithm: mtme::AlgorithmConfig::named("mtme").unwrap(),

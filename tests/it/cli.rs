@@ -68,14 +68,17 @@ fn wsm_scenarios_lists_and_prints_the_built_in_scenarios_from_any_folder() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `--set` items making scenario B one morphology with a short activity (no recording).
-const TINY: [&str; 20] = [
+/// `--set` items making scenario B one morphology with a short activity (no recording, no
+/// kept motion).
+const TINY: [&str; 22] = [
     "--set",
     "population.heights=[1.75]",
     "--set",
     "population.bmis=[24.0]",
     "--set",
     "campaign.record=[]",
+    "--set",
+    "campaign.motions=false",
     "--set",
     "timeline.reach=0.5",
     "--set",

@@ -1,5 +1,5 @@
 //! The short scenario of the plumbing tests (`tests/scenarios/short_b.toml`): scenario B
-//! with a 3.4 s activity on a 2 × 2 grid, 8 evaluations, no recordings. This module gives
+//! with a 3.4 s activity on a 2 × 2 grid, 8 evaluations, no recordings and no kept motions. This module gives
 //! it to the other modules and checks that it is B in everything else, so that a change to
 //! B that the short scenario misses fails here rather than in a test of run directories.
 
@@ -41,6 +41,10 @@ fn the_short_scenario_is_b_with_a_short_activity_on_a_small_grid() {
         assert!((h - wh).abs() < 1e-9 && (b - wb).abs() < 1e-9, "{grid:?}");
     }
     assert!(short.campaign.record.is_empty());
+    assert!(
+        !short.campaign.motions,
+        "no replay of the elites in plumbing tests"
+    );
     assert!(!short.search.seeds.is_empty(), "B's seed behaviour is kept");
     let mut like_b = b;
     like_b.scenario = short.scenario.clone();

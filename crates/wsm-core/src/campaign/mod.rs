@@ -712,18 +712,29 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
         }
     }
     // The motion of every cell's best behaviour, for the report's viewer.
-    let elites: Vec<(usize, dhm::Morphology, Vec<f64>)> = (0..ev.morphologies().len())
-        .filter_map(|t| {
-            let e = archive.get(t)?;
-            Some((t, ev.morphologies()[t], e.genome.clone()))
-        })
-        .collect();
-    match crate::report::motion::keep_motions(s, &elites, dir) {
-        Ok((path, stats, _)) => {
-            files.push(path);
-            failures.extend(stats.failures);
+    if s.campaign.motions {
+        let elites: Vec<(usize, dhm::Morphology, Vec<f64>)> = (0..ev.morphologies().len())
+            .filter_map(|t| {
+                let e = archive.get(t)?;
+                Some((t, ev.morphologies()[t], e.genome.clone()))
+            })
+            .collect();
+        match crate::report::motion::keep_motions(s, &elites, dir) {
+            Ok((path, stats, _)) => {
+                files.push(path);
+                failures.extend(stats.failures);
+            }
+            Err(e) => failures.push(format!("{}: {e}", crate::report::motion::MOTIONS)),
         }
-        Err(e) => failures.push(format!("{}: {e}", crate::report::motion::MOTIONS)),
+    } else {
+        // A motions file of an earlier run with motions would no longer match the elites.
+        let stale = dir.join(crate::report::motion::MOTIONS);
+        match std::fs::remove_file(&stale) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                failures.push(format!("{}: {e}", stale.display()))
+            }
+            _ => {}
+        }
     }
     let progress = crate::report::Progress {
         evaluations: campaign.state.evaluations,

@@ -581,6 +581,12 @@ pub struct CampaignDefaults {
     /// Morphologies whose best behaviour is recorded as MCAP at the end: `smallest`,
     /// `largest`, `middle`. Default all three.
     pub record: Vec<String>,
+    /// Whether every cell's best behaviour is replayed once at the end of a campaign and
+    /// kept compactly (`motions.json.gz`) for the report's 3D viewer. Default true; the
+    /// replay costs one evaluation per evaluated cell (about a minute for a 5 × 5 grid on
+    /// two cores) and about 50 kB of report per cell. With false the report shows the map
+    /// without the viewer.
+    pub motions: bool,
 }
 
 impl Default for CampaignDefaults {
@@ -591,6 +597,7 @@ impl Default for CampaignDefaults {
             seed: 1,
             checkpoint_every: 1,
             record: vec!["smallest".into(), "largest".into(), "middle".into()],
+            motions: true,
         }
     }
 }
