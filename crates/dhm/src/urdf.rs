@@ -97,7 +97,12 @@ fn geometry(shape: &Shape) -> Geometry {
 fn link_of(model: &Model, i: usize) -> urdf_rs::Link {
     let mut ul = empty_link(&model.links[i].name);
     ul.inertial = inertial(&model.links[i].inertia);
-    for c in model.bodies.iter().filter(|b| b.link == i).flat_map(|b| &b.collision) {
+    for c in model
+        .bodies
+        .iter()
+        .filter(|b| b.link == i)
+        .flat_map(|b| &b.collision)
+    {
         ul.collision.push(Collision {
             name: None,
             origin: pose(&c.placement),
