@@ -325,10 +325,10 @@ fn run(cli: Cli) -> Result<(), String> {
             out,
         } => {
             let path = match other {
-                None => wsm_core::report::write_report(&run_dir, out.as_deref()),
+                None => wsm_core::campaign::write_report(&run_dir, out.as_deref()),
                 Some(b) => {
                     let out = out.unwrap_or_else(|| b.join("compare.html"));
-                    wsm_core::report::write_comparison_report(&run_dir, &b, &out)
+                    wsm_core::campaign::write_comparison_report(&run_dir, &b, &out)
                 }
             }
             .map_err(|e| e.to_string())?;

@@ -205,8 +205,8 @@ fn the_outcome_reba_is_that_of_its_recorded_series() {
     let o = evaluate(&s, &male(1.75, 24.0), &p, EvalOptions { series: true }).unwrap();
     let ts = o.series.as_ref().unwrap();
     let task = reba::tool_task(s.tool.mass);
-    let discrete = reba::reba_series(ts, &task);
-    let continuous = reba::reba_continuous_series(ts, &task);
+    let discrete = reba::reba_series(ts.postures(), &task);
+    let continuous = reba::reba_continuous_series(ts.postures(), &task);
     assert_eq!(discrete.len(), ts.t.len());
     assert!(ts.t.len() > 100, "{} samples", ts.t.len());
     let (peak, mean) = reba::peak_and_mean(&ts.t, &discrete);

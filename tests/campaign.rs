@@ -153,11 +153,15 @@ fn a_small_real_campaign_writes_every_output() {
     // least the mean, and the series of the recorded best behaviours (the smallest is
     // task 0, the largest task 3) give the same peak.
     for m in &r.morphologies {
-        assert!(
-            (1.0..=15.0).contains(&m.reba_mean) && m.reba_mean <= m.reba_peak,
-            "{m:?}"
-        );
-        assert!(m.reba_peak <= 15.0 && m.reba_continuous_peak >= m.reba_peak - 1e-9);
+        let (Some(peak), Some(mean), Some(c_peak)) = (
+            m.record.reba_peak,
+            m.record.reba_mean,
+            m.record.reba_continuous_peak,
+        ) else {
+            panic!("REBA not measured: {m:?}")
+        };
+        assert!((1.0..=15.0).contains(&mean) && mean <= peak, "{m:?}");
+        assert!(peak <= 15.0 && c_peak >= peak - 1e-9);
     }
     let reba_peak = |f: &str| -> f64 {
         let text = std::fs::read_to_string(dir.join(f)).unwrap();
@@ -169,7 +173,7 @@ fn a_small_real_campaign_writes_every_output() {
     for (which, task) in [("smallest", 0), ("largest", 3)] {
         assert_eq!(
             reba_peak(&format!("best_{which}_series.csv")),
-            r.morphologies[task].reba_peak,
+            r.morphologies[task].record.reba_peak.unwrap(),
             "{which}"
         );
     }

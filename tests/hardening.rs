@@ -501,7 +501,7 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
     assert_eq!((state.evaluations, state.finished), (4, false));
     let first = read_evaluations_csv(&dir.join(EVALUATIONS)).unwrap();
     assert_eq!(first.len(), 4);
-    assert!(first.iter().any(|r| r.reba_peak.is_finite()));
+    assert!(first.iter().any(|r| r.record.reba_peak.is_some()));
     // What the binary before REBA wrote: no reba_* key in the checkpoint or the archive,
     // no REBA column in the evaluation log.
     for name in [CHECKPOINT, "archive.json"] {
@@ -516,24 +516,26 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
     let log = std::fs::read_to_string(dir.join(EVALUATIONS)).unwrap();
     let mut reader = csv::Reader::from_reader(log.as_bytes());
     let mut w = csv::Writer::from_writer(Vec::new());
-    let cut = |r: &csv::StringRecord| -> Vec<String> {
-        r.iter().take(r.len() - 4).map(String::from).collect()
-    };
     let header = reader.headers().unwrap().clone();
-    assert_eq!(&header[header.len() - 4], "reba_peak");
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&k| !header[k].starts_with("reba_"))
+        .collect();
+    assert_eq!(keep.len(), header.len() - 4);
+    let cut =
+        |r: &csv::StringRecord| -> Vec<String> { keep.iter().map(|&k| r[k].to_string()).collect() };
     w.write_record(cut(&header)).unwrap();
     for r in reader.records() {
         w.write_record(cut(&r.unwrap())).unwrap();
     }
     std::fs::write(dir.join(EVALUATIONS), w.into_inner().unwrap()).unwrap();
-    // It reads: the REBA is NaN, everything else as written.
+    // It reads: the REBA is not measured, everything else as written.
     let record = read_run_dir(&dir).unwrap();
     assert!(
         record
             .results
             .morphologies
             .iter()
-            .all(|m| m.reba_peak.is_nan())
+            .all(|m| m.record.reba_peak.is_none())
     );
     assert_eq!(record.checkpoint.unwrap().evaluations, 4);
     let old = load(&dir).unwrap();
@@ -546,13 +548,13 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
     );
     let rows = read_evaluations_csv(&dir.join(EVALUATIONS)).unwrap();
     for (a, b) in rows.iter().zip(&first) {
-        assert!(a.reba_peak.is_nan() && a.reba_continuous_mean.is_nan());
+        assert!(a.record.reba_peak.is_none() && a.record.reba_continuous_mean.is_none());
         assert_eq!(
             (a.evaluation, a.f_suit, &a.parameters),
             (b.evaluation, b.f_suit, &b.parameters)
         );
     }
-    // It resumes with this binary: the log gets the REBA columns (NaN for the 4 old rows,
+    // It resumes with this binary: the log gets the REBA columns (empty for the 4 old rows,
     // measured for the 4 new ones), the archive the REBA of the elites found since.
     let done = resume(&dir, 2, false).unwrap();
     assert_eq!((done.state.evaluations, done.state.finished), (8, true));
@@ -561,27 +563,23 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
         rows.iter().map(|r| r.evaluation).collect::<Vec<_>>(),
         (1..=8).collect::<Vec<_>>()
     );
-    assert!(rows[..4].iter().all(|r| r.reba_peak.is_nan()));
+    assert!(rows[..4].iter().all(|r| r.record.reba_peak.is_none()));
     let measured: Vec<_> = rows[4..]
         .iter()
-        .filter(|r| r.reba_peak.is_finite())
+        .filter_map(|r| Some((r.record.reba_peak?, r.record.reba_mean?)))
         .collect();
     assert!(!measured.is_empty());
-    for r in &measured {
-        assert!((1.0..=15.0).contains(&r.reba_peak) && r.reba_mean <= r.reba_peak);
+    for (peak, mean) in measured {
+        assert!((1.0..=15.0).contains(&peak) && mean <= peak);
     }
     let results = wsm_core::campaign::results(&done);
     for (task, m) in results.morphologies.iter().enumerate() {
         let row = rows.iter().find(|r| r.evaluation == m.found_at).unwrap();
         assert_eq!(row.task, task);
-        assert_eq!(
-            m.reba_peak.to_bits(),
-            row.reba_peak.to_bits(),
-            "task {task}"
-        );
+        assert_eq!(m.record.reba_peak, row.record.reba_peak, "task {task}");
         assert_eq!(
             m.found_at <= 4,
-            m.reba_peak.is_nan() && m.reba_mean.is_nan()
+            m.record.reba_peak.is_none() && m.record.reba_mean.is_none()
         );
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use wsm_core::outputs::{self, MapLayout, RgbImage};
-use wsm_core::results::{CampaignResults, CurvePoint, MorphologyResult, Status};
+use wsm_core::results::{CampaignResults, CurvePoint, EvaluationRecord, MorphologyResult, Status};
 
 const N: usize = 10;
 
@@ -83,17 +83,20 @@ fn synthetic() -> CampaignResults {
                 weight: Some(1.0 / (N * N) as f64),
                 status,
                 f_suit,
-                f_perf,
-                f_ergo,
-                eps_p: 0.01 + 0.003 * j as f64,
-                eps_r: 1.0 + 0.7 * i as f64,
-                termination: (status == Status::Terminated).then(|| "fall".to_string()),
-                belt_contact_time: 0.01 * j as f64,
-                belt_peak_force: 3.0 * i as f64,
-                reba_peak: (1 + (i + j) % 15) as f64,
-                reba_mean: 1.0 + 0.25 * ((i + j) % 15) as f64,
-                reba_continuous_peak: 1.5 + 0.9 * ((i * 3 + j) % 15) as f64,
-                reba_continuous_mean: 1.0 + 0.1 * (i + j) as f64,
+                record: EvaluationRecord {
+                    f_perf: Some(f_perf),
+                    f_ergo: Some(f_ergo),
+                    eps_p: Some(0.01 + 0.003 * j as f64),
+                    eps_r: Some(1.0 + 0.7 * i as f64),
+                    termination: (status == Status::Terminated).then(|| "fall".to_string()),
+                    simulated: Some(10.0 - 0.1 * i as f64),
+                    belt_contact_time: Some(0.01 * j as f64),
+                    belt_peak_force: Some(3.0 * i as f64),
+                    reba_peak: Some((1 + (i + j) % 15) as f64),
+                    reba_mean: Some(1.0 + 0.25 * ((i + j) % 15) as f64),
+                    reba_continuous_peak: Some(1.5 + 0.9 * ((i * 3 + j) % 15) as f64),
+                    reba_continuous_mean: Some(1.0 + 0.1 * (i + j) as f64),
+                },
                 parameters,
                 found_at: (i * N + j + 1) as u64 * 37,
             });
@@ -134,76 +137,50 @@ fn archive_csv_parses_back_to_the_input() {
     let path = tmp_dir("csv").join("archive.csv");
     outputs::write_archive_csv(&r, &path).unwrap();
     let mut reader = csv::Reader::from_path(&path).unwrap();
-    let mut expected: Vec<String> = [
-        "height_m",
-        "bmi",
-        "sex",
-        "weight",
-        "status",
-        "f_suit",
-        "f_perf",
-        "f_ergo",
-        "eps_p",
-        "eps_r",
-        "termination",
-        "belt_contact_time",
-        "belt_peak_force",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let mut expected: Vec<String> = ["height_m", "bmi", "sex", "weight", "status", "f_suit"]
+        .iter()
+        .chain(EvaluationRecord::COLUMNS)
+        .map(|s| s.to_string())
+        .collect();
     expected.extend(r.parameter_names.iter().cloned());
     expected.push("found_at".into());
-    expected.extend(
-        [
-            "reba_peak",
-            "reba_mean",
-            "reba_continuous_peak",
-            "reba_continuous_mean",
-        ]
-        .map(String::from),
-    );
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(header, expected);
+    assert_eq!(header.len(), 6 + 12 + 10 + 1);
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
     assert_eq!(rows.len(), 100);
+    let at = |name: &str| header.iter().position(|c| c == name).unwrap();
     for (row, m) in rows.iter().zip(&r.morphologies) {
         let f = |k: usize| row[k].parse::<f64>().unwrap();
         assert_eq!([f(0), f(1)], [m.height_m, m.bmi]);
         assert_eq!((&row[2], Some(f(3))), ("male", m.weight));
-        let f = |k: usize| row[k + 2].parse::<f64>().unwrap();
         assert_eq!(&row[4], m.status.as_str());
+        assert_eq!(f(5), m.f_suit);
+        let back = EvaluationRecord::from_cells(|c| row.get(at(c))).unwrap();
+        assert_eq!(back, m.record);
         assert_eq!(
-            [f(3), f(4), f(5), f(6), f(7)],
-            [m.f_suit, m.f_perf, m.f_ergo, m.eps_p, m.eps_r]
+            &row[at("termination")],
+            m.record.termination.as_deref().unwrap_or("")
         );
-        assert_eq!(
-            row[10].to_string(),
-            m.termination.clone().unwrap_or_default()
-        );
-        assert_eq!([f(9), f(10)], [m.belt_contact_time, m.belt_peak_force]);
-        let params: Vec<f64> = (11..21).map(f).collect();
+        let params: Vec<f64> = (18..28).map(f).collect();
         assert_eq!(params, m.parameters);
-        assert_eq!(row[23].parse::<u64>().unwrap(), m.found_at);
-        assert_eq!(
-            [f(22), f(23), f(24), f(25)],
-            [
-                m.reba_peak,
-                m.reba_mean,
-                m.reba_continuous_peak,
-                m.reba_continuous_mean
-            ]
-        );
+        assert_eq!(row[28].parse::<u64>().unwrap(), m.found_at);
     }
-    // A REBA not measured is an empty cell.
+    // A measure not measured is an empty cell.
     let mut r = r;
-    r.morphologies[0].reba_peak = f64::NAN;
-    r.morphologies[0].reba_continuous_mean = f64::NAN;
+    r.morphologies[0].record.reba_peak = None;
+    r.morphologies[0].record.reba_continuous_mean = None;
     outputs::write_archive_csv(&r, &path).unwrap();
     let mut reader = csv::Reader::from_path(&path).unwrap();
     let row = reader.records().next().unwrap().unwrap();
-    assert_eq!((&row[24], &row[27]), ("", ""));
-    assert_eq!(row[25].parse::<f64>().unwrap(), r.morphologies[0].reba_mean);
+    assert_eq!(
+        (&row[at("reba_peak")], &row[at("reba_continuous_mean")]),
+        ("", "")
+    );
+    assert_eq!(
+        row[at("reba_mean")].parse::<f64>().ok(),
+        r.morphologies[0].record.reba_mean
+    );
     assert!(
         !path.with_file_name(".archive.csv.tmp").exists(),
         "temporary file left"
@@ -219,101 +196,137 @@ fn archive_json_round_trips() {
 }
 
 #[test]
-fn archive_json_carries_the_reba_and_reads_older_archives_without_it() {
+fn archive_json_writes_a_measure_not_measured_as_null_and_reads_older_archives() {
     let r = synthetic();
     let dir = tmp_dir("json_reba");
     let path = dir.join("archive.json");
-    outputs::write_archive_json(&r, &path).unwrap();
-    let back = outputs::read_archive_json(&path).unwrap();
-    for (a, b) in back.morphologies.iter().zip(&r.morphologies) {
-        assert_eq!(
-            [
-                a.reba_peak,
-                a.reba_mean,
-                a.reba_continuous_peak,
-                a.reba_continuous_mean
-            ],
-            [
-                b.reba_peak,
-                b.reba_mean,
-                b.reba_continuous_peak,
-                b.reba_continuous_mean
-            ]
-        );
-    }
-    // NaN is written as null and read back as NaN.
-    let mut nan = r.clone();
-    nan.morphologies[7].reba_peak = f64::NAN;
-    outputs::write_archive_json(&nan, &path).unwrap();
+    // Not measured is written as null and read back as not measured.
+    let mut none = r.clone();
+    none.morphologies[7].record.reba_peak = None;
+    outputs::write_archive_json(&none, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\"reba_peak\": null"));
-    assert!(
-        outputs::read_archive_json(&path).unwrap().morphologies[7]
-            .reba_peak
-            .is_nan()
-    );
-    // An archive.json written before REBA was computed (no reba_* keys) reads, NaN there,
-    // everything else as written.
-    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(outputs::read_archive_json(&path).unwrap(), none);
+    // The record's keys sit flat in each morphology, in record order.
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let keys: Vec<&String> = json["morphologies"][0]
+        .as_object()
+        .unwrap()
+        .keys()
+        .collect();
+    assert_eq!(keys[6..18], EvaluationRecord::COLUMNS[..]);
+    // An archive.json written before REBA and the simulated time were kept (no such keys)
+    // reads, those not measured, everything else as written.
+    let mut json = json;
     for m in json["morphologies"].as_array_mut().unwrap() {
         let m = m.as_object_mut().unwrap();
-        m.retain(|k, _| !k.starts_with("reba_"));
+        m.retain(|k, _| !k.starts_with("reba_") && k != "simulated");
         assert_eq!(m.len(), 15);
     }
     std::fs::write(&path, serde_json::to_vec(&json).unwrap()).unwrap();
     let old = outputs::read_archive_json(&path).unwrap();
     for (a, b) in old.morphologies.iter().zip(&r.morphologies) {
-        assert!(a.reba_peak.is_nan() && a.reba_mean.is_nan());
-        assert!(a.reba_continuous_peak.is_nan() && a.reba_continuous_mean.is_nan());
+        let measured = EvaluationRecord {
+            simulated: None,
+            reba_peak: None,
+            reba_mean: None,
+            reba_continuous_peak: None,
+            reba_continuous_mean: None,
+            ..b.record.clone()
+        };
+        assert_eq!(a.record, measured);
         assert_eq!(
             (a.f_suit, a.found_at, &a.parameters),
             (b.f_suit, b.found_at, &b.parameters)
         );
     }
-    // Deserialised directly (serde defaults), a morphology without the keys is NaN too.
+    // Deserialised directly (serde defaults), a morphology without the keys is None too.
     let m: MorphologyResult = serde_json::from_value(json["morphologies"][0].clone()).unwrap();
-    assert!(m.reba_peak.is_nan() && m.reba_continuous_mean.is_nan());
+    assert!(m.record.reba_peak.is_none() && m.record.simulated.is_none());
 }
 
 /// An evaluation row of the synthetic log.
 fn eval_row(k: u64) -> outputs::EvaluationRow {
+    let fell = k.is_multiple_of(3);
     outputs::EvaluationRow {
         evaluation: k,
         batch: k / 4,
         task: (k % 4) as usize,
         height_m: 1.6 + 0.01 * k as f64,
         bmi: 22.0,
-        status: if k.is_multiple_of(3) {
+        status: if fell {
             Status::Terminated
         } else {
             Status::Suitable
         },
         f_suit: 0.1 * k as f64,
-        f_perf: f64::NAN,
-        f_ergo: 0.2,
-        eps_p: 0.01,
-        eps_r: 1.5,
-        termination: (k.is_multiple_of(3)).then(|| "fall".to_string()),
-        simulated: 10.0,
-        belt_contact_time: 0.0,
-        belt_peak_force: 0.0,
-        reba_peak: if k.is_multiple_of(3) { f64::NAN } else { 7.0 },
-        reba_mean: 5.25 + 0.001 * k as f64,
-        reba_continuous_peak: 7.5,
-        reba_continuous_mean: 6.125,
+        record: EvaluationRecord {
+            f_perf: (!fell).then_some(0.0),
+            f_ergo: Some(0.2),
+            eps_p: Some(0.01),
+            eps_r: Some(1.5),
+            termination: fell.then(|| "fall".to_string()),
+            simulated: Some(10.0),
+            belt_contact_time: Some(0.0),
+            belt_peak_force: Some(0.0),
+            reba_peak: (!fell).then_some(7.0),
+            reba_mean: Some(5.25 + 0.001 * k as f64),
+            reba_continuous_peak: Some(7.5),
+            reba_continuous_mean: Some(6.125),
+        },
         error: (k == 5).then(|| "a panic, with a comma".to_string()),
         parameters: (0..10).map(|p| p as f64 + 0.5 * k as f64).collect(),
     }
 }
 
-/// Compares two rows, NaN equal to NaN.
-fn same_row(a: &outputs::EvaluationRow, b: &outputs::EvaluationRow) -> bool {
-    let sa = format!("{a:?}");
-    sa == format!("{b:?}")
+/// `rows` in the layout of a binary from before REBA was computed: the measures of that
+/// time, `NaN` for not measured.
+fn pre_reba_log(rows: &[outputs::EvaluationRow], names: &[String]) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut h: Vec<&str> = vec![
+        "evaluation",
+        "batch",
+        "task",
+        "height_m",
+        "bmi",
+        "status",
+        "f_suit",
+        "f_perf",
+        "f_ergo",
+        "eps_p",
+        "eps_r",
+        "termination",
+        "simulated",
+        "belt_contact_time",
+        "belt_peak_force",
+        "error",
+    ];
+    h.extend(names.iter().map(String::as_str));
+    w.write_record(&h).unwrap();
+    let nan = |x: Option<f64>| x.map_or("NaN".to_string(), |x| x.to_string());
+    for r in rows {
+        let m = &r.record;
+        let mut c = vec![
+            r.evaluation.to_string(),
+            r.batch.to_string(),
+            r.task.to_string(),
+            r.height_m.to_string(),
+            r.bmi.to_string(),
+            r.status.as_str().to_string(),
+            r.f_suit.to_string(),
+        ];
+        c.extend([m.f_perf, m.f_ergo, m.eps_p, m.eps_r].map(nan));
+        c.push(m.termination.clone().unwrap_or_default());
+        c.extend([m.simulated, m.belt_contact_time, m.belt_peak_force].map(nan));
+        c.push(r.error.clone().unwrap_or_default());
+        c.extend(r.parameters.iter().map(f64::to_string));
+        w.write_record(&c).unwrap();
+    }
+    String::from_utf8(w.into_inner().unwrap()).unwrap()
 }
 
 #[test]
-fn evaluations_csv_carries_the_reba_and_reads_and_extends_older_logs() {
+fn evaluations_csv_reads_by_column_name_and_rewrites_older_logs() {
     let dir = tmp_dir("evaluations");
     let names: Vec<String> = (0..10).map(|p| format!("p{p}")).collect();
     let path = dir.join("evaluations.csv");
@@ -322,80 +335,58 @@ fn evaluations_csv_carries_the_reba_and_reads_and_extends_older_logs() {
     outputs::append_evaluations(&path, &names, &rows[3..]).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     let header = text.lines().next().unwrap();
+    assert_eq!(header, outputs::evaluation_columns(&names).join(","));
     assert!(
-        header.ends_with(",p9,reba_peak,reba_mean,reba_continuous_peak,reba_continuous_mean"),
-        "{header}"
+        header.contains(",f_suit,f_perf,")
+            && header.ends_with(",error,p0,p1,p2,p3,p4,p5,p6,p7,p8,p9")
     );
-    assert!(header.starts_with(&outputs::EVALUATION_COLUMNS.join(",")));
-    let back = outputs::read_evaluations_csv(&path).unwrap();
-    assert_eq!(back.len(), 6);
-    for (a, b) in back.iter().zip(&rows) {
-        assert!(same_row(a, b), "{a:?}\n{b:?}");
-    }
-    // A log as the binary before REBA wrote it: the same rows without the REBA columns.
-    let old: String = text
-        .lines()
-        .map(|l| {
-            let mut r = csv::ReaderBuilder::new()
-                .has_headers(false)
-                .from_reader(l.as_bytes());
-            let rec = r.records().next().unwrap().unwrap();
-            let keep: Vec<&str> = rec.iter().take(rec.len() - 4).collect();
-            let mut w = csv::Writer::from_writer(Vec::new());
-            w.write_record(&keep).unwrap();
-            String::from_utf8(w.into_inner().unwrap()).unwrap()
-        })
-        .collect();
-    assert!(!old.contains("reba"));
+    assert_eq!(outputs::read_evaluations_csv(&path).unwrap(), rows);
+    // Not measured is an empty cell: row 3 fell (no f_perf, no REBA peak).
+    let third: Vec<&str> = text.lines().nth(3).unwrap().split(',').collect();
+    assert_eq!((third[7], third[15]), ("", ""), "{third:?}");
+    // A log as the binary before REBA wrote it (no REBA, `NaN` for not measured).
+    let old = pre_reba_log(&rows, &names);
     std::fs::write(&path, &old).unwrap();
     let back = outputs::read_evaluations_csv(&path).unwrap();
-    assert_eq!(back.len(), 6);
-    for (a, b) in back.iter().zip(&rows) {
-        assert!(a.reba_peak.is_nan() && a.reba_mean.is_nan());
-        assert!(a.reba_continuous_peak.is_nan() && a.reba_continuous_mean.is_nan());
-        let mut b = b.clone();
-        (
-            b.reba_peak,
-            b.reba_mean,
-            b.reba_continuous_peak,
-            b.reba_continuous_mean,
-        ) = (f64::NAN, f64::NAN, f64::NAN, f64::NAN);
-        assert!(same_row(a, &b), "{a:?}\n{b:?}");
-    }
-    // Resuming into it (cut back to the checkpoint, then appended): the file gets the REBA
-    // columns, the old rows keep every cell and read NaN there, the new rows carry theirs.
+    let without_reba = |r: &outputs::EvaluationRow| {
+        let mut r = r.clone();
+        r.record = EvaluationRecord {
+            reba_peak: None,
+            reba_mean: None,
+            reba_continuous_peak: None,
+            reba_continuous_mean: None,
+            ..r.record
+        };
+        r
+    };
+    assert_eq!(back, rows.iter().map(without_reba).collect::<Vec<_>>());
+    // Resuming into it (cut back to the checkpoint, then appended): the file is rewritten
+    // in today's layout, the old rows read as before, the new rows carry their REBA.
     outputs::truncate_evaluations(&path, 4).unwrap();
     outputs::append_evaluations(&path, &names, &rows[4..]).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(
-        text.lines()
-            .next()
-            .unwrap()
-            .ends_with("reba_continuous_mean")
-    );
-    for (old_line, new_line) in old.lines().zip(text.lines()).skip(1).take(4) {
-        assert_eq!(format!("{old_line},NaN,NaN,NaN,NaN"), new_line);
-    }
+    assert_eq!(text.lines().next().unwrap(), header);
     let back = outputs::read_evaluations_csv(&path).unwrap();
     assert_eq!(back.len(), 6);
-    assert!(back[..4].iter().all(|r| r.reba_mean.is_nan()));
-    for (a, b) in back[4..].iter().zip(&rows[4..]) {
-        assert!(same_row(a, b), "{a:?}\n{b:?}");
-    }
+    assert_eq!(
+        back[..4],
+        rows[..4].iter().map(without_reba).collect::<Vec<_>>()[..]
+    );
+    assert_eq!(back[4..], rows[4..]);
     // A log of other parameters is not appended to.
     let other: Vec<String> = (0..10).map(|p| format!("q{p}")).collect();
     assert!(outputs::append_evaluations(&path, &other, &rows[..1]).is_err());
 }
 
 #[test]
-fn archive_json_reads_non_finite_values_as_nan() {
+fn archive_json_reads_non_finite_values_as_not_measured() {
     let mut r = synthetic();
-    r.morphologies[3].f_perf = f64::NAN;
+    r.morphologies[3].record.f_perf = Some(f64::NAN);
     r.morphologies[4].f_suit = f64::INFINITY;
     let path = tmp_dir("json_nan").join("archive.json");
     outputs::write_archive_json(&r, &path).unwrap();
     let back = outputs::read_archive_json(&path).unwrap();
-    assert!(back.morphologies[3].f_perf.is_nan());
+    assert!(back.morphologies[3].record.f_perf.is_none());
     assert!(back.morphologies[4].f_suit.is_nan());
     assert_eq!(back.morphologies[5], r.morphologies[5]);
 }
@@ -555,7 +546,7 @@ fn reba_map_colours_each_cell_by_its_action_level() {
     use outputs::RebaLevel;
     let mut r = synthetic();
     // One cell without a REBA value although it has an elite (an older archive).
-    r.morphologies[55].reba_peak = f64::NAN;
+    r.morphologies[55].record.reba_peak = None;
     let dir = tmp_dir("reba_map");
     let png = dir.join("reba_map.png");
     outputs::reba_map(&r, &png).unwrap();
@@ -584,7 +575,7 @@ fn reba_map_colours_each_cell_by_its_action_level() {
             let level = if m.status == Status::NotEvaluated {
                 None
             } else {
-                outputs::reba_level(m.reba_peak)
+                outputs::reba_level(wsm_core::results::nan(m.record.reba_peak))
             };
             let want = level.map_or([175, 175, 175], colour);
             assert_eq!(img.pixel_at(below), want, "cell ({i}, {j}): {level:?}");
@@ -614,7 +605,11 @@ fn reba_map_colours_each_cell_by_its_action_level() {
     }
     assert_eq!(seen.len(), 5, "every level appears: {seen:?}");
     // Several panels side by side (one per sex, say) in one image.
-    let values: Vec<f64> = r.morphologies.iter().map(|m| m.reba_peak).collect();
+    let values: Vec<f64> = r
+        .morphologies
+        .iter()
+        .map(|m| wsm_core::results::nan(m.record.reba_peak))
+        .collect();
     let panel = outputs::RebaPanel {
         title: "panel",
         heights: &r.heights,

@@ -177,17 +177,7 @@ fn result(sex: wsm_core::dhm::Sex, weight: f64, status: Status) -> MorphologyRes
         weight: Some(weight),
         status,
         f_suit: 0.0,
-        f_perf: 0.0,
-        f_ergo: 0.0,
-        eps_p: 0.0,
-        eps_r: 0.0,
-        termination: None,
-        belt_contact_time: 0.0,
-        belt_peak_force: 0.0,
-        reba_peak: f64::NAN,
-        reba_mean: f64::NAN,
-        reba_continuous_peak: f64::NAN,
-        reba_continuous_mean: f64::NAN,
+        record: wsm_core::results::EvaluationRecord::default(),
         parameters: vec![],
         found_at: 1,
     }
@@ -219,7 +209,7 @@ fn campaign_results_carry_the_weights_the_grids_and_the_share() {
     let mut archive = mtme::Archive::new(24);
     let weights = s.population.weights().unwrap();
     for task in [5, 17] {
-        let e = mtme::Evaluation::new(0.1, true, wsm_core::campaign::EvalMeta::default());
+        let e = mtme::Evaluation::new(0.1, true, wsm_core::results::EvaluationRecord::default());
         archive.insert(task, &[0.5; 10], e, 1);
     }
     let r = wsm_core::campaign::results_of(&ev, "mtme", &archive, &[]);
@@ -253,7 +243,7 @@ fn compare_says_how_many_points_of_the_workforce_can_do_the_job_on_b() {
             let e = mtme::Evaluation::new(
                 if ok { 0.1 } else { 0.9 },
                 ok,
-                wsm_core::campaign::EvalMeta::default(),
+                wsm_core::results::EvaluationRecord::default(),
             );
             a.insert(task, &[0.5; 10], e, 1);
         }

@@ -89,7 +89,7 @@ fn a_tiny_sweep_writes_its_report_warm_starts_and_continues() {
     assert_eq!(html.matches("<rect class=\"cell ").count(), 8);
     // `wsm report A B`: the two depths compared on one page, the differing verdicts listed.
     let cmp = out.join("compare.html");
-    wsm_core::report::write_comparison_report(&points[0].dir, &points[1].dir, &cmp).unwrap();
+    wsm_core::campaign::write_comparison_report(&points[0].dir, &points[1].dir, &cmp).unwrap();
     let page = std::fs::read_to_string(&cmp).unwrap();
     assert_eq!(page.matches("<rect class=\"cell ").count(), 8);
     let differ = points[0]

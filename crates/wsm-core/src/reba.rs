@@ -385,24 +385,33 @@ impl RebaDofs {
     }
 }
 
-/// The REBA score of every sample of a simulated behaviour (`q` of the series: 7 root
-/// coordinates then the actuated DoFs named `dof_names`), with the tool's `load_kg`.
-/// Empty when the DoFs are not the wsm human's.
-pub fn reba_series(ts: &crate::activity::series::TimeSeries, task: &RebaTask) -> Vec<u8> {
-    per_posture(ts, |p| assess(p, task).reba)
+/// The postures of a simulated behaviour, one per sample (what a recorded time series
+/// holds: `activity::series::TimeSeries::postures`).
+#[derive(Debug, Clone, Copy)]
+pub struct Postures<'a> {
+    /// Names of the actuated DoFs.
+    pub dof_names: &'a [String],
+    /// Configuration of each sample: 7 root coordinates then the actuated DoFs.
+    pub q: &'a [Vec<f64>],
+    /// Trunk (back) flexion of each sample [deg].
+    pub back_flexion: &'a [f64],
 }
 
-/// `score` of the posture of every sample of `ts` (empty when its DoFs are not the wsm
-/// human's).
-fn per_posture<T>(
-    ts: &crate::activity::series::TimeSeries,
-    score: impl Fn(&RebaPosture) -> T,
-) -> Vec<T> {
-    let Some(dofs) = RebaDofs::new(&ts.dof_names) else {
+/// The REBA score of every sample of a simulated behaviour, with the task's load.
+/// Empty when the DoFs are not the wsm human's.
+pub fn reba_series(postures: Postures<'_>, task: &RebaTask) -> Vec<u8> {
+    per_posture(postures, |p| assess(p, task).reba)
+}
+
+/// `score` of the posture of every sample (empty when the DoFs are not the wsm human's).
+fn per_posture<T>(postures: Postures<'_>, score: impl Fn(&RebaPosture) -> T) -> Vec<T> {
+    let Some(dofs) = RebaDofs::new(postures.dof_names) else {
         return Vec::new();
     };
-    ts.q.iter()
-        .zip(&ts.back_flexion)
+    postures
+        .q
+        .iter()
+        .zip(postures.back_flexion)
         .map(|(q, &trunk)| score(&dofs.posture(q.get(7..).unwrap_or(&[]), trunk)))
         .collect()
 }
@@ -551,11 +560,8 @@ pub fn assess_continuous(posture: &RebaPosture, task: &RebaTask) -> f64 {
 
 /// The continuous REBA ([`assess_continuous`]) of every sample of a simulated behaviour,
 /// as [`reba_series`]; empty when the DoFs are not the wsm human's.
-pub fn reba_continuous_series(
-    ts: &crate::activity::series::TimeSeries,
-    task: &RebaTask,
-) -> Vec<f64> {
-    per_posture(ts, |p| assess_continuous(p, task))
+pub fn reba_continuous_series(postures: Postures<'_>, task: &RebaTask) -> Vec<f64> {
+    per_posture(postures, |p| assess_continuous(p, task))
 }
 
 /// Peak and time-weighted mean of the continuous scores `scores` sampled at times `t`,

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::activity::evaluate::{EvalOptions, evaluate, params_from_genome};
 use crate::outputs::{OutputError, write_atomic};
-use crate::results::{CampaignResults, Status};
+use crate::results::{CampaignResults, EvaluationRecord, Status};
 use crate::scenario::Scenario;
 
 /// The panel of the search issue: heights {1.50, 1.725, 1.95} m × BMI {16, 25, 34}.
@@ -39,16 +39,9 @@ pub struct ReferenceRow {
     pub verdict: Status,
     /// Its f_suit.
     pub f_suit: f64,
-    /// Its f_perf (NaN when terminated).
-    pub f_perf: f64,
-    /// Its f_ergo.
-    pub f_ergo: f64,
-    /// ε_p [m] (NaN when terminated).
-    pub eps_p: f64,
-    /// ε_r [deg].
-    pub eps_r: f64,
-    /// Why it ended early, if it did.
-    pub termination: Option<String>,
+    /// What its evaluation measured.
+    #[serde(flatten)]
+    pub record: EvaluationRecord,
     /// Evaluations the search spent on this morphology.
     pub evaluations: u64,
     /// The behaviour in physical units (Table I names, in order).
@@ -57,23 +50,16 @@ pub struct ReferenceRow {
     pub genome: Vec<f64>,
 }
 
-/// The column names of a reference CSV.
+/// The column names of a reference CSV: `height_m, bmi, verdict, f_suit`, the record
+/// ([`EvaluationRecord::COLUMNS`]), `evaluations`, the parameters (Table I names), then
+/// `genome_0`…
 pub fn columns() -> Vec<String> {
-    let mut c: Vec<String> = [
-        "height_m",
-        "bmi",
-        "verdict",
-        "f_suit",
-        "f_perf",
-        "f_ergo",
-        "eps_p",
-        "eps_r",
-        "termination",
-        "evaluations",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let mut c: Vec<String> = ["height_m", "bmi", "verdict", "f_suit"]
+        .iter()
+        .chain(EvaluationRecord::COLUMNS)
+        .chain(&["evaluations"])
+        .map(|s| s.to_string())
+        .collect();
     c.extend(wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()));
     c.extend((0..wbc::OPTIMISED_NAMES.len()).map(|i| format!("genome_{i}")));
     c
@@ -97,11 +83,7 @@ pub fn reference_rows(
                 bmi: m.bmi,
                 verdict: m.status,
                 f_suit: m.f_suit,
-                f_perf: m.f_perf,
-                f_ergo: m.f_ergo,
-                eps_p: m.eps_p,
-                eps_r: m.eps_r,
-                termination: m.termination.clone(),
+                record: m.record.clone(),
                 evaluations: n,
                 parameters: m.parameters.clone(),
                 genome: g.clone()?,
@@ -110,15 +92,16 @@ pub fn reference_rows(
         .collect()
 }
 
-/// Writes reference rows as CSV (floats in shortest round-trip form), atomically.
+/// Writes reference rows as CSV (floats in shortest round-trip form, empty cells where
+/// not measured), atomically.
 pub fn write_reference_csv(rows: &[ReferenceRow], path: &Path) -> Result<(), OutputError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(columns())?;
     for r in rows {
         let mut cells: Vec<String> = [r.height_m, r.bmi].iter().map(f64::to_string).collect();
         cells.push(r.verdict.as_str().to_string());
-        cells.extend([r.f_suit, r.f_perf, r.f_ergo, r.eps_p, r.eps_r].map(|x| x.to_string()));
-        cells.push(r.termination.clone().unwrap_or_default());
+        cells.push(r.f_suit.to_string());
+        cells.extend(r.record.cells());
         cells.push(r.evaluations.to_string());
         cells.extend(r.parameters.iter().chain(&r.genome).map(f64::to_string));
         w.write_record(&cells)?;
@@ -129,17 +112,25 @@ pub fn write_reference_csv(rows: &[ReferenceRow], path: &Path) -> Result<(), Out
     write_atomic(path, &bytes)
 }
 
-/// Reads a reference CSV written by [`write_reference_csv`].
+/// Reads a reference CSV written by [`write_reference_csv`], by column name: a file of an
+/// older binary (measures it did not have, `NaN` for not measured) reads too.
 pub fn read_reference_csv(path: &Path) -> Result<Vec<ReferenceRow>, OutputError> {
     let mut reader = csv::Reader::from_path(path)?;
     let header: Vec<String> = reader.headers()?.iter().map(String::from).collect();
-    if header != columns() {
+    let index = |name: &str| header.iter().position(|c| c == name);
+    let required: Vec<String> = columns()
+        .into_iter()
+        .filter(|c| !EvaluationRecord::COLUMNS.contains(&c.as_str()))
+        .collect();
+    let known = |c: &String| columns().contains(c);
+    let at: Option<Vec<usize>> = required.iter().map(|c| index(c)).collect();
+    let (Some(at), true) = (at, header.iter().all(known)) else {
         return Err(OutputError::Invalid(format!(
             "{}: not a reference file (header `{}`)",
             path.display(),
             header.join(",")
         )));
-    }
+    };
     let n = wbc::OPTIMISED_NAMES.len();
     let mut rows = Vec::new();
     for record in reader.records() {
@@ -149,26 +140,28 @@ pub fn read_reference_csv(path: &Path) -> Result<Vec<ReferenceRow>, OutputError>
             OutputError::Invalid(format!(
                 "{}:{line}: `{}` is not a valid {}",
                 path.display(),
-                &r[k],
-                header[k]
+                r.get(k).unwrap_or(""),
+                header.get(k).map_or("", String::as_str)
             ))
         };
-        let num = |k: usize| r[k].parse::<f64>().map_err(|_| bad(k));
-        let verdict: Status = serde_json::from_value(serde_json::Value::String(r[2].to_string()))
-            .map_err(|_| bad(2))?;
+        let cell = |k: usize| r.get(k).unwrap_or("");
+        // `at` follows `required`: height_m, bmi, verdict, f_suit, evaluations, then the
+        // parameters and the genome.
+        let num = |i: usize| cell(at[i]).parse::<f64>().map_err(|_| bad(at[i]));
+        let verdict: Status =
+            serde_json::from_value(serde_json::Value::String(cell(at[2]).to_string()))
+                .map_err(|_| bad(at[2]))?;
+        let measures = EvaluationRecord::from_cells(|c| index(c).map(cell))
+            .map_err(|c| bad(index(c).unwrap_or(usize::MAX)))?;
         rows.push(ReferenceRow {
             height_m: num(0)?,
             bmi: num(1)?,
             verdict,
             f_suit: num(3)?,
-            f_perf: num(4)?,
-            f_ergo: num(5)?,
-            eps_p: num(6)?,
-            eps_r: num(7)?,
-            termination: (!r[8].is_empty()).then(|| r[8].to_string()),
-            evaluations: r[9].parse().map_err(|_| bad(9))?,
-            parameters: (10..10 + n).map(num).collect::<Result<_, _>>()?,
-            genome: (10 + n..10 + 2 * n).map(num).collect::<Result<_, _>>()?,
+            record: measures,
+            evaluations: cell(at[4]).parse().map_err(|_| bad(at[4]))?,
+            parameters: (5..5 + n).map(num).collect::<Result<_, _>>()?,
+            genome: (5 + n..5 + 2 * n).map(num).collect::<Result<_, _>>()?,
         });
     }
     Ok(rows)
@@ -204,16 +197,14 @@ pub fn rescore(scenario: &Scenario, row: &ReferenceRow) -> Result<ReferenceRow, 
     scenario.simulation.stop_when_infeasible = false;
     let params = params_from_genome(&scenario, &row.genome);
     let o = evaluate(&scenario, &morph, &params, EvalOptions::default())?;
-    let c = &o.costs;
-    let finite = |x: f64| if x.is_finite() { x } else { f64::NAN };
     Ok(ReferenceRow {
-        verdict: Status::of(c.c_perf && o.ended.is_none(), o.ended.is_some(), false),
-        f_suit: c.f_suit,
-        f_perf: finite(c.f_perf),
-        f_ergo: c.f_ergo,
-        eps_p: finite(c.eps_p),
-        eps_r: finite(c.eps_r),
-        termination: o.ended.map(|e| e.reason.as_str().to_string()),
+        verdict: Status::of(
+            o.costs.c_perf && o.ended.is_none(),
+            o.ended.is_some(),
+            false,
+        ),
+        f_suit: o.costs.f_suit,
+        record: EvaluationRecord::of_outcome(&o),
         parameters: scenario.search.to_physical(&row.genome).to_vec(),
         ..row.clone()
     })
@@ -363,11 +354,13 @@ mod tests {
             bmi: 25.0,
             verdict,
             f_suit,
-            f_perf: 0.0,
-            f_ergo: f_suit,
-            eps_p: 0.01,
-            eps_r: 0.5,
-            termination: None,
+            record: EvaluationRecord {
+                f_perf: Some(0.0),
+                f_ergo: Some(f_suit),
+                eps_p: Some(0.01),
+                eps_r: Some(0.5),
+                ..EvaluationRecord::default()
+            },
             evaluations,
             parameters: vec![1.0; n],
             genome: vec![f_suit.fract(); n],

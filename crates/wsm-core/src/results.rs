@@ -40,8 +40,197 @@ impl Status {
     }
 }
 
-fn nan() -> f64 {
-    f64::NAN
+/// Declares [`EvaluationRecord`]: one line per measure (doc, name, type), from which the
+/// struct, its CSV columns and its cells are all derived, so that a new measure is one
+/// line here plus the line of [`EvaluationRecord::of_outcome`] that fills it.
+macro_rules! evaluation_record {
+    ($( $(#[doc = $doc:literal])* $name:ident : $ty:ty ),* $(,)?) => {
+        /// What one evaluation measured: costs, termination, belt contact, REBA and
+        /// simulated time. Every measure is an `Option`: `None` is "not measured" (the
+        /// activity ended before it could be, the evaluation failed, or the file was
+        /// written before the measure existed); JSON writes it `null`, CSV an empty cell.
+        ///
+        /// Embedded (`#[serde(flatten)]`) in every row that stores an evaluation: the
+        /// optimiser's metadata of an elite ([`crate::campaign::ActivityEvaluator`]),
+        /// [`MorphologyResult`] (`archive.json`, `archive.csv`),
+        /// [`crate::outputs::EvaluationRow`] (`evaluations.csv`) and
+        /// [`crate::reference::ReferenceRow`]; the CSV columns are
+        /// [`EvaluationRecord::COLUMNS`], in this order.
+        #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+        pub struct EvaluationRecord {
+            $( $(#[doc = $doc])* #[serde(default)] pub $name: $ty, )*
+        }
+
+        impl EvaluationRecord {
+            /// The CSV columns of the record, in field order.
+            pub const COLUMNS: &'static [&'static str] = &[$(stringify!($name)),*];
+
+            /// The CSV cells, in [`Self::COLUMNS`] order (empty when not measured; numbers
+            /// in Rust's shortest round-trip form).
+            pub fn cells(&self) -> Vec<String> {
+                vec![$(Measure::cell(&self.$name)),*]
+            }
+
+            /// Every measure by column name, in [`Self::COLUMNS`] order.
+            pub fn values(&self) -> Vec<(&'static str, Value<'_>)> {
+                vec![$((stringify!($name), Measure::value(&self.$name))),*]
+            }
+
+            /// The record of a CSV row: `cell(column)` gives the cell of a column (`None`
+            /// when the file has no such column: not measured). Errors with the column
+            /// whose cell does not parse.
+            pub fn from_cells<'c>(
+                mut cell: impl FnMut(&str) -> Option<&'c str>,
+            ) -> Result<Self, &'static str> {
+                Ok(EvaluationRecord {
+                    $($name: Measure::parse(cell(stringify!($name)).unwrap_or(""))
+                        .ok_or(stringify!($name))?,)*
+                })
+            }
+
+            /// Sets the measure `column` from `value` (a number column from a `Number`, a
+            /// text column from a `Text`); errors when there is no such column or the kind
+            /// differs.
+            pub fn set(&mut self, column: &str, value: Value<'_>) -> Result<(), String> {
+                match column {
+                    $(stringify!($name) => Measure::set(&mut self.$name, value)
+                        .ok_or_else(|| format!("`{column}` is a {} column", Measure::kind(&self.$name))),)*
+                    _ => Err(format!("no measure `{column}`")),
+                }
+            }
+        }
+    };
+}
+
+evaluation_record! {
+    /// f_perf (`None` when the activity ended early).
+    f_perf: Option<f64>,
+    /// f_ergo (mean normalised joint effort over the simulated steps).
+    f_ergo: Option<f64>,
+    /// ε_p [m] (`None` when no hold step was simulated).
+    eps_p: Option<f64>,
+    /// ε_r [deg].
+    eps_r: Option<f64>,
+    /// Early-termination reason (`fall`, `conveyor_collision`…), `None` when completed.
+    termination: Option<String>,
+    /// Simulated time [s].
+    simulated: Option<f64>,
+    /// How long the upper body or the tool touched the conveyor belt [s].
+    belt_contact_time: Option<f64>,
+    /// Largest normal force between the belt and the upper body or the tool [N].
+    belt_peak_force: Option<f64>,
+    /// Peak discrete REBA score of the sampled postures ([`crate::reba`]).
+    reba_peak: Option<f64>,
+    /// Time-weighted mean discrete REBA score.
+    reba_mean: Option<f64>,
+    /// Peak continuous REBA ([`crate::reba::assess_continuous`]).
+    reba_continuous_peak: Option<f64>,
+    /// Time-weighted mean continuous REBA.
+    reba_continuous_mean: Option<f64>,
+}
+
+impl EvaluationRecord {
+    /// The record of a simulated activity (non-finite values as `None`).
+    pub fn of_outcome(o: &crate::activity::evaluate::Outcome) -> Self {
+        let c = &o.costs;
+        EvaluationRecord {
+            f_perf: finite(c.f_perf),
+            f_ergo: finite(c.f_ergo),
+            eps_p: finite(c.eps_p),
+            eps_r: finite(c.eps_r),
+            termination: o.ended.as_ref().map(|e| e.reason.as_str().to_string()),
+            simulated: finite(o.simulated),
+            belt_contact_time: finite(o.belt_contact_time),
+            belt_peak_force: finite(o.belt_peak_force),
+            reba_peak: finite(o.reba.peak),
+            reba_mean: finite(o.reba.mean),
+            reba_continuous_peak: finite(o.reba.continuous_peak),
+            reba_continuous_mean: finite(o.reba.continuous_mean),
+        }
+    }
+
+    /// The REBA summary, NaN where not measured.
+    pub fn reba(&self) -> crate::reba::RebaSummary {
+        crate::reba::RebaSummary {
+            peak: nan(self.reba_peak),
+            mean: nan(self.reba_mean),
+            continuous_peak: nan(self.reba_continuous_peak),
+            continuous_mean: nan(self.reba_continuous_mean),
+        }
+    }
+}
+
+/// A measure as a value of its kind (what the Python bindings convert).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value<'a> {
+    /// A number column.
+    Number(Option<f64>),
+    /// A text column.
+    Text(Option<&'a str>),
+}
+
+/// The kinds of measure a record holds.
+trait Measure: Sized {
+    fn cell(&self) -> String;
+    fn parse(cell: &str) -> Option<Self>;
+    fn value(&self) -> Value<'_>;
+    fn set(&mut self, v: Value<'_>) -> Option<()>;
+    fn kind(&self) -> &'static str;
+}
+
+impl Measure for Option<f64> {
+    fn cell(&self) -> String {
+        self.map(|x| x.to_string()).unwrap_or_default()
+    }
+    /// Empty, and `NaN` (files written before measures were `Option`s), are `None`.
+    fn parse(cell: &str) -> Option<Self> {
+        if cell.is_empty() {
+            return Some(None);
+        }
+        let x: f64 = cell.parse().ok()?;
+        Some(finite(x))
+    }
+    fn value(&self) -> Value<'_> {
+        Value::Number(*self)
+    }
+    fn set(&mut self, v: Value<'_>) -> Option<()> {
+        let Value::Number(x) = v else { return None };
+        *self = x.and_then(finite);
+        Some(())
+    }
+    fn kind(&self) -> &'static str {
+        "number"
+    }
+}
+
+impl Measure for Option<String> {
+    fn cell(&self) -> String {
+        self.clone().unwrap_or_default()
+    }
+    fn parse(cell: &str) -> Option<Self> {
+        Some((!cell.is_empty()).then(|| cell.to_string()))
+    }
+    fn value(&self) -> Value<'_> {
+        Value::Text(self.as_deref())
+    }
+    fn set(&mut self, v: Value<'_>) -> Option<()> {
+        let Value::Text(x) = v else { return None };
+        *self = x.map(str::to_string);
+        Some(())
+    }
+    fn kind(&self) -> &'static str {
+        "text"
+    }
+}
+
+/// `Some(x)` when `x` is finite.
+pub fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// `x`, NaN when `None` (for plots and arrays).
+pub fn nan(x: Option<f64>) -> f64 {
+    x.unwrap_or(f64::NAN)
 }
 
 /// The best behaviour found for one morphology.
@@ -60,37 +249,11 @@ pub struct MorphologyResult {
     pub weight: Option<f64>,
     /// Outcome class.
     pub status: Status,
-    /// f_suit of the elite.
+    /// f_suit of the elite (NaN when not evaluated).
     pub f_suit: f64,
-    /// f_perf of the elite.
-    pub f_perf: f64,
-    /// f_ergo of the elite.
-    pub f_ergo: f64,
-    /// ε_p [m].
-    pub eps_p: f64,
-    /// ε_r [deg].
-    pub eps_r: f64,
-    /// Early-termination reason, if any (`fall`, `conveyor_collision`…).
-    pub termination: Option<String>,
-    /// How long the upper body or the tool touched the conveyor belt [s].
-    #[serde(default)]
-    pub belt_contact_time: f64,
-    /// Largest normal force between the belt and the upper body or the tool [N].
-    #[serde(default)]
-    pub belt_peak_force: f64,
-    /// Peak discrete REBA score of the elite's postures ([`crate::reba`]; NaN: not
-    /// evaluated, no sample, or an archive from before REBA was computed).
-    #[serde(default = "nan")]
-    pub reba_peak: f64,
-    /// Time-weighted mean discrete REBA score of the elite.
-    #[serde(default = "nan")]
-    pub reba_mean: f64,
-    /// Peak continuous REBA of the elite ([`crate::reba::assess_continuous`]).
-    #[serde(default = "nan")]
-    pub reba_continuous_peak: f64,
-    /// Time-weighted mean continuous REBA of the elite.
-    #[serde(default = "nan")]
-    pub reba_continuous_mean: f64,
+    /// What the elite's evaluation measured (all `None` when not evaluated).
+    #[serde(flatten)]
+    pub record: EvaluationRecord,
     /// The 10 optimised parameters in physical units (names: `parameter_names`).
     pub parameters: Vec<f64>,
     /// Evaluation index (1-based) at which this elite was found.

@@ -14,7 +14,7 @@ use pyo3::types::{PyDict, PyMapping, PyString};
 use wsm_core::campaign::{Campaign, CampaignConfig, RunRecord};
 use wsm_core::mtme::{AlgorithmConfig, CampaignOptions, LogRow};
 use wsm_core::outputs::{LOG_COLUMNS, OutputError, status_counts};
-use wsm_core::results::{CampaignResults, MorphologyResult, Status};
+use wsm_core::results::{CampaignResults, EvaluationRecord, MorphologyResult, Status, Value};
 use wsm_core::scenario::{Scenario, Search};
 
 use crate::args::{column, count, fixed_rows_out, object_array, rows_out, str_array, value_error};
@@ -484,23 +484,23 @@ fn search_of(results: &CampaignResults) -> Option<Search> {
 /// A number column of an archive: its attribute name and value.
 type FloatColumn = (&'static str, fn(&MorphologyResult) -> f64);
 
-/// The number columns of an archive, by attribute name.
-const FLOAT_COLUMNS: [FloatColumn; 14] = [
+/// The number columns of an archive besides the record's, by attribute name.
+const FLOAT_COLUMNS: [FloatColumn; 4] = [
     ("height", |m| m.height_m),
     ("bmi", |m| m.bmi),
     ("weight", |m| m.weight.unwrap_or(f64::NAN)),
     ("f_suit", |m| m.f_suit),
-    ("f_perf", |m| m.f_perf),
-    ("f_ergo", |m| m.f_ergo),
-    ("eps_p", |m| m.eps_p),
-    ("eps_r", |m| m.eps_r),
-    ("belt_contact_time", |m| m.belt_contact_time),
-    ("belt_peak_force", |m| m.belt_peak_force),
-    ("reba_peak", |m| m.reba_peak),
-    ("reba_mean", |m| m.reba_mean),
-    ("reba_continuous_peak", |m| m.reba_continuous_peak),
-    ("reba_continuous_mean", |m| m.reba_continuous_mean),
 ];
+
+/// The number columns of the evaluation record ([`EvaluationRecord::COLUMNS`]).
+fn record_number_columns() -> Vec<&'static str> {
+    EvaluationRecord::default()
+        .values()
+        .into_iter()
+        .filter(|(_, v)| matches!(v, Value::Number(_)))
+        .map(|(n, _)| n)
+        .collect()
+}
 
 /// The best behaviour found for each morphology of the grid (heights outer, BMIs
 /// inner), as numpy arrays of length `n` (the number of morphologies):
@@ -509,12 +509,11 @@ const FLOAT_COLUMNS: [FloatColumn; 14] = [
 ///   the workforce the morphology stands for; NaN without a reference population);
 /// * `status`: `"suitable"` (M_p+: C_perf met), `"inaccurate"` (completed without
 ///   C_perf), `"terminated"` (every behaviour tried ended early) or `"not_evaluated"`;
-/// * `f_suit`, `f_perf`, `f_ergo`, `eps_p` [m], `eps_r` [deg] of the elite (NaN when not
-///   evaluated; ∞ when not measured — a run directory stores both as `null`, read back
-///   as NaN); `belt_contact_time` [s], `belt_peak_force` [N] of the elite;
-/// * `reba_peak`, `reba_mean`, `reba_continuous_peak`, `reba_continuous_mean`: the
-///   elite's REBA summary (peak and time-weighted mean of the discrete and the
-///   continuous score; NaN when not evaluated or not measured);
+/// * `f_suit` of the elite (NaN when not evaluated), and every number of its evaluation
+///   record (`wsm_core::results::EvaluationRecord`): `f_perf`, `f_ergo`, `eps_p` [m],
+///   `eps_r` [deg], `simulated` [s], `belt_contact_time` [s], `belt_peak_force` [N],
+///   `reba_peak`, `reba_mean`, `reba_continuous_peak`, `reba_continuous_mean` (NaN when
+///   not evaluated or not measured);
 /// * `termination`: object array of the early-termination reason or `None`;
 /// * `parameters`: shape (n, 10), the elite's controller parameters in physical units
 ///   (`parameter_names`);
@@ -563,18 +562,26 @@ impl Archive {
     /// The number columns (`height`, `bmi`, `f_suit`, … `reba_continuous_mean`; see the class
     /// docs).
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (_, f) = FLOAT_COLUMNS
-            .iter()
-            .find(|(n, _)| *n == name)
-            .ok_or_else(|| {
-                PyAttributeError::new_err(format!("'Archive' object has no attribute '{name}'"))
-            })?;
-        Ok(column(py, &self.results.morphologies, f))
+        if let Some((_, f)) = FLOAT_COLUMNS.iter().find(|(n, _)| *n == name) {
+            return Ok(column(py, &self.results.morphologies, f));
+        }
+        if !record_number_columns().contains(&name) {
+            return Err(PyAttributeError::new_err(format!(
+                "'Archive' object has no attribute '{name}'"
+            )));
+        }
+        let measure =
+            |m: &MorphologyResult| match m.record.values().into_iter().find(|(n, _)| *n == name) {
+                Some((_, Value::Number(x))) => x.unwrap_or(f64::NAN),
+                _ => f64::NAN,
+            };
+        Ok(column(py, &self.results.morphologies, measure))
     }
 
     fn __dir__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
         let names = slf.py_super()?.call_method0("__dir__")?;
-        let columns: Vec<&str> = FLOAT_COLUMNS.iter().map(|(n, _)| *n).collect();
+        let mut columns: Vec<&str> = FLOAT_COLUMNS.iter().map(|(n, _)| *n).collect();
+        columns.extend(record_number_columns());
         names.call_method1("extend", (columns,))?;
         Ok(names)
     }
@@ -632,7 +639,7 @@ impl Archive {
             .results
             .morphologies
             .iter()
-            .map(|m| m.termination.as_deref())
+            .map(|m| m.record.termination.as_deref())
             .collect();
         object_array(py, &t)
     }
@@ -723,10 +730,10 @@ impl Archive {
         let py = slf.py();
         let cols = PyDict::new(py);
         // Every per-morphology column, then one column per parameter.
-        let fields = "height bmi status f_suit f_perf f_ergo eps_p eps_r termination \
-                      belt_contact_time belt_peak_force reba_peak reba_mean \
-                      reba_continuous_peak reba_continuous_mean found_at";
-        for name in fields.split_whitespace() {
+        let mut fields = vec!["height", "bmi", "status", "f_suit"];
+        fields.extend(EvaluationRecord::COLUMNS);
+        fields.push("found_at");
+        for name in fields {
             cols.set_item(name, slf.getattr(name)?)?;
         }
         let this = slf.get();

@@ -12,10 +12,10 @@ use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
 use wsm_core::activity::TimeSeries;
 use wsm_core::activity::evaluate::{Outcome, params_from_genome};
-use wsm_core::campaign::EvalMeta;
 use wsm_core::mtme::{Candidate, Evaluation, evaluate_safely};
 use wsm_core::recording::{EvaluateError, evaluate_and_record};
 use wsm_core::results::Status;
+use wsm_core::results::{EvaluationRecord, Value};
 
 use crate::args::{
     bool_vector, column, f64_rows, f64_vector, fixed_rows_out, i64_vector, object_array,
@@ -463,33 +463,24 @@ pub(crate) fn evaluate(
 }
 
 /// Names of the per-candidate columns of a [`BatchResult`] besides genomes, tasks, f_suit,
-/// feasible and status (what `Optimizer.tell(costs, feasible, metadata)` accepts).
-pub(crate) const METADATA: [&str; 14] = [
-    "f_perf",
-    "f_ergo",
-    "eps_p",
-    "eps_r",
-    "simulated",
-    "termination",
-    "error",
-    "belt_contact_time",
-    "belt_peak_force",
-    "reba_peak",
-    "reba_mean",
-    "reba_continuous_peak",
-    "reba_continuous_mean",
-    "secondary",
-];
+/// feasible and status (what `Optimizer.tell(costs, feasible, metadata)` accepts): the
+/// evaluation record's columns ([`EvaluationRecord::COLUMNS`]), then `error` and
+/// `secondary`.
+pub(crate) fn metadata_names() -> Vec<&'static str> {
+    let mut names = EvaluationRecord::COLUMNS.to_vec();
+    names.extend(["error", "secondary"]);
+    names
+}
 
 /// The evaluations of `n` candidates from columns: costs `f_suit` (non-finite: a failed
-/// evaluation), `feasible` flags, and the optional `metadata` columns ([`METADATA`]:
-/// f_perf, eps_p, eps_r, the REBA fields non-finite or missing = not measured; f_ergo,
-/// simulated, belt fields, secondary finite, default 0; termination, error str or None).
+/// evaluation), `feasible` flags, and the optional `metadata` columns ([`metadata_names`]:
+/// the record's numbers non-finite or missing = not measured, its text and `error` str or
+/// None; `secondary` finite, default 0).
 pub(crate) fn evaluations_of(
     f_suit: &Bound<'_, PyAny>,
     feasible: &Bound<'_, PyAny>,
     metadata: Option<&Bound<'_, PyDict>>,
-) -> PyResult<Vec<Evaluation<EvalMeta>>> {
+) -> PyResult<Vec<Evaluation<EvaluationRecord>>> {
     let cost = f64_vector(&require(f_suit, "float64", "f_suit")?, None, "f_suit", true)?;
     let n = cost.len();
     let feasible = bool_vector(&require(feasible, "bool", "feasible")?, n, "feasible")?;
@@ -499,18 +490,19 @@ pub(crate) fn evaluations_of(
             None => None,
         })
     };
+    let known = metadata_names();
     if let Some(d) = metadata {
         let mut unknown: Vec<String> = Vec::new();
         for k in d.keys() {
             let k: String = k.extract()?;
-            if !METADATA.contains(&k.as_str()) {
+            if !known.contains(&k.as_str()) {
                 unknown.push(k);
             }
         }
         if !unknown.is_empty() {
             return Err(value_error(format!(
                 "unknown metadata {unknown:?}; known: {}",
-                METADATA.join(", ")
+                known.join(", ")
             )));
         }
     }
@@ -526,42 +518,28 @@ pub(crate) fn evaluations_of(
             Some(v) => optional_strings(&v, n, name),
         }
     };
-    let measured = |x: f64| x.is_finite().then_some(x);
-    let (f_perf, eps_p, eps_r) = (
-        floats("f_perf", f64::INFINITY, true)?,
-        floats("eps_p", f64::INFINITY, true)?,
-        floats("eps_r", f64::INFINITY, true)?,
-    );
-    let (f_ergo, simulated) = (
-        floats("f_ergo", 0.0, false)?,
-        floats("simulated", 0.0, false)?,
-    );
-    let belt_time = floats("belt_contact_time", 0.0, false)?;
-    let belt_force = floats("belt_peak_force", 0.0, false)?;
-    let reba = [
-        floats("reba_peak", f64::NAN, true)?,
-        floats("reba_mean", f64::NAN, true)?,
-        floats("reba_continuous_peak", f64::NAN, true)?,
-        floats("reba_continuous_mean", f64::NAN, true)?,
-    ];
+    let mut records = vec![EvaluationRecord::default(); n];
+    for (name, kind) in EvaluationRecord::default().values() {
+        match kind {
+            Value::Number(_) => {
+                for (r, x) in records.iter_mut().zip(floats(name, f64::NAN, true)?) {
+                    r.set(name, Value::Number(Some(x))).map_err(value_error)?;
+                }
+            }
+            Value::Text(_) => {
+                for (r, x) in records.iter_mut().zip(strings(name)?) {
+                    r.set(name, Value::Text(x.as_deref()))
+                        .map_err(value_error)?;
+                }
+            }
+        }
+    }
     let secondary = floats("secondary", 0.0, false)?;
-    let (termination, error) = (strings("termination")?, strings("error")?);
-    Ok((0..n)
-        .map(|i| {
-            let meta = EvalMeta {
-                f_perf: measured(f_perf[i]),
-                f_ergo: f_ergo[i],
-                eps_p: measured(eps_p[i]),
-                eps_r: measured(eps_r[i]),
-                termination: termination[i].clone(),
-                simulated: simulated[i],
-                belt_contact_time: belt_time[i],
-                belt_peak_force: belt_force[i],
-                reba_peak: measured(reba[0][i]),
-                reba_mean: measured(reba[1][i]),
-                reba_continuous_peak: measured(reba[2][i]),
-                reba_continuous_mean: measured(reba[3][i]),
-            };
+    let error = strings("error")?;
+    Ok(records
+        .into_iter()
+        .enumerate()
+        .map(|(i, meta)| {
             let mut e = Evaluation::new(cost[i], feasible[i], meta).with_secondary(secondary[i]);
             e.error = error[i].clone();
             e
@@ -604,10 +582,11 @@ pub(crate) fn candidates(
 /// Columns (numpy arrays of length n): `genomes` (n, 10), `tasks`; `f_suit` the cost
 /// (failed evaluations — a panic, a non-finite cost — get the largest float and `error`
 /// set); `feasible` C_perf met and completed; `status` as `EvaluationResult.status`;
-/// `f_perf`, `eps_p` [m], `eps_r` [deg] (∞ when not measured); `f_ergo` (mean normalised
-/// joint effort); `simulated` [s] the simulated time; `belt_contact_time` [s],
-/// `belt_peak_force` [N]; `reba_peak`, `reba_mean`, `reba_continuous_peak`,
-/// `reba_continuous_mean` the REBA summary (NaN when not measured); `secondary` the
+/// the evaluation record's numbers (`wsm_core::results::EvaluationRecord`, NaN when not
+/// measured): `f_perf`, `f_ergo` (mean normalised joint effort), `eps_p` [m], `eps_r`
+/// [deg], `simulated` [s] the simulated time, `belt_contact_time` [s],
+/// `belt_peak_force` [N], `reba_peak`, `reba_mean`, `reba_continuous_peak`,
+/// `reba_continuous_mean` the REBA summary; `secondary` the
 /// tie-break cost among equal costs (minus the
 /// simulated time for the activity); `termination` the early-termination reason (`None`
 /// if completed) and `error` the failure message (`None` normally), object arrays.
@@ -618,63 +597,65 @@ pub(crate) fn candidates(
 #[pyclass(name = "BatchResult", module = "wsm", frozen)]
 pub struct BatchResult {
     pub(crate) candidates: Vec<Candidate>,
-    pub(crate) results: Vec<Evaluation<EvalMeta>>,
+    pub(crate) results: Vec<Evaluation<EvaluationRecord>>,
 }
 
-fn status_of(e: &Evaluation<EvalMeta>) -> Status {
+fn status_of(e: &Evaluation<EvaluationRecord>) -> Status {
     Status::of(e.feasible, e.meta.termination.is_some(), e.error.is_some())
 }
 
-/// A number column of a batch: its name and value (∞ for "not measured").
-type FloatColumn = (&'static str, fn(&Evaluation<EvalMeta>) -> f64);
-
-/// The number columns of a batch after `feasible`, in [`METADATA`] order.
-const FLOAT_COLUMNS: [FloatColumn; 12] = [
-    ("f_perf", |e| e.meta.f_perf.unwrap_or(f64::INFINITY)),
-    ("f_ergo", |e| e.meta.f_ergo),
-    ("eps_p", |e| e.meta.eps_p.unwrap_or(f64::INFINITY)),
-    ("eps_r", |e| e.meta.eps_r.unwrap_or(f64::INFINITY)),
-    ("simulated", |e| e.meta.simulated),
-    ("belt_contact_time", |e| e.meta.belt_contact_time),
-    ("belt_peak_force", |e| e.meta.belt_peak_force),
-    ("reba_peak", |e| e.meta.reba_peak.unwrap_or(f64::NAN)),
-    ("reba_mean", |e| e.meta.reba_mean.unwrap_or(f64::NAN)),
-    ("reba_continuous_peak", |e| {
-        e.meta.reba_continuous_peak.unwrap_or(f64::NAN)
-    }),
-    ("reba_continuous_mean", |e| {
-        e.meta.reba_continuous_mean.unwrap_or(f64::NAN)
-    }),
-    ("secondary", |e| e.secondary),
-];
-
-/// A text column of a batch (str or None per candidate).
-type TextColumn = (&'static str, fn(&Evaluation<EvalMeta>) -> Option<&str>);
-
-/// The text columns of a batch.
-const TEXT_COLUMNS: [TextColumn; 2] = [
-    ("termination", |e| e.meta.termination.as_deref()),
-    ("error", |e| e.error.as_deref()),
-];
+/// The value of metadata column `name` of `e` ([`metadata_names`]).
+fn column_value<'e>(e: &'e Evaluation<EvaluationRecord>, name: &str) -> Option<Value<'e>> {
+    match name {
+        "error" => Some(Value::Text(e.error.as_deref())),
+        "secondary" => Some(Value::Number(Some(e.secondary))),
+        _ => e
+            .meta
+            .values()
+            .into_iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v),
+    }
+}
 
 impl BatchResult {
-    /// The metadata column `name` ([`METADATA`]), if it is one.
+    /// The metadata column `name` ([`metadata_names`]), if it is one.
     fn column<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
-        if let Some((_, f)) = FLOAT_COLUMNS.iter().find(|(n, _)| *n == name) {
+        let number = match name {
+            "error" => false,
+            "secondary" => true,
+            _ => match EvaluationRecord::default()
+                .values()
+                .into_iter()
+                .find(|(n, _)| *n == name)
+            {
+                Some((_, v)) => matches!(v, Value::Number(_)),
+                None => return Ok(None),
+            },
+        };
+        if number {
+            let f = |e: &Evaluation<EvaluationRecord>| match column_value(e, name) {
+                Some(Value::Number(x)) => x.unwrap_or(f64::NAN),
+                _ => f64::NAN,
+            };
             return Ok(Some(column(py, &self.results, f).into_any()));
         }
-        if let Some((_, f)) = TEXT_COLUMNS.iter().find(|(n, _)| *n == name) {
-            let v: Vec<Option<&str>> = self.results.iter().map(f).collect();
-            return object_array(py, &v).map(Some);
-        }
-        Ok(None)
+        let v: Vec<Option<&str>> = self
+            .results
+            .iter()
+            .map(|e| match column_value(e, name) {
+                Some(Value::Text(x)) => x,
+                _ => None,
+            })
+            .collect();
+        object_array(py, &v).map(Some)
     }
 
-    /// The columns after `feasible`, by [`METADATA`] name (what [`evaluations_of`] reads
+    /// The columns after `feasible`, by [`metadata_names`] name (what [`evaluations_of`] reads
     /// back exactly).
     fn metadata<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for name in METADATA {
+        for name in metadata_names() {
             d.set_item(name, self.column(py, name)?)?;
         }
         Ok(d)
@@ -794,7 +775,7 @@ impl BatchResult {
 
     fn __dir__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
         let names = slf.py_super()?.call_method0("__dir__")?;
-        names.call_method1("extend", (METADATA,))?;
+        names.call_method1("extend", (metadata_names(),))?;
         Ok(names)
     }
 

@@ -84,7 +84,7 @@ fn colour_scale<'py>(py: Python<'py>, name: &str, n: usize) -> PyResult<Bound<'p
 #[pyfunction]
 #[pyo3(signature = (run_dir, out = None))]
 fn write_report(run_dir: std::path::PathBuf, out: Option<std::path::PathBuf>) -> PyResult<String> {
-    wsm_core::report::write_report(&run_dir, out.as_deref())
+    wsm_core::campaign::write_report(&run_dir, out.as_deref())
         .map(|p| p.to_string_lossy().to_string())
         .map_err(|e| value_error(e.to_string()))
 }
@@ -109,7 +109,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(write_report, m)?)?;
     m.add("PARAMETER_NAMES", wsm_core::wbc::OPTIMISED_NAMES.to_vec())?;
     m.add("ALGORITHMS", wsm_core::mtme::ALGORITHM_NAMES.to_vec())?;
-    m.add("METADATA", evaluation::METADATA.to_vec())?;
+    m.add("METADATA", evaluation::metadata_names())?;
     m.add(
         "QUATERNION_NORM_TOLERANCE",
         human::QUATERNION_NORM_TOLERANCE,

@@ -10,10 +10,11 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
 use rayon::prelude::*;
-use wsm_core::campaign::{Campaign, CampaignOptimizer, EvalMeta};
+use wsm_core::campaign::{Campaign, CampaignOptimizer};
 use wsm_core::mtme::{
     CampaignBatch, CampaignState, Candidate, Evaluation, Optimizer, evaluate_safely,
 };
+use wsm_core::results::EvaluationRecord;
 
 use crate::args::{rows_out, value_error};
 use crate::campaign::{Archive, PyCampaign, campaign_config, elite_genomes, log_dict};
@@ -96,7 +97,7 @@ impl PyOptimizer {
 
     /// Records `results` of the first `results.len()` pending candidates
     /// ([`CampaignState::record_results`]).
-    fn record(&mut self, results: Vec<Evaluation<EvalMeta>>) -> PyResult<TellReport> {
+    fn record(&mut self, results: Vec<Evaluation<EvaluationRecord>>) -> PyResult<TellReport> {
         let batch = CampaignBatch {
             candidates: std::mem::take(&mut self.pending),
             seeds: self.seeding,

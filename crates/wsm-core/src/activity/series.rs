@@ -43,3 +43,14 @@ pub struct TimeSeries {
     /// Names of the 21 bodies.
     pub body_names: Vec<String>,
 }
+
+impl TimeSeries {
+    /// The sampled postures (for [`crate::reba::reba_series`]).
+    pub fn postures(&self) -> crate::reba::Postures<'_> {
+        crate::reba::Postures {
+            dof_names: &self.dof_names,
+            q: &self.q,
+            back_flexion: &self.back_flexion,
+        }
+    }
+}

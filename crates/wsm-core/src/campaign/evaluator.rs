@@ -2,74 +2,10 @@
 //! scenario's population grid, a genome the ten normalised controller parameters, the
 //! cost f_suit and the feasibility C_perf.
 
-use mtme::{Evaluation, Evaluator};
-use serde::{Deserialize, Serialize};
-
 use crate::activity::evaluate::{EvalOptions, evaluate, params_from_genome};
+use crate::results::EvaluationRecord;
 use crate::scenario::Scenario;
-
-/// What an evaluation keeps besides its cost (an elite's metadata).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct EvalMeta {
-    /// f_perf (∞ for an early termination is stored as `None`).
-    pub f_perf: Option<f64>,
-    /// f_ergo (mean normalised joint effort over the simulated steps).
-    pub f_ergo: f64,
-    /// ε_p [m] (`None` when no hold step was simulated).
-    pub eps_p: Option<f64>,
-    /// ε_r [deg].
-    pub eps_r: Option<f64>,
-    /// Early-termination reason (`fall`, `tool_not_reached`…), `None` when completed.
-    pub termination: Option<String>,
-    /// Simulated time [s].
-    pub simulated: f64,
-    /// How long the upper body or the tool touched the conveyor belt [s].
-    #[serde(default)]
-    pub belt_contact_time: f64,
-    /// Largest normal force between the belt and the upper body or the tool [N].
-    #[serde(default)]
-    pub belt_peak_force: f64,
-    /// Peak discrete REBA score of the sampled postures ([`crate::reba`]; `None`: no
-    /// sample, or a checkpoint written before REBA was computed: read as NaN everywhere
-    /// else). `Option` rather than a NaN `f64`: JSON (checkpoints) has no NaN.
-    #[serde(default)]
-    pub reba_peak: Option<f64>,
-    /// Time-weighted mean discrete REBA score.
-    #[serde(default)]
-    pub reba_mean: Option<f64>,
-    /// Peak continuous REBA ([`crate::reba::assess_continuous`]).
-    #[serde(default)]
-    pub reba_continuous_peak: Option<f64>,
-    /// Time-weighted mean continuous REBA.
-    #[serde(default)]
-    pub reba_continuous_mean: Option<f64>,
-}
-
-impl EvalMeta {
-    /// The REBA summary, NaN where not measured.
-    pub fn reba(&self) -> crate::reba::RebaSummary {
-        let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
-        crate::reba::RebaSummary {
-            peak: nan(self.reba_peak),
-            mean: nan(self.reba_mean),
-            continuous_peak: nan(self.reba_continuous_peak),
-            continuous_mean: nan(self.reba_continuous_mean),
-        }
-    }
-
-    /// The same metadata with the REBA summary `r` (non-finite values as `None`).
-    pub fn with_reba(mut self, r: &crate::reba::RebaSummary) -> Self {
-        self.reba_peak = finite(r.peak);
-        self.reba_mean = finite(r.mean);
-        self.reba_continuous_peak = finite(r.continuous_peak);
-        self.reba_continuous_mean = finite(r.continuous_mean);
-        self
-    }
-}
-
-fn finite(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
-}
+use mtme::{Evaluation, Evaluator};
 
 /// The screw-driving activity of a scenario over its population grid.
 pub struct ActivityEvaluator {
@@ -111,7 +47,7 @@ impl ActivityEvaluator {
 }
 
 impl Evaluator for ActivityEvaluator {
-    type Meta = EvalMeta;
+    type Meta = EvaluationRecord;
 
     fn genome_dim(&self) -> usize {
         wbc::OPTIMISED_NAMES.len()
@@ -136,7 +72,7 @@ impl Evaluator for ActivityEvaluator {
         c
     }
 
-    fn evaluate(&self, genome: &[f64], task: usize) -> Evaluation<EvalMeta> {
+    fn evaluate(&self, genome: &[f64], task: usize) -> Evaluation<EvaluationRecord> {
         let params = params_from_genome(&self.scenario, genome);
         match evaluate(
             &self.scenario,
@@ -146,27 +82,12 @@ impl Evaluator for ActivityEvaluator {
         ) {
             // Early terminations all cost p1: the secondary cost prefers the behaviour that
             // kept going longest (it only orders evaluations of equal f_suit).
-            Ok(o) => {
-                let c = &o.costs;
-                let secondary = -o.simulated;
-                Evaluation::new(
-                    c.f_suit,
-                    c.c_perf && o.ended.is_none(),
-                    EvalMeta {
-                        f_perf: finite(c.f_perf),
-                        f_ergo: c.f_ergo,
-                        eps_p: finite(c.eps_p),
-                        eps_r: finite(c.eps_r),
-                        termination: o.ended.map(|e| e.reason.as_str().to_string()),
-                        simulated: o.simulated,
-                        belt_contact_time: o.belt_contact_time,
-                        belt_peak_force: o.belt_peak_force,
-                        ..EvalMeta::default()
-                    }
-                    .with_reba(&o.reba),
-                )
-                .with_secondary(secondary)
-            }
+            Ok(o) => Evaluation::new(
+                o.costs.f_suit,
+                o.costs.c_perf && o.ended.is_none(),
+                EvaluationRecord::of_outcome(&o),
+            )
+            .with_secondary(-o.simulated),
             Err(e) => Evaluation::failed(e),
         }
     }

@@ -28,7 +28,7 @@ use mtme::{
     AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, Candidate, LogRow, Optimizer,
 };
 
-pub use evaluator::{ActivityEvaluator, EvalMeta};
+pub use evaluator::ActivityEvaluator;
 pub use run_dir::{
     ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, RESOLVED_SCENARIO, RunRecord,
     RunWriter, read_run_dir, write_run_outputs,
@@ -37,12 +37,14 @@ pub use stop::StopRequest;
 
 use crate::activity::evaluate::params_from_genome;
 use crate::outputs;
-use crate::results::{CampaignResults, CurvePoint, Grid, MorphologyResult, Status, Workforce};
+use crate::results::{
+    CampaignResults, CurvePoint, EvaluationRecord, Grid, MorphologyResult, Status, Workforce,
+};
 use crate::scenario::Scenario;
 use run_dir::write_archive_outputs;
 
 /// The optimiser type of a campaign.
-pub type CampaignOptimizer = AnyOptimizer<EvalMeta>;
+pub type CampaignOptimizer = AnyOptimizer<EvaluationRecord>;
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -489,12 +491,11 @@ pub fn results(campaign: &Campaign) -> CampaignResults {
 pub fn results_of(
     ev: &ActivityEvaluator,
     algorithm: &str,
-    archive: &mtme::Archive<EvalMeta>,
+    archive: &mtme::Archive<EvaluationRecord>,
     log: &[LogRow],
 ) -> CampaignResults {
     let s = ev.scenario();
     let weights = s.population.weights();
-    let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
     let morphologies: Vec<MorphologyResult> = ev
         .morphologies()
         .iter()
@@ -507,17 +508,7 @@ pub fn results_of(
                 weight: weights.as_ref().map(|w| w[task]),
                 status: Status::NotEvaluated,
                 f_suit: f64::NAN,
-                f_perf: f64::NAN,
-                f_ergo: f64::NAN,
-                eps_p: f64::NAN,
-                eps_r: f64::NAN,
-                termination: None,
-                belt_contact_time: f64::NAN,
-                belt_peak_force: f64::NAN,
-                reba_peak: f64::NAN,
-                reba_mean: f64::NAN,
-                reba_continuous_peak: f64::NAN,
-                reba_continuous_mean: f64::NAN,
+                record: EvaluationRecord::default(),
                 parameters: vec![f64::NAN; wbc::OPTIMISED_NAMES.len()],
                 found_at: 0,
             },
@@ -528,21 +519,14 @@ pub fn results_of(
                 weight: weights.as_ref().map(|w| w[task]),
                 status: Status::of(e.feasible, e.meta.termination.is_some(), e.error.is_some()),
                 f_suit: e.cost,
-                f_perf: e.meta.f_perf.unwrap_or(f64::INFINITY),
-                f_ergo: e.meta.f_ergo,
-                eps_p: e.meta.eps_p.unwrap_or(f64::INFINITY),
-                eps_r: e.meta.eps_r.unwrap_or(f64::INFINITY),
-                termination: e
-                    .meta
-                    .termination
-                    .clone()
-                    .or_else(|| e.error.clone().map(|_| "numerical".to_string())),
-                belt_contact_time: e.meta.belt_contact_time,
-                belt_peak_force: e.meta.belt_peak_force,
-                reba_peak: nan(e.meta.reba_peak),
-                reba_mean: nan(e.meta.reba_mean),
-                reba_continuous_peak: nan(e.meta.reba_continuous_peak),
-                reba_continuous_mean: nan(e.meta.reba_continuous_mean),
+                record: EvaluationRecord {
+                    termination: e
+                        .meta
+                        .termination
+                        .clone()
+                        .or_else(|| e.error.clone().map(|_| "numerical".to_string())),
+                    ..e.meta.clone()
+                },
                 parameters: s.search.to_physical(&e.genome).to_vec(),
                 found_at: e.found_at,
             },
@@ -714,4 +698,42 @@ fn record_best(
         .map_err(|e| e.to_string())?
         .series
         .ok_or_else(|| "the evaluation kept no time series".to_string())
+}
+
+/// Writes the report of run directory `dir` (its archive, scenario and checkpoint) to
+/// `out` (default `dir/report.html`; [`crate::report::write_report_of`]).
+pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, outputs::OutputError> {
+    let run = read_run_dir(dir)?;
+    let toml = run.scenario_toml.ok_or_else(|| {
+        outputs::OutputError::Invalid(format!(
+            "{}: no {RESOLVED_SCENARIO} (not a run directory?)",
+            dir.display()
+        ))
+    })?;
+    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
+        .map_err(|e| outputs::OutputError::Invalid(format!("{}: {e}", dir.display())))?;
+    let progress = match &run.checkpoint {
+        Some(c) => crate::report::Progress {
+            evaluations: c.evaluations,
+            budget: Some(c.budget),
+            finished: c.finished,
+        },
+        None => crate::report::Progress {
+            evaluations: run.results.curve.last().map_or(0, |p| p.evaluations),
+            budget: None,
+            finished: false,
+        },
+    };
+    crate::report::write_report_of(&run.results, &scenario, progress, dir, out)
+}
+
+/// The comparison of run directories `a` and `b` as one HTML page written to `out`
+/// ([`crate::report::write_comparison_of`]).
+pub fn write_comparison_report(
+    a: &Path,
+    b: &Path,
+    out: &Path,
+) -> Result<PathBuf, outputs::OutputError> {
+    let (ra, rb) = (read_run_dir(a)?.results, read_run_dir(b)?.results);
+    crate::report::write_comparison_of((a, &ra), (b, &rb), out)
 }

@@ -8,9 +8,9 @@ use std::sync::Arc;
 use indicatif::ProgressBar;
 use mtme::{BatchReport, CampaignObserver, LogRow};
 
-use super::{ActivityEvaluator, CampaignOptimizer, EvalMeta, StopRequest, results_of};
+use super::{ActivityEvaluator, CampaignOptimizer, StopRequest, results_of};
 use crate::outputs::{self, EvaluationRow};
-use crate::results::{CampaignResults, Status};
+use crate::results::{CampaignResults, EvaluationRecord, Status};
 
 /// The scenario as run (written first; `--resume` reads it).
 pub const RESOLVED_SCENARIO: &str = "resolved_scenario.toml";
@@ -190,7 +190,7 @@ pub fn read_run_dir(dir: &Path) -> Result<RunRecord, outputs::OutputError> {
 /// The rows of `evaluations.csv` for one batch.
 pub fn evaluation_rows(
     ev: &ActivityEvaluator,
-    batch: &BatchReport<'_, EvalMeta>,
+    batch: &BatchReport<'_, EvaluationRecord>,
 ) -> Vec<EvaluationRow> {
     let first = batch.row.evaluations - batch.candidates.len() as u64;
     let s = ev.scenario();
@@ -201,7 +201,6 @@ pub fn evaluation_rows(
         .enumerate()
         .map(|(i, (c, r))| {
             let m = &ev.morphologies()[c.task];
-            let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
             let failed = r.is_error();
             EvaluationRow {
                 evaluation: first + i as u64 + 1,
@@ -211,18 +210,7 @@ pub fn evaluation_rows(
                 bmi: m.bmi,
                 status: Status::of(r.feasible && !failed, r.meta.termination.is_some(), failed),
                 f_suit: if failed { mtme::WORST_COST } else { r.cost },
-                f_perf: nan(r.meta.f_perf),
-                f_ergo: r.meta.f_ergo,
-                eps_p: nan(r.meta.eps_p),
-                eps_r: nan(r.meta.eps_r),
-                termination: r.meta.termination.clone(),
-                simulated: r.meta.simulated,
-                belt_contact_time: r.meta.belt_contact_time,
-                belt_peak_force: r.meta.belt_peak_force,
-                reba_peak: nan(r.meta.reba_peak),
-                reba_mean: nan(r.meta.reba_mean),
-                reba_continuous_peak: nan(r.meta.reba_continuous_peak),
-                reba_continuous_mean: nan(r.meta.reba_continuous_mean),
+                record: r.meta.clone(),
                 error: r.error.clone(),
                 parameters: s.search.to_physical(&c.genome).to_vec(),
             }
@@ -290,8 +278,8 @@ impl<'a> RunWriter<'a> {
     }
 }
 
-impl CampaignObserver<EvalMeta> for RunWriter<'_> {
-    fn on_batch(&mut self, batch: &BatchReport<'_, EvalMeta>) -> ControlFlow<()> {
+impl CampaignObserver<EvaluationRecord> for RunWriter<'_> {
+    fn on_batch(&mut self, batch: &BatchReport<'_, EvaluationRecord>) -> ControlFlow<()> {
         self.pending.extend(evaluation_rows(self.evaluator, batch));
         let path = self.dir.join(EVALUATIONS);
         match outputs::append_evaluations(&path, &self.parameter_names, &self.pending) {

@@ -1,8 +1,8 @@
 //! The archive as CSV and JSON, and the evaluation log as CSV.
 //!
 //! JSON holds the whole [`CampaignResults`] (curve included). JSON has no NaN or
-//! infinity: serde_json writes them as `null`, and [`read_archive_json`] reads a `null`
-//! number back as NaN (so an infinite value comes back as NaN).
+//! infinity: serde_json writes them as `null`; [`read_archive_json`] reads a `null`
+//! measure as `None` (not measured) and another `null` number as NaN.
 
 use std::path::Path;
 
@@ -10,37 +10,17 @@ use serde::Deserialize;
 
 use super::atomic::write_atomic;
 use super::error::OutputError;
-use crate::results::{CampaignResults, CurvePoint, MorphologyResult, Status};
+use crate::results::{CampaignResults, CurvePoint, EvaluationRecord, MorphologyResult, Status};
 
-/// Writes one CSV row per morphology: `height_m, bmi, sex, weight` (share of the
-/// workforce, empty without a reference population), `status, f_suit, f_perf, f_ergo,
-/// eps_p, eps_r, termination` (empty when none), `belt_contact_time, belt_peak_force`,
-/// one column per parameter named by
-/// `parameter_names` (physical units), `found_at`, then `reba_peak, reba_mean,
-/// reba_continuous_peak, reba_continuous_mean` (empty when not measured). Floats are
+/// Writes one CSV row per morphology ([`archive_columns`]): `height_m, bmi, sex, weight`
+/// (share of the workforce, empty without a reference population), `status, f_suit`, the
+/// elite's record ([`EvaluationRecord::COLUMNS`], empty where not measured), one column
+/// per parameter named by `parameter_names` (physical units), then `found_at`. Floats are
 /// written in Rust's shortest round-trip form, so they parse back to the same values.
 pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), OutputError> {
     let n_par = results.parameter_names.len();
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header: Vec<&str> = vec![
-        "height_m",
-        "bmi",
-        "sex",
-        "weight",
-        "status",
-        "f_suit",
-        "f_perf",
-        "f_ergo",
-        "eps_p",
-        "eps_r",
-        "termination",
-        "belt_contact_time",
-        "belt_peak_force",
-    ];
-    header.extend(results.parameter_names.iter().map(String::as_str));
-    header.push("found_at");
-    header.extend(ARCHIVE_REBA_COLUMNS);
-    w.write_record(&header)?;
+    w.write_record(archive_columns(&results.parameter_names))?;
     for (i, m) in results.morphologies.iter().enumerate() {
         if m.parameters.len() != n_par {
             return Err(OutputError::Invalid(format!(
@@ -52,44 +32,27 @@ pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), O
         row.push(sex_name(m.sex).to_string());
         row.push(m.weight.map(|w| w.to_string()).unwrap_or_default());
         row.push(m.status.as_str().to_string());
-        row.extend(
-            [m.f_suit, m.f_perf, m.f_ergo, m.eps_p, m.eps_r]
-                .iter()
-                .map(f64::to_string),
+        row.push(
+            crate::results::finite(m.f_suit)
+                .map(|x| x.to_string())
+                .unwrap_or_default(),
         );
-        row.push(m.termination.clone().unwrap_or_default());
-        row.push(m.belt_contact_time.to_string());
-        row.push(m.belt_peak_force.to_string());
+        row.extend(m.record.cells());
         row.extend(m.parameters.iter().map(f64::to_string));
         row.push(m.found_at.to_string());
-        let opt = |x: f64| {
-            if x.is_finite() {
-                x.to_string()
-            } else {
-                String::new()
-            }
-        };
-        row.extend(
-            [
-                m.reba_peak,
-                m.reba_mean,
-                m.reba_continuous_peak,
-                m.reba_continuous_mean,
-            ]
-            .map(opt),
-        );
         w.write_record(&row)?;
     }
     write_atomic(path, &finish(w)?)
 }
 
-/// The last columns of `archive.csv`: the elite's REBA summary.
-pub const ARCHIVE_REBA_COLUMNS: [&str; 4] = [
-    "reba_peak",
-    "reba_mean",
-    "reba_continuous_peak",
-    "reba_continuous_mean",
-];
+/// The header of `archive.csv` for the parameters `parameter_names`.
+pub fn archive_columns(parameter_names: &[String]) -> Vec<&str> {
+    let mut h = vec!["height_m", "bmi", "sex", "weight", "status", "f_suit"];
+    h.extend(EvaluationRecord::COLUMNS);
+    h.extend(parameter_names.iter().map(String::as_str));
+    h.push("found_at");
+    h
+}
 
 /// Writes the whole `results` as pretty JSON (what [`read_archive_json`] reads).
 pub fn write_archive_json(results: &CampaignResults, path: &Path) -> Result<(), OutputError> {
@@ -263,23 +226,8 @@ struct RawMorphology {
     weight: Option<f64>,
     status: Status,
     f_suit: Option<f64>,
-    f_perf: Option<f64>,
-    f_ergo: Option<f64>,
-    eps_p: Option<f64>,
-    eps_r: Option<f64>,
-    termination: Option<String>,
-    #[serde(default)]
-    belt_contact_time: Option<f64>,
-    #[serde(default)]
-    belt_peak_force: Option<f64>,
-    #[serde(default)]
-    reba_peak: Option<f64>,
-    #[serde(default)]
-    reba_mean: Option<f64>,
-    #[serde(default)]
-    reba_continuous_peak: Option<f64>,
-    #[serde(default)]
-    reba_continuous_mean: Option<f64>,
+    #[serde(flatten)]
+    record: EvaluationRecord,
     parameters: Vec<Option<f64>>,
     found_at: u64,
 }
@@ -309,17 +257,7 @@ impl From<RawResults> for CampaignResults {
                     weight: m.weight,
                     status: m.status,
                     f_suit: num(m.f_suit),
-                    f_perf: num(m.f_perf),
-                    f_ergo: num(m.f_ergo),
-                    eps_p: num(m.eps_p),
-                    eps_r: num(m.eps_r),
-                    termination: m.termination,
-                    belt_contact_time: num(m.belt_contact_time),
-                    belt_peak_force: num(m.belt_peak_force),
-                    reba_peak: num(m.reba_peak),
-                    reba_mean: num(m.reba_mean),
-                    reba_continuous_peak: num(m.reba_continuous_peak),
-                    reba_continuous_mean: num(m.reba_continuous_mean),
+                    record: m.record,
                     parameters: nums(m.parameters),
                     found_at: m.found_at,
                 })

@@ -158,8 +158,10 @@ fn panel_summary(a: &CampaignResults, b: &CampaignResults) -> Result<String, Out
         r.morphologies
             .iter()
             .enumerate()
-            .filter(|(i, m)| in_plus(m) && m.f_ergo.is_finite() && keep(*i))
-            .map(|(_, m)| m.f_ergo)
+            .filter(|(i, m)| {
+                in_plus(m) && crate::results::nan(m.record.f_ergo).is_finite() && keep(*i)
+            })
+            .map(|(_, m)| crate::results::nan(m.record.f_ergo))
             .collect()
     };
     let stat = |v: &[f64]| match mean_sd(v) {
@@ -236,7 +238,9 @@ fn draw_difference<DB: DrawingBackend>(
     let max_diff = pairs
         .iter()
         .filter(|(x, y)| in_plus(x) && in_plus(y))
-        .map(|(x, y)| (y.f_ergo - x.f_ergo).abs())
+        .map(|(x, y)| {
+            (crate::results::nan(y.record.f_ergo) - crate::results::nan(x.record.f_ergo)).abs()
+        })
         .filter(|d| d.is_finite())
         .fold(0.0, f64::max);
     let m = if max_diff > 0.0 { max_diff } else { 1.0 };
@@ -249,7 +253,13 @@ fn draw_difference<DB: DrawingBackend>(
         {
             (color::NOT_EVALUATED, None)
         } else if in_plus(x) && in_plus(y) {
-            (diverging((y.f_ergo - x.f_ergo) / m), None)
+            (
+                diverging(
+                    (crate::results::nan(y.record.f_ergo) - crate::results::nan(x.record.f_ergo))
+                        / m,
+                ),
+                None,
+            )
         } else if in_plus(x) {
             lost += 1;
             (LOST, Some("−"))

@@ -7,10 +7,12 @@
 //! the file back to the rows of its checkpoint ([`truncate_evaluations`]) and then appends
 //! again the same rows it regenerates, so the file matches the archive exactly.
 //!
-//! Columns: [`EVALUATION_COLUMNS`], one per optimised parameter, then [`REBA_COLUMNS`].
-//! A log written before REBA was computed (no [`REBA_COLUMNS`]) still reads (REBA NaN),
-//! and the first append to it rewrites it with the REBA columns (its rows NaN there), so
-//! that a run directory of an older binary resumes into one consistent file.
+//! Columns ([`evaluation_columns`]): [`EVALUATION_COLUMNS`], the evaluation's record
+//! ([`EvaluationRecord::COLUMNS`], empty cells where not measured), `error`, then one per
+//! optimised parameter. Columns are read by name: a log of an older binary (another
+//! order, `NaN` for not measured, measures it did not have) still reads, and the first
+//! append to it rewrites it in today's layout, so that a run directory of an older binary
+//! resumes into one consistent file.
 
 use std::fs::OpenOptions;
 use std::io::Write;
@@ -20,10 +22,10 @@ use serde::{Deserialize, Serialize};
 
 use super::atomic::write_atomic;
 use super::error::OutputError;
-use crate::results::Status;
+use crate::results::{EvaluationRecord, Status};
 
-/// The columns before the parameters (whose names follow, then nothing).
-pub const EVALUATION_COLUMNS: [&str; 16] = [
+/// The columns before the evaluation's record.
+pub const EVALUATION_COLUMNS: [&str; 7] = [
     "evaluation",
     "batch",
     "task",
@@ -31,24 +33,6 @@ pub const EVALUATION_COLUMNS: [&str; 16] = [
     "bmi",
     "status",
     "f_suit",
-    "f_perf",
-    "f_ergo",
-    "eps_p",
-    "eps_r",
-    "termination",
-    "simulated",
-    "belt_contact_time",
-    "belt_peak_force",
-    "error",
-];
-
-/// The columns after the parameters: the REBA summary of the evaluation
-/// ([`crate::reba::RebaSummary`]; NaN when not measured).
-pub const REBA_COLUMNS: [&str; 4] = [
-    "reba_peak",
-    "reba_mean",
-    "reba_continuous_peak",
-    "reba_continuous_mean",
 ];
 
 /// One evaluation of a campaign.
@@ -68,40 +52,21 @@ pub struct EvaluationRow {
     pub status: Status,
     /// f_suit (the optimised cost).
     pub f_suit: f64,
-    /// f_perf (NaN when the activity ended early).
-    pub f_perf: f64,
-    /// f_ergo.
-    pub f_ergo: f64,
-    /// ε_p [m] (NaN when never on a hole).
-    pub eps_p: f64,
-    /// ε_r [deg].
-    pub eps_r: f64,
-    /// Early-termination reason, if any.
-    pub termination: Option<String>,
-    /// Simulated time [s].
-    pub simulated: f64,
-    /// How long the upper body or the tool touched the belt [s].
-    pub belt_contact_time: f64,
-    /// Largest belt contact force [N].
-    pub belt_peak_force: f64,
-    /// Peak discrete REBA score (NaN: no sample, or a log from before REBA).
-    pub reba_peak: f64,
-    /// Time-weighted mean discrete REBA score.
-    pub reba_mean: f64,
-    /// Peak continuous REBA.
-    pub reba_continuous_peak: f64,
-    /// Time-weighted mean continuous REBA.
-    pub reba_continuous_mean: f64,
+    /// What the evaluation measured.
+    #[serde(flatten)]
+    pub record: EvaluationRecord,
     /// Why the evaluation failed (panic, non-finite cost), if it did.
     pub error: Option<String>,
     /// The optimised parameters in physical units.
     pub parameters: Vec<f64>,
 }
 
-fn header(parameter_names: &[String]) -> Vec<&str> {
+/// The header of an `evaluations.csv` whose parameters are `parameter_names`.
+pub fn evaluation_columns(parameter_names: &[String]) -> Vec<&str> {
     let mut h: Vec<&str> = EVALUATION_COLUMNS.to_vec();
+    h.extend(EvaluationRecord::COLUMNS);
+    h.push("error");
     h.extend(parameter_names.iter().map(String::as_str));
-    h.extend(REBA_COLUMNS);
     h
 }
 
@@ -117,57 +82,17 @@ fn existing_header(path: &Path) -> Result<Option<csv::StringRecord>, OutputError
     Ok((!h.is_empty()).then_some(h))
 }
 
-/// Rewrites (atomically) a log written before REBA was computed with the
-/// [`REBA_COLUMNS`] appended, `NaN` in its rows; its other cells are kept as they are.
-/// A last line without its newline (a cut write) is dropped.
-fn add_reba_columns(path: &Path) -> Result<(), OutputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
-    let complete = text.rfind('\n').map_or("", |i| &text[..=i]);
-    let mut reader = csv::Reader::from_reader(complete.as_bytes());
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut h = reader.headers()?.clone();
-    h.extend(REBA_COLUMNS);
-    w.write_record(&h)?;
-    for record in reader.records() {
-        let mut r = record?;
-        r.extend(REBA_COLUMNS.map(|_| "NaN"));
-        w.write_record(&r)?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| OutputError::Csv(csv::Error::from(e.into_error())))?;
-    write_atomic(path, &bytes)
-}
-
-/// Appends `rows` to the log at `path` (created with its header when missing), in one
-/// write followed by `fsync`. A log without the [`REBA_COLUMNS`] (an older binary's) is
-/// first rewritten with them; one whose header is neither is refused.
-pub fn append_evaluations(
-    path: &Path,
+/// The CSV bytes of `rows` (with the header when `header`).
+fn csv_bytes(
     parameter_names: &[String],
     rows: &[EvaluationRow],
-) -> Result<(), OutputError> {
-    mtme::atomic::check_destination(path).map_err(|e| OutputError::Invalid(e.to_string()))?;
-    let existing = existing_header(path)?;
-    if let Some(h) = &existing {
-        let want = header(parameter_names);
-        let old = &want[..want.len() - REBA_COLUMNS.len()];
-        if h.iter().eq(old.iter().copied()) {
-            add_reba_columns(path)?;
-        } else if h.iter().ne(want.iter().copied()) {
-            return Err(OutputError::Invalid(format!(
-                "{}: not this campaign's evaluation log (header `{}`)",
-                path.display(),
-                h.iter().collect::<Vec<_>>().join(",")
-            )));
-        }
-    }
-    let exists = existing.is_some();
+    header: bool,
+) -> Result<Vec<u8>, OutputError> {
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
         .from_writer(Vec::new());
-    if !exists {
-        w.write_record(header(parameter_names))?;
+    if header {
+        w.write_record(evaluation_columns(parameter_names))?;
     }
     for r in rows {
         if r.parameters.len() != parameter_names.len() {
@@ -185,26 +110,55 @@ pub fn append_evaluations(
             r.height_m.to_string(),
             r.bmi.to_string(),
             r.status.as_str().to_string(),
+            r.f_suit.to_string(),
         ];
-        cells.extend([r.f_suit, r.f_perf, r.f_ergo, r.eps_p, r.eps_r].map(|x| x.to_string()));
-        cells.push(r.termination.clone().unwrap_or_default());
-        cells.extend([r.simulated, r.belt_contact_time, r.belt_peak_force].map(|x| x.to_string()));
+        cells.extend(r.record.cells());
         cells.push(r.error.clone().unwrap_or_default());
         cells.extend(r.parameters.iter().map(f64::to_string));
-        cells.extend(
-            [
-                r.reba_peak,
-                r.reba_mean,
-                r.reba_continuous_peak,
-                r.reba_continuous_mean,
-            ]
-            .map(|x| x.to_string()),
-        );
         w.write_record(&cells)?;
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| OutputError::Csv(csv::Error::from(e.into_error())))?;
+    w.into_inner()
+        .map_err(|e| OutputError::Csv(csv::Error::from(e.into_error())))
+}
+
+/// Appends `rows` to the log at `path` (created with its header when missing), in one
+/// write followed by `fsync`. A log in another layout (an older binary's) is first
+/// rewritten in today's layout; one that is not this campaign's is refused.
+pub fn append_evaluations(
+    path: &Path,
+    parameter_names: &[String],
+    rows: &[EvaluationRow],
+) -> Result<(), OutputError> {
+    mtme::atomic::check_destination(path).map_err(|e| OutputError::Invalid(e.to_string()))?;
+    let existing = existing_header(path)?;
+    if let Some(h) = &existing {
+        let want = evaluation_columns(parameter_names);
+        if h.iter().ne(want.iter().copied()) {
+            let known = |c: &str| want.contains(&c);
+            let params_of = |h: &csv::StringRecord| {
+                let first = h
+                    .iter()
+                    .position(|c| c == "error")
+                    .map_or(h.len(), |i| i + 1);
+                h.iter()
+                    .skip(first)
+                    .filter(|c| !EvaluationRecord::COLUMNS.contains(c))
+                    .map(str::to_string)
+                    .collect::<Vec<_>>()
+            };
+            if !h.iter().all(known) || params_of(h) != parameter_names {
+                return Err(OutputError::Invalid(format!(
+                    "{}: not this campaign's evaluation log (header `{}`)",
+                    path.display(),
+                    h.iter().collect::<Vec<_>>().join(",")
+                )));
+            }
+            // An older binary's layout: rewritten in today's, read by column name.
+            let old = read_evaluations_csv(path)?;
+            write_atomic(path, &csv_bytes(parameter_names, &old, true)?)?;
+        }
+    }
+    let bytes = csv_bytes(parameter_names, rows, existing.is_none())?;
     let mut file = OpenOptions::new()
         .create(true)
         .append(true)
@@ -249,8 +203,9 @@ pub fn truncate_evaluations(path: &Path, n: u64) -> Result<(), OutputError> {
 }
 
 /// Reads an `evaluations.csv`; a last line without its newline (a cut write) is ignored.
-/// A log without the [`REBA_COLUMNS`] (written before REBA was computed) reads with NaN
-/// REBA values; an empty REBA cell is NaN too.
+/// Columns are found by name, so a log of an older binary reads too: a measure it did not
+/// have, an empty cell and `NaN` are all "not measured". The parameters are the columns
+/// after `error` that are not measures.
 pub fn read_evaluations_csv(path: &Path) -> Result<Vec<EvaluationRow>, OutputError> {
     let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
     let complete = match text.rfind('\n') {
@@ -259,20 +214,23 @@ pub fn read_evaluations_csv(path: &Path) -> Result<Vec<EvaluationRow>, OutputErr
     };
     let mut reader = csv::Reader::from_reader(complete.as_bytes());
     let headers = reader.headers()?.clone();
-    let n_base = EVALUATION_COLUMNS.len();
-    if headers.len() < n_base || headers.iter().take(n_base).ne(EVALUATION_COLUMNS) {
-        return Err(OutputError::Invalid(format!(
+    let not_a_log = || {
+        OutputError::Invalid(format!(
             "{}: not an evaluation log (header `{}`)",
             path.display(),
             headers.iter().collect::<Vec<_>>().join(",")
-        )));
-    }
-    let with_reba = headers.len() >= n_base + REBA_COLUMNS.len()
-        && headers
-            .iter()
-            .skip(headers.len() - REBA_COLUMNS.len())
-            .eq(REBA_COLUMNS);
-    let n_params = headers.len() - n_base - if with_reba { REBA_COLUMNS.len() } else { 0 };
+        ))
+    };
+    let index = |name: &str| headers.iter().position(|c| c == name);
+    let prefix: Vec<usize> = EVALUATION_COLUMNS
+        .iter()
+        .map(|c| index(c))
+        .collect::<Option<_>>()
+        .ok_or_else(not_a_log)?;
+    let error = index("error").ok_or_else(not_a_log)?;
+    let params: Vec<usize> = (error + 1..headers.len())
+        .filter(|&k| !EvaluationRecord::COLUMNS.contains(&&headers[k]))
+        .collect();
     let bad = |line: u64, what: &str, cell: &str| {
         OutputError::Invalid(format!(
             "{}:{line}: `{cell}` is not a valid {what}",
@@ -283,53 +241,34 @@ pub fn read_evaluations_csv(path: &Path) -> Result<Vec<EvaluationRow>, OutputErr
     for record in reader.records() {
         let r = record?;
         let line = r.position().map_or(0, |p| p.line());
+        let cell = |k: usize| r.get(k).unwrap_or("");
         let num = |k: usize| -> Result<f64, OutputError> {
-            r[k].parse::<f64>()
-                .map_err(|_| bad(line, EVALUATION_COLUMNS[k.min(n_base - 1)], &r[k]))
+            cell(k)
+                .parse::<f64>()
+                .map_err(|_| bad(line, &headers[k], cell(k)))
         };
-        let int = |k: usize| -> Result<u64, OutputError> {
-            r[k].parse::<u64>()
-                .map_err(|_| bad(line, EVALUATION_COLUMNS[k], &r[k]))
+        let int = |i: usize| -> Result<u64, OutputError> {
+            let k = prefix[i];
+            cell(k)
+                .parse::<u64>()
+                .map_err(|_| bad(line, &headers[k], cell(k)))
         };
-        let text = |k: usize| (!r[k].is_empty()).then(|| r[k].to_string());
-        let reba = |k: usize| -> Result<f64, OutputError> {
-            if !with_reba {
-                return Ok(f64::NAN);
-            }
-            let i = n_base + n_params + k;
-            let cell = r.get(i).unwrap_or("");
-            if cell.is_empty() {
-                return Ok(f64::NAN);
-            }
-            cell.parse::<f64>()
-                .map_err(|_| bad(line, REBA_COLUMNS[k], cell))
-        };
-        let status: Status = serde_json::from_value(serde_json::Value::String(r[5].to_string()))
-            .map_err(|_| bad(line, "status", &r[5]))?;
+        let status: Status =
+            serde_json::from_value(serde_json::Value::String(cell(prefix[5]).to_string()))
+                .map_err(|_| bad(line, "status", cell(prefix[5])))?;
+        let measures = EvaluationRecord::from_cells(|c| index(c).map(cell))
+            .map_err(|c| bad(line, c, index(c).map_or("", cell)))?;
         rows.push(EvaluationRow {
             evaluation: int(0)?,
             batch: int(1)?,
             task: int(2)? as usize,
-            height_m: num(3)?,
-            bmi: num(4)?,
+            height_m: num(prefix[3])?,
+            bmi: num(prefix[4])?,
             status,
-            f_suit: num(6)?,
-            f_perf: num(7)?,
-            f_ergo: num(8)?,
-            eps_p: num(9)?,
-            eps_r: num(10)?,
-            termination: text(11),
-            simulated: num(12)?,
-            belt_contact_time: num(13)?,
-            belt_peak_force: num(14)?,
-            reba_peak: reba(0)?,
-            reba_mean: reba(1)?,
-            reba_continuous_peak: reba(2)?,
-            reba_continuous_mean: reba(3)?,
-            error: text(15),
-            parameters: (n_base..n_base + n_params)
-                .map(num)
-                .collect::<Result<_, _>>()?,
+            f_suit: num(prefix[6])?,
+            record: measures,
+            error: (!cell(error).is_empty()).then(|| cell(error).to_string()),
+            parameters: params.iter().map(|&k| num(k)).collect::<Result<_, _>>()?,
         });
     }
     Ok(rows)

@@ -194,8 +194,8 @@ pub(crate) fn map_scales(runs: &[&CampaignResults]) -> (Normaliser, Normaliser) 
         )
     };
     (
-        of(Status::Inaccurate, |m| m.f_perf),
-        of(Status::Suitable, |m| m.f_ergo),
+        of(Status::Inaccurate, |m| crate::results::nan(m.record.f_perf)),
+        of(Status::Suitable, |m| crate::results::nan(m.record.f_ergo)),
     )
 }
 
@@ -211,8 +211,8 @@ fn draw_cells<DB: DrawingBackend>(
         let (row, col) = (i / ncols, i % ncols);
         let rect = layout.cell_rect(row, col);
         let colour = match m.status {
-            Status::Suitable => green_scale(ergo.t(m.f_ergo)),
-            Status::Inaccurate => red_scale(perf.t(m.f_perf)),
+            Status::Suitable => green_scale(ergo.t(crate::results::nan(m.record.f_ergo))),
+            Status::Inaccurate => red_scale(perf.t(crate::results::nan(m.record.f_perf))),
             Status::Terminated => color::TERMINATED,
             Status::NotEvaluated => color::NOT_EVALUATED,
         };
@@ -283,8 +283,10 @@ fn contour_levels(results: &CampaignResults) -> Vec<(f64, f64)> {
     let values: Vec<f64> = results
         .morphologies
         .iter()
-        .filter(|m| m.status == Status::Suitable && m.f_ergo.is_finite())
-        .map(|m| m.f_ergo)
+        .filter(|m| {
+            m.status == Status::Suitable && crate::results::nan(m.record.f_ergo).is_finite()
+        })
+        .map(|m| crate::results::nan(m.record.f_ergo))
         .collect();
     let mut levels: Vec<(f64, f64)> = Vec::new();
     if values.len() < 2 {
@@ -308,7 +310,7 @@ fn ergo_field(results: &CampaignResults) -> Vec<f64> {
         .iter()
         .map(|m| {
             if m.status == Status::Suitable {
-                m.f_ergo
+                crate::results::nan(m.record.f_ergo)
             } else {
                 f64::NAN
             }

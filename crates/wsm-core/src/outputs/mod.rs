@@ -28,8 +28,8 @@ mod series_plots;
 mod stats;
 
 pub use archive::{
-    LOG_COLUMNS, read_archive_json, read_log_csv, sex_name, write_archive_csv, write_archive_json,
-    write_log_csv,
+    LOG_COLUMNS, archive_columns, read_archive_json, read_log_csv, sex_name, write_archive_csv,
+    write_archive_json, write_log_csv,
 };
 pub use atomic::write_atomic;
 pub use color::{green_scale, red_scale, viridis};
@@ -39,8 +39,8 @@ pub use curves::fail_rate_plot;
 pub use draw::RgbImage;
 pub use error::OutputError;
 pub use evaluations::{
-    EVALUATION_COLUMNS, EvaluationRow, REBA_COLUMNS, append_evaluations, read_evaluations_csv,
-    truncate_evaluations,
+    EVALUATION_COLUMNS, EvaluationRow, append_evaluations, evaluation_columns,
+    read_evaluations_csv, truncate_evaluations,
 };
 pub use font::{FONT_FAMILY, ensure_fonts};
 pub use layout::{MapLayout, Margins};

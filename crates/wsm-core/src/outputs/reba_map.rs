@@ -160,7 +160,10 @@ fn cells_of(results: &CampaignResults) -> (Vec<f64>, Vec<bool>) {
         .iter()
         .map(|m| match m.status {
             Status::NotEvaluated => (f64::NAN, false),
-            s => (m.reba_peak, s != Status::Suitable),
+            s => (
+                crate::results::nan(m.record.reba_peak),
+                s != Status::Suitable,
+            ),
         })
         .unzip()
 }

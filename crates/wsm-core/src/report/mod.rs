@@ -14,7 +14,6 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use crate::activity::series::TimeSeries;
-use crate::campaign::{RESOLVED_SCENARIO, read_run_dir};
 use crate::outputs::{OutputError, write_atomic};
 use crate::results::{CampaignResults, Status};
 use crate::scenario::Scenario;
@@ -293,7 +292,7 @@ pub fn series_file(stem: &str) -> String {
 /// ([`crate::reba`]) with the tool's mass as load; [`SERIES_COLUMNS`]), atomically.
 pub fn write_series_csv(ts: &TimeSeries, tool_mass: f64, path: &Path) -> Result<(), OutputError> {
     let task = crate::reba::tool_task(tool_mass);
-    let reba = crate::reba::reba_series(ts, &task);
+    let reba = crate::reba::reba_series(ts.postures(), &task);
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(SERIES_COLUMNS)?;
     for k in 0..ts.t.len() {
@@ -426,36 +425,22 @@ pub fn write_run_report(
     Ok(path)
 }
 
-/// Writes the report of run directory `dir` (its archive, scenario and checkpoint) to
-/// `out` (default `dir/report.html`); recordings are linked relative to `out`.
-pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputError> {
-    let run = read_run_dir(dir)?;
-    let toml = run.scenario_toml.ok_or_else(|| {
-        OutputError::Invalid(format!(
-            "{}: no {RESOLVED_SCENARIO} (not a run directory?)",
-            dir.display()
-        ))
-    })?;
-    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
-        .map_err(|e| OutputError::Invalid(format!("{}: {e}", dir.display())))?;
-    let progress = match &run.checkpoint {
-        Some(c) => Progress {
-            evaluations: c.evaluations,
-            budget: Some(c.budget),
-            finished: c.finished,
-        },
-        None => Progress {
-            evaluations: run.results.curve.last().map_or(0, |p| p.evaluations),
-            budget: None,
-            finished: false,
-        },
-    };
+/// Writes the report of run directory `dir`, given what it holds (its archive `results`,
+/// its `scenario` and how far its campaign got: `crate::campaign::write_report` reads
+/// them), to `out` (default `dir/report.html`); recordings are linked relative to `out`.
+pub fn write_report_of(
+    results: &CampaignResults,
+    scenario: &Scenario,
+    progress: Progress,
+    dir: &Path,
+    out: Option<&Path>,
+) -> Result<PathBuf, OutputError> {
     let out = out.map_or_else(|| dir.join(REPORT), Path::to_path_buf);
     let base = out.parent().unwrap_or(Path::new("."));
     let rec = recordings(dir);
     let links: Vec<String> = rec.iter().map(|n| relative(&dir.join(n), base)).collect();
     let series = series_section(dir, &rec);
-    let html = report_html(&run.results, &scenario, progress, &links, &series);
+    let html = report_html(results, scenario, progress, &links, &series);
     write_atomic(&out, html.as_bytes())?;
     Ok(out)
 }
@@ -474,10 +459,14 @@ fn relative(path: &Path, base: &Path) -> String {
 /// The comparison of two run directories on the same grid as one self-contained HTML page
 /// (`wsm report RUN_A RUN_B`): the text summary of `wsm compare`, both maps side by side
 /// (hovering a cell shows both verdicts), the morphologies whose verdict differs, and both
-/// fail-rate curves. Written to `out`.
-pub fn write_comparison_report(a: &Path, b: &Path, out: &Path) -> Result<PathBuf, OutputError> {
-    let ra = read_run_dir(a)?.results;
-    let rb = read_run_dir(b)?.results;
+/// fail-rate curves, from the archives `ra` of run directory `a` and `rb` of `b`
+/// (`crate::campaign::write_comparison_report` reads them). Written to `out`.
+pub fn write_comparison_of(
+    (a, ra): (&Path, &CampaignResults),
+    (b, rb): (&Path, &CampaignResults),
+    out: &Path,
+) -> Result<PathBuf, OutputError> {
+    let (ra, rb) = (ra.clone(), rb.clone());
     let summary = crate::outputs::compare_summary(&ra, &rb)?;
     let mut h = String::new();
     let _ = write!(

@@ -171,8 +171,8 @@ pub fn workstation(s: &Scenario) -> String {
 fn cell_colour(m: &MorphologyResult, perf: (f64, f64), ergo: (f64, f64)) -> String {
     let t = |v: f64, (lo, hi): (f64, f64)| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
     match m.status {
-        Status::Suitable => hex(green_scale(t(m.f_ergo, ergo))),
-        Status::Inaccurate => hex(red_scale(t(m.f_perf, perf))),
+        Status::Suitable => hex(green_scale(t(crate::results::nan(m.record.f_ergo), ergo))),
+        Status::Inaccurate => hex(red_scale(t(crate::results::nan(m.record.f_perf), perf))),
         Status::Terminated => "#5f0c0c".into(),
         Status::NotEvaluated => "#afafaf".into(),
     }
@@ -268,8 +268,12 @@ fn suitability_map_at(r: &CampaignResults, id: &str, offset: usize) -> String {
         left + cell * nc as f64 + 10.0,
         top + cell * nr as f64 + 40.0,
     );
-    let perf = range_of(r, Status::Inaccurate, |m| m.f_perf);
-    let ergo = range_of(r, Status::Suitable, |m| m.f_ergo);
+    let perf = range_of(r, Status::Inaccurate, |m| {
+        crate::results::nan(m.record.f_perf)
+    });
+    let ergo = range_of(r, Status::Suitable, |m| {
+        crate::results::nan(m.record.f_ergo)
+    });
     let mut out = format!(
         r#"<svg id="{id}" class="suitability-map" xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}">"#
     );
@@ -278,7 +282,7 @@ fn suitability_map_at(r: &CampaignResults, id: &str, offset: usize) -> String {
         let i = offset + k;
         let (x, y) = (left + col as f64 * cell, top + (nr - 1 - row) as f64 * cell);
         let class = m.status.as_str().replace('_', "-");
-        let term = m.termination.clone().unwrap_or_default();
+        let term = m.record.termination.clone().unwrap_or_default();
         let _ = write!(
             out,
             r#"<rect class="cell {class}" data-index="{i}" data-height="{}" data-bmi="{}" data-verdict="{}" data-termination="{}" data-f-suit="{}" data-f-perf="{}" data-f-ergo="{}" data-eps-p="{}" data-eps-r="{}" x="{x:.1}" y="{y:.1}" width="{:.1}" height="{:.1}" fill="{}"><title>{} m, BMI {}: {}{}</title></rect>"#,
@@ -287,10 +291,10 @@ fn suitability_map_at(r: &CampaignResults, id: &str, offset: usize) -> String {
             m.status.as_str(),
             escape(&term),
             m.f_suit,
-            m.f_perf,
-            m.f_ergo,
-            m.eps_p,
-            m.eps_r,
+            crate::results::nan(m.record.f_perf),
+            crate::results::nan(m.record.f_ergo),
+            crate::results::nan(m.record.eps_p),
+            crate::results::nan(m.record.eps_r),
             cell - 1.0,
             cell - 1.0,
             cell_colour(m, perf, ergo),
@@ -334,7 +338,7 @@ fn reba_map_at(r: &CampaignResults, id: &str, offset: usize) -> String {
         let v = if m.status == Status::NotEvaluated {
             f64::NAN
         } else {
-            m.reba_peak
+            crate::results::nan(m.record.reba_peak)
         };
         let level = reba_level(v);
         let fill = level.map_or("#afafaf".to_string(), |l| hex(l.colour()));
