@@ -14,6 +14,7 @@
 //! | `log.csv` | per batch: evaluations, fill, fail rate, cost statistics, t_size |
 //! | `suitability_map.png`, `.svg`, `reba_map.png`, `fail_rate.png`, `parameter_maps.png` | the figures of [method §8](../../../docs/method.md#8-outputs) |
 //! | `best_<which>.mcap` | recordings of the best behaviour of the smallest / largest / middle morphology |
+//! | `motions.json.gz` | the motion of every cell's best behaviour, replayed at the end, for the report's 3D viewer (`report::motion`) |
 
 mod evaluator;
 pub mod run_dir;
@@ -30,8 +31,9 @@ use mtme::{
 
 pub use evaluator::ActivityEvaluator;
 pub use run_dir::{
-    ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, RESOLVED_SCENARIO, RunRecord,
-    RunWriter, read_run_dir, write_run_outputs,
+    ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, LOCK, LogRepair,
+    RESOLVED_SCENARIO, RunDirError, RunLock, RunRecord, RunWriter, read_run_dir,
+    reconcile_evaluations, write_run_outputs,
 };
 pub use stop::StopRequest;
 
@@ -117,18 +119,11 @@ pub fn warm_start_candidates(
     let scenario = Scenario::from_resolved_file(&source.join(RESOLVED_SCENARIO))
         .map_err(|e| format!("--init-from: {e}"))?;
     let state: CampaignState<CampaignOptimizer> =
-        mtme::load_checkpoint(&checkpoint_path(source))
-            .map_err(|e| format!("--init-from {}: {e}", checkpoint_path(source).display()))?;
-    let archive = state.optimizer.archive();
+        mtme::load_checkpoint(&checkpoint_path(source)).map_err(|e| format!("--init-from: {e}"))?;
+    check_fingerprint(&state, &scenario, source).map_err(|e| format!("--init-from: {e}"))?;
     let src_morph = scenario.morphologies();
-    if archive.n_tasks() != src_morph.len() {
-        return Err(format!(
-            "--init-from {}: the checkpoint has {} morphologies, its scenario {}",
-            source.display(),
-            archive.n_tasks(),
-            src_morph.len()
-        ));
-    }
+    check_state(&state, &scenario, source).map_err(|e| format!("--init-from: {e}"))?;
+    let archive = state.optimizer.archive();
     let all: Vec<&dhm::Morphology> = src_morph.iter().chain(ev.morphologies()).collect();
     let extent = |f: fn(&dhm::Morphology) -> f64| {
         let lo = all.iter().map(|m| f(m)).fold(f64::INFINITY, f64::min);
@@ -182,6 +177,13 @@ pub struct Campaign {
     pub state: CampaignState<CampaignOptimizer>,
     /// Wall time of this invocation [s].
     pub wall_time: f64,
+    /// One message per piece of work that could not be saved in the run directory and was
+    /// saved elsewhere (evaluation rows in a rescue file): the run directory is then
+    /// incomplete until the message's advice is followed, and the command fails.
+    pub rescued: Vec<String>,
+    /// The run directory's lock, held while the campaign's outputs are written
+    /// (`None`: a campaign without a run directory).
+    pub lock: Option<RunLock>,
 }
 
 fn checkpoint_path(dir: &Path) -> PathBuf {
@@ -282,13 +284,31 @@ pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Camp
         evaluator,
         state,
         wall_time: 0.0,
+        rescued: Vec::new(),
+        lock: None,
     })
+}
+
+/// Checks that a checkpoint loaded from run directory `dir` fits the morphologies and
+/// genome of `scenario` ([`mtme::checkpoint::check_state`]).
+pub(crate) fn check_state(
+    state: &CampaignState<CampaignOptimizer>,
+    scenario: &Scenario,
+    dir: &Path,
+) -> Result<(), String> {
+    mtme::checkpoint::check_state::<EvaluationRecord, _>(
+        state,
+        &checkpoint_path(dir),
+        scenario.morphologies().len(),
+        wbc::OPTIMISED_NAMES.len(),
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Refuses to resume a campaign whose `resolved_scenario.toml` no longer says what the
 /// checkpoint was run with (its fingerprint): one archive must not mix two rules. Names
 /// the keys that changed.
-fn check_fingerprint(
+pub(crate) fn check_fingerprint(
     state: &CampaignState<CampaignOptimizer>,
     now: &Scenario,
     dir: &Path,
@@ -379,7 +399,7 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     let Campaign {
         evaluator, state, ..
     } = new_campaign(&scenario, config)?;
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
     if checkpoint_path(dir).exists() {
         return Err(format!(
             "{} already holds a campaign; use --resume {} or another --out",
@@ -387,6 +407,15 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
             dir.display()
         ));
     }
+    if dir.join(crate::sweep::MANIFEST).exists() {
+        return Err(format!(
+            "{} holds a sweep ({}); use another --out",
+            dir.display(),
+            crate::sweep::MANIFEST
+        ));
+    }
+    // A log without a checkpoint is a start killed before its first checkpoint: anew.
+    reconcile_evaluations(dir, None, &parameter_names()).map_err(|e| e.to_string())?;
     outputs::write_atomic(
         &dir.join(RESOLVED_SCENARIO),
         evaluator.scenario().to_toml_string().as_bytes(),
@@ -396,6 +425,7 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
         .with_budget(state.budget)
         .with_stop(config.stop.clone());
+    let rescued = writer.rescues();
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -409,7 +439,18 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
         evaluator,
         state,
         wall_time: start.elapsed().as_secs_f64(),
+        rescued: take(&rescued),
+        lock: Some(lock),
     })
+}
+
+/// The optimised parameters' names (the parameter columns of `evaluations.csv`).
+fn parameter_names() -> Vec<String> {
+    wbc::OPTIMISED_NAMES.iter().map(|n| n.to_string()).collect()
+}
+
+fn take(shared: &std::sync::Mutex<Vec<String>>) -> Vec<String> {
+    std::mem::take(&mut *shared.lock().unwrap_or_else(|p| p.into_inner()))
 }
 
 /// The campaign of run directory `dir` as its checkpoint holds it, without evaluating
@@ -421,10 +462,13 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
     let state: CampaignState<CampaignOptimizer> =
         mtme::load_checkpoint(&checkpoint_path(dir)).map_err(|e| e.to_string())?;
     check_fingerprint(&state, &scenario, dir)?;
+    check_state(&state, &scenario, dir)?;
     Ok(Campaign {
         evaluator: ActivityEvaluator::new(scenario),
         state,
         wall_time: 0.0,
+        rescued: Vec::new(),
+        lock: None,
     })
 }
 
@@ -446,6 +490,10 @@ pub fn resume_to(
     stop: &StopRequest,
 ) -> Result<Campaign, String> {
     let start = Instant::now();
+    if !dir.is_dir() {
+        return Err(format!("{}: no such run directory", dir.display()));
+    }
+    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
     let Campaign {
         evaluator,
         mut state,
@@ -455,12 +503,13 @@ pub fn resume_to(
         state.extend_budget(b).map_err(|e| e.to_string())?;
     }
     // The evaluations past the checkpoint are regenerated exactly: drop their rows.
-    outputs::truncate_evaluations(&dir.join(EVALUATIONS), state.evaluations)
+    reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
         .map_err(|e| e.to_string())?;
     let bar = progress_bar(progress, state.budget, state.evaluations);
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
         .with_budget(state.budget)
         .with_stop(stop.clone());
+    let rescued = writer.rescues();
     let mut state = mtme::continue_campaign(
         state,
         &evaluator,
@@ -474,6 +523,8 @@ pub fn resume_to(
         evaluator,
         state,
         wall_time: start.elapsed().as_secs_f64(),
+        rescued: take(&rescued),
+        lock: Some(lock),
     })
 }
 
@@ -673,6 +724,20 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
             Err(e) => failures.push(format!("{}: {e}", path.display())),
         }
     }
+    // The motion of every cell's best behaviour, for the report's viewer.
+    let elites: Vec<(usize, dhm::Morphology, Vec<f64>)> = (0..ev.morphologies().len())
+        .filter_map(|t| {
+            let e = archive.get(t)?;
+            Some((t, ev.morphologies()[t], e.genome.clone()))
+        })
+        .collect();
+    match crate::report::motion::keep_motions(s, &elites, dir) {
+        Ok((path, stats, _)) => {
+            files.push(path);
+            failures.extend(stats.failures);
+        }
+        Err(e) => failures.push(format!("{}: {e}", crate::report::motion::MOTIONS)),
+    }
     let progress = crate::report::Progress {
         evaluations: campaign.state.evaluations,
         budget: Some(campaign.state.budget),
@@ -698,42 +763,4 @@ fn record_best(
         .map_err(|e| e.to_string())?
         .series
         .ok_or_else(|| "the evaluation kept no time series".to_string())
-}
-
-/// Writes the report of run directory `dir` (its archive, scenario and checkpoint) to
-/// `out` (default `dir/report.html`; [`crate::report::write_report_of`]).
-pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, outputs::OutputError> {
-    let run = read_run_dir(dir)?;
-    let toml = run.scenario_toml.ok_or_else(|| {
-        outputs::OutputError::Invalid(format!(
-            "{}: no {RESOLVED_SCENARIO} (not a run directory?)",
-            dir.display()
-        ))
-    })?;
-    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
-        .map_err(|e| outputs::OutputError::Invalid(format!("{}: {e}", dir.display())))?;
-    let progress = match &run.checkpoint {
-        Some(c) => crate::report::Progress {
-            evaluations: c.evaluations,
-            budget: Some(c.budget),
-            finished: c.finished,
-        },
-        None => crate::report::Progress {
-            evaluations: run.results.curve.last().map_or(0, |p| p.evaluations),
-            budget: None,
-            finished: false,
-        },
-    };
-    crate::report::write_report_of(&run.results, &scenario, progress, dir, out)
-}
-
-/// The comparison of run directories `a` and `b` as one HTML page written to `out`
-/// ([`crate::report::write_comparison_of`]).
-pub fn write_comparison_report(
-    a: &Path,
-    b: &Path,
-    out: &Path,
-) -> Result<PathBuf, outputs::OutputError> {
-    let (ra, rb) = (read_run_dir(a)?.results, read_run_dir(b)?.results);
-    crate::report::write_comparison_of((a, &ra), (b, &rb), out)
 }

@@ -7,7 +7,7 @@
 //! the file back to the rows of its checkpoint ([`truncate_evaluations`]) and then appends
 //! again the same rows it regenerates, so the file matches the archive exactly.
 //!
-//! Columns ([`evaluation_columns`]): [`EVALUATION_COLUMNS`], the evaluation's record
+//! Columns ([`evaluation_header`]): [`EVALUATION_COLUMNS`], the evaluation's record
 //! ([`EvaluationRecord::COLUMNS`], empty cells where not measured), `error`, then one per
 //! optimised parameter. Columns are read by name: a log of an older binary (another
 //! order, `NaN` for not measured, measures it did not have) still reads, and the first
@@ -62,7 +62,7 @@ pub struct EvaluationRow {
 }
 
 /// The header of an `evaluations.csv` whose parameters are `parameter_names`.
-pub fn evaluation_columns(parameter_names: &[String]) -> Vec<&str> {
+pub fn evaluation_header(parameter_names: &[String]) -> Vec<&str> {
     let mut h: Vec<&str> = EVALUATION_COLUMNS.to_vec();
     h.extend(EvaluationRecord::COLUMNS);
     h.push("error");
@@ -82,6 +82,33 @@ fn existing_header(path: &Path) -> Result<Option<csv::StringRecord>, OutputError
     Ok((!h.is_empty()).then_some(h))
 }
 
+/// Whether `header` is that of an evaluation log of parameters `parameter_names`, in
+/// today's layout ([`evaluation_header`]) or an older binary's: the same columns, some
+/// measures possibly missing, in another order, the parameters after `error` in order.
+pub fn is_evaluation_header<'h>(
+    header: impl Iterator<Item = &'h str> + Clone,
+    parameter_names: &[String],
+) -> bool {
+    let want = evaluation_header(parameter_names);
+    let known = header.clone().all(|c| want.contains(&c));
+    let required = EVALUATION_COLUMNS
+        .iter()
+        .chain(&["error"])
+        .all(|c| header.clone().any(|h| h == *c));
+    let params: Vec<&str> = header
+        .skip_while(|c| *c != "error")
+        .skip(1)
+        .filter(|c| !EvaluationRecord::COLUMNS.contains(c))
+        .collect();
+    known
+        && required
+        && params.len() == parameter_names.len()
+        && params
+            .iter()
+            .zip(parameter_names)
+            .all(|(a, b)| *a == b.as_str())
+}
+
 /// The CSV bytes of `rows` (with the header when `header`).
 fn csv_bytes(
     parameter_names: &[String],
@@ -92,7 +119,7 @@ fn csv_bytes(
         .has_headers(false)
         .from_writer(Vec::new());
     if header {
-        w.write_record(evaluation_columns(parameter_names))?;
+        w.write_record(evaluation_header(parameter_names))?;
     }
     for r in rows {
         if r.parameters.len() != parameter_names.len() {
@@ -132,21 +159,9 @@ pub fn append_evaluations(
     mtme::atomic::check_destination(path).map_err(|e| OutputError::Invalid(e.to_string()))?;
     let existing = existing_header(path)?;
     if let Some(h) = &existing {
-        let want = evaluation_columns(parameter_names);
+        let want = evaluation_header(parameter_names);
         if h.iter().ne(want.iter().copied()) {
-            let known = |c: &str| want.contains(&c);
-            let params_of = |h: &csv::StringRecord| {
-                let first = h
-                    .iter()
-                    .position(|c| c == "error")
-                    .map_or(h.len(), |i| i + 1);
-                h.iter()
-                    .skip(first)
-                    .filter(|c| !EvaluationRecord::COLUMNS.contains(c))
-                    .map(str::to_string)
-                    .collect::<Vec<_>>()
-            };
-            if !h.iter().all(known) || params_of(h) != parameter_names {
+            if !is_evaluation_header(h.iter(), parameter_names) {
                 return Err(OutputError::Invalid(format!(
                     "{}: not this campaign's evaluation log (header `{}`)",
                     path.display(),
@@ -164,9 +179,15 @@ pub fn append_evaluations(
         .append(true)
         .open(path)
         .map_err(|e| OutputError::io(path, e))?;
+    let before = file.metadata().map_err(|e| OutputError::io(path, e))?.len();
     file.write_all(&bytes)
         .and_then(|()| file.sync_data())
-        .map_err(|e| OutputError::io(path, e))
+        .map_err(|e| {
+            // All or nothing: a write cut short (a full disk) is taken back, so that the
+            // rows are appended whole by the next attempt, not after a torn row.
+            let _ = file.set_len(before);
+            OutputError::io(path, e)
+        })
 }
 
 /// Cuts the log at `path` back to its header and first `n` rows (atomically); a missing

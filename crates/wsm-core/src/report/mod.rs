@@ -8,12 +8,14 @@
 //! A campaign rewrites `report.html` in its run directory after every batch and at the
 //! end; `wsm report RUN_DIR` writes it from any run directory.
 
+pub mod motion;
 mod svg;
 
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use crate::activity::series::TimeSeries;
+use crate::campaign::{RESOLVED_SCENARIO, RunRecord, read_run_dir};
 use crate::outputs::{OutputError, write_atomic};
 use crate::results::{CampaignResults, Status};
 use crate::scenario::Scenario;
@@ -116,9 +118,23 @@ pub fn report_html(
     recordings: &[String],
     series: &str,
 ) -> String {
+    report_html_with_motion(results, scenario, progress, recordings, series, "")
+}
+
+/// [`report_html`] with the viewer's section `motion` ([`motion::section_html`]) after
+/// the maps.
+pub fn report_html_with_motion(
+    results: &CampaignResults,
+    scenario: &Scenario,
+    progress: Progress,
+    recordings: &[String],
+    series: &str,
+    motion: &str,
+) -> String {
     let mut h = String::new();
     header(&mut h, results, scenario, progress);
     map_sections(&mut h, results, scenario);
+    h.push_str(motion);
     curve_sections(&mut h, results);
     recording_section(&mut h, recordings, series);
     let _ = writeln!(
@@ -414,35 +430,80 @@ pub fn write_run_report(
 ) -> Result<PathBuf, OutputError> {
     let path = dir.join(REPORT);
     let rec = recordings(dir);
-    let html = report_html(
+    let html = report_html_with_motion(
         results,
         scenario,
         progress,
         &rec,
         &series_section(dir, &rec),
+        &run_motion_section(dir, results, scenario),
     );
     write_atomic(&path, html.as_bytes())?;
     Ok(path)
 }
 
-/// Writes the report of run directory `dir`, given what it holds (its archive `results`,
-/// its `scenario` and how far its campaign got: `crate::campaign::write_report` reads
-/// them), to `out` (default `dir/report.html`); recordings are linked relative to `out`.
-pub fn write_report_of(
-    results: &CampaignResults,
-    scenario: &Scenario,
-    progress: Progress,
-    dir: &Path,
-    out: Option<&Path>,
-) -> Result<PathBuf, OutputError> {
+/// Writes the report of run directory `dir` (its archive, scenario and checkpoint) to
+/// `out` (default `dir/report.html`); recordings are linked relative to `out`.
+pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputError> {
+    let run = read_run_dir(dir)?;
+    let toml = run.scenario_toml.ok_or_else(|| {
+        OutputError::Invalid(format!(
+            "{}: no {RESOLVED_SCENARIO} (not a run directory?)",
+            dir.display()
+        ))
+    })?;
+    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
+        .map_err(|e| OutputError::Invalid(format!("{}: {e}", dir.display())))?;
+    let progress = match &run.checkpoint {
+        Some(c) => Progress {
+            evaluations: c.evaluations,
+            budget: Some(c.budget),
+            finished: c.finished,
+        },
+        None => Progress {
+            evaluations: run.results.curve.last().map_or(0, |p| p.evaluations),
+            budget: None,
+            finished: false,
+        },
+    };
     let out = out.map_or_else(|| dir.join(REPORT), Path::to_path_buf);
     let base = out.parent().unwrap_or(Path::new("."));
     let rec = recordings(dir);
     let links: Vec<String> = rec.iter().map(|n| relative(&dir.join(n), base)).collect();
     let series = series_section(dir, &rec);
-    let html = report_html(results, scenario, progress, &links, &series);
+    let motion = run_motion_section(dir, &run.results, &scenario);
+    let html = report_html_with_motion(&run.results, &scenario, progress, &links, &series, &motion);
     write_atomic(&out, html.as_bytes())?;
     Ok(out)
+}
+
+/// The viewer's section of run directory `dir`.
+fn run_motion_section(dir: &Path, results: &CampaignResults, scenario: &Scenario) -> String {
+    match motion::run_viewer_json(dir, results, scenario) {
+        Ok(json) => motion::section_html(&[(String::new(), Some(json))], ""),
+        Err(note) => motion::section_html(&[], &note),
+    }
+}
+
+/// The viewer's section of a comparison: the same cell of both runs side by side, in step.
+fn comparison_motion_section(runs: [(&Path, &RunRecord); 2]) -> String {
+    let mut out = Vec::new();
+    let mut notes = Vec::new();
+    for ((dir, run), tag) in runs.into_iter().zip(["A", "B"]) {
+        let scenario = run
+            .scenario_toml
+            .as_deref()
+            .and_then(|t| Scenario::from_toml_str(t, RESOLVED_SCENARIO).ok());
+        let json = match scenario {
+            Some(s) => motion::run_viewer_json(dir, &run.results, &s),
+            None => Err(format!("no readable {RESOLVED_SCENARIO}")),
+        };
+        if let Err(e) = &json {
+            notes.push(format!("{tag}: {e}"));
+        }
+        out.push((format!("{tag}: {}", dir.display()), json.ok()));
+    }
+    motion::section_html(&out, &notes.join(" "))
 }
 
 /// `path` relative to `base` when it lies below it, else as given.
@@ -459,14 +520,11 @@ fn relative(path: &Path, base: &Path) -> String {
 /// The comparison of two run directories on the same grid as one self-contained HTML page
 /// (`wsm report RUN_A RUN_B`): the text summary of `wsm compare`, both maps side by side
 /// (hovering a cell shows both verdicts), the morphologies whose verdict differs, and both
-/// fail-rate curves, from the archives `ra` of run directory `a` and `rb` of `b`
-/// (`crate::campaign::write_comparison_report` reads them). Written to `out`.
-pub fn write_comparison_of(
-    (a, ra): (&Path, &CampaignResults),
-    (b, rb): (&Path, &CampaignResults),
-    out: &Path,
-) -> Result<PathBuf, OutputError> {
-    let (ra, rb) = (ra.clone(), rb.clone());
+/// fail-rate curves. Written to `out`.
+pub fn write_comparison_report(a: &Path, b: &Path, out: &Path) -> Result<PathBuf, OutputError> {
+    let (run_a, run_b) = (read_run_dir(a)?, read_run_dir(b)?);
+    let motion = comparison_motion_section([(a, &run_a), (b, &run_b)]);
+    let (ra, rb) = (run_a.results, run_b.results);
     let summary = crate::outputs::compare_summary(&ra, &rb)?;
     let mut h = String::new();
     let _ = write!(
@@ -484,6 +542,7 @@ pub fn write_comparison_of(
             svg::suitability_map(r, &format!("map-{tag}"))
         );
     }
+    h.push_str(&motion);
     let _ = write!(
         h,
         "<h2>Morphologies whose verdict differs</h2><table id=\"differences\"><tr><th>stature [m]</th><th>BMI</th><th>A</th><th>B</th><th>f_suit A</th><th>f_suit B</th></tr>"

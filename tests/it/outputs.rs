@@ -335,7 +335,7 @@ fn evaluations_csv_reads_by_column_name_and_rewrites_older_logs() {
     outputs::append_evaluations(&path, &names, &rows[3..]).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     let header = text.lines().next().unwrap();
-    assert_eq!(header, outputs::evaluation_columns(&names).join(","));
+    assert_eq!(header, outputs::evaluation_header(&names).join(","));
     assert!(
         header.contains(",f_suit,f_perf,")
             && header.ends_with(",error,p0,p1,p2,p3,p4,p5,p6,p7,p8,p9")
