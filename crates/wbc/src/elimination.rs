@@ -57,6 +57,8 @@ pub struct Elimination {
     kt: Vec<f64>,
     /// Scratch of one z row.
     scratch: Vec<f64>,
+    /// Scratch of a Householder vector (|S|).
+    hv: Vec<f64>,
     /// Scratch: M_b Z + h_b − J₂,bᵀ f₂ rows (6 × nz, row-major).
     base: Vec<f64>,
 }
@@ -82,9 +84,9 @@ impl Elimination {
         };
         let mut unit = vec![DENSE; ny];
         let mut k = 0;
-        for c in 6..nv {
+        for (c, slot) in unit.iter_mut().enumerate().take(nv).skip(6) {
             if legs.binary_search(&c).is_err() {
-                unit[c] = k;
+                *slot = k;
                 k += 1;
             }
         }
@@ -116,6 +118,7 @@ impl Elimination {
             q: vec![0.0; s * s],
             kt: vec![0.0; s * 6],
             scratch: vec![0.0; nz],
+            hv: vec![0.0; s],
             base: vec![0.0; 6 * nz],
         }
     }
@@ -240,7 +243,7 @@ impl Elimination {
                 self.kt[i + s * r] = k[r];
             }
         }
-        if !householder_qr(&mut self.kt, &mut self.q, s, 6) {
+        if !householder_qr(&mut self.kt, &mut self.q, &mut self.hv, s, 6) {
             return false;
         }
         // u = R⁻ᵀ e (Rᵀ lower triangular), ν̇_S,0 = Q₁ u.
@@ -267,9 +270,9 @@ impl Elimination {
 }
 
 /// Householder QR of the column-major m × n matrix `a` (m ≥ n): R in its upper triangle,
-/// the full orthogonal Q (m × m, column-major) in `q`. False when a diagonal entry of R
+/// the full orthogonal Q (m × m, column-major) in `q`; `v` is a scratch of m entries. False when a diagonal entry of R
 /// is below [`RANK_TOLERANCE`] relative to the largest column.
-fn householder_qr(a: &mut [f64], q: &mut [f64], m: usize, n: usize) -> bool {
+fn householder_qr(a: &mut [f64], q: &mut [f64], v: &mut [f64], m: usize, n: usize) -> bool {
     let scale = (0..n)
         .map(|c| {
             a[c * m..(c + 1) * m]
@@ -283,7 +286,6 @@ fn householder_qr(a: &mut [f64], q: &mut [f64], m: usize, n: usize) -> bool {
     for i in 0..m {
         q[i + m * i] = 1.0;
     }
-    let mut v = [0.0; 64];
     for k in 0..n {
         let col = &a[k * m..(k + 1) * m];
         let norm = col[k..].iter().map(|x| x * x).sum::<f64>().sqrt();

@@ -5,6 +5,8 @@
 
 use std::ops::ControlFlow;
 use std::path::PathBuf;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use numpy::{PyArray1, PyArray2};
@@ -14,6 +16,7 @@ use pyo3::types::{PyDict, PyMapping, PyString};
 use wsm_core::campaign::{Campaign, CampaignConfig, RunRecord};
 use wsm_core::mtme::{AlgorithmConfig, CampaignOptions, LogRow};
 use wsm_core::outputs::{LOG_COLUMNS, OutputError, status_counts};
+use wsm_core::progress::{BatchClock, Progress, Reporter};
 use wsm_core::results::{CampaignResults, EvaluationRecord, MorphologyResult, Status, Value};
 use wsm_core::scenario::{Scenario, Search};
 
@@ -117,7 +120,7 @@ pub(crate) fn run_campaign(
     let s = scenario.scenario();
     let mut config = campaign_config(s, algorithm, None, evaluations, seed)?;
     config.threads = threads.unwrap_or(0);
-    config.progress = progress;
+    config.progress = Reporter::new(StderrProgress::new(progress));
     if let Some(dir) = out_dir {
         // resolved_scenario.toml (which --resume reads) stores the algorithm's name only.
         let name = config.algorithm.name();
@@ -132,14 +135,14 @@ pub(crate) fn run_campaign(
         // Ctrl-C (Python's signal check, asked after every batch) stops the campaign
         // after that batch with its checkpoint; `wsm campaign --resume` continues it.
         config.stop = wsm_core::campaign::StopRequest::new(|| {
-            Python::attach(|py| py.check_signals().is_err())
+            Python::attach(|py| check_interrupt(py).is_err())
         });
         let stop = config.stop.clone();
         let c = py.detach(|| {
             let c = wsm_core::campaign::run(s.clone(), &config, &dir)?;
             if !stop.fired() {
                 for f in wsm_core::campaign::write_outputs(&c, &dir).failures {
-                    eprintln!("warning: output skipped: {f}");
+                    config.progress.warning(&format!("output skipped: {f}"));
                 }
             }
             Ok::<_, String>(c)
@@ -158,13 +161,13 @@ pub(crate) fn run_campaign(
         threads: config.threads,
         ..CampaignOptions::default()
     };
-    let bar = wsm_core::campaign::progress_bar(progress, state.budget, 0);
-    let mut show = wsm_core::campaign::on_batch(&bar);
+    let progress = &config.progress;
+    progress.start(state.budget, 0);
     let mut interrupted: Option<PyErr> = None;
     let result = py.detach(|| {
         wsm_core::mtme::continue_campaign(state, &evaluator, &options, |row: &LogRow| {
-            let _ = show(row);
-            match Python::attach(|py| py.check_signals()) {
+            progress.batch(row);
+            match Python::attach(check_interrupt) {
                 Ok(()) => ControlFlow::Continue(()),
                 Err(e) => {
                     interrupted = Some(e);
@@ -173,7 +176,7 @@ pub(crate) fn run_campaign(
             }
         })
     });
-    bar.finish_and_clear();
+    progress.finish();
     if let Some(e) = interrupted {
         return Err(e);
     }
@@ -186,6 +189,72 @@ pub(crate) fn run_campaign(
         lock: None,
     };
     Ok(PyCampaign::of(&c, c.wall_time))
+}
+
+/// A Ctrl-C whose `KeyboardInterrupt` was raised inside a progress write
+/// ([`StderrProgress::write`]) and has not been acted on yet.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Python's signal check (Ctrl-C), including an interrupt caught by a progress write.
+fn check_interrupt(py: Python<'_>) -> PyResult<()> {
+    py.check_signals()?;
+    if INTERRUPTED.swap(false, Ordering::SeqCst) {
+        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            "interrupted",
+        ));
+    }
+    Ok(())
+}
+
+/// A campaign's progress on Python's `sys.stderr` (so that a notebook shows it): one line
+/// per batch ([`BatchClock::line`]) when `lines`, and the warnings in any case.
+struct StderrProgress {
+    lines: bool,
+    clock: Mutex<Option<BatchClock>>,
+}
+
+impl StderrProgress {
+    fn new(lines: bool) -> Self {
+        StderrProgress {
+            lines,
+            clock: Mutex::new(None),
+        }
+    }
+
+    /// Writes `line` to `sys.stderr` (a failure to write is ignored: it must not stop
+    /// the campaign). Running Python code runs a pending Ctrl-C handler: its
+    /// `KeyboardInterrupt` is kept for [`check_interrupt`], not lost with the write.
+    fn write(line: &str) {
+        Python::attach(|py| {
+            let written = py.import("sys").and_then(|sys| {
+                let err = sys.getattr("stderr")?;
+                err.call_method1("write", (format!("{line}\n"),))?;
+                err.call_method0("flush")
+            });
+            if let Err(e) = written
+                && e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py)
+            {
+                INTERRUPTED.store(true, Ordering::SeqCst);
+            }
+        });
+    }
+}
+
+impl Progress for StderrProgress {
+    fn start(&self, budget: u64, done: u64) {
+        *self.clock.lock().expect("the clock's lock") = Some(BatchClock::start(budget, done));
+    }
+
+    fn batch(&self, row: &LogRow) {
+        let clock = *self.clock.lock().expect("the clock's lock");
+        if let Some(clock) = clock.filter(|_| self.lines) {
+            Self::write(&clock.line(row));
+        }
+    }
+
+    fn warning(&self, message: &str) {
+        Self::write(&format!("warning: {message}"));
+    }
 }
 
 /// Each task's elite genome (`None`: no elite) of a campaign's archive.

@@ -20,11 +20,9 @@ mod evaluator;
 pub mod run_dir;
 mod stop;
 
-use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use mtme::{
     AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, Candidate, LogRow, Optimizer,
 };
@@ -39,6 +37,7 @@ pub use stop::StopRequest;
 
 use crate::activity::evaluate::params_from_genome;
 use crate::outputs;
+use crate::progress::Reporter;
 use crate::results::{
     CampaignResults, CurvePoint, EvaluationRecord, Grid, MorphologyResult, Status, Workforce,
 };
@@ -60,8 +59,8 @@ pub struct CampaignConfig {
     pub seed: u64,
     /// Evaluation threads (0: all cores).
     pub threads: usize,
-    /// Show a progress bar on stderr.
-    pub progress: bool,
+    /// Told of the campaign's progress (default: silent).
+    pub progress: Reporter,
     /// Warm start: a run directory whose elites are evaluated first, each target
     /// morphology getting the elites of the source's nearest morphology
     /// ([`warm_start_candidates`]).
@@ -83,7 +82,7 @@ impl CampaignConfig {
             evaluations: s.campaign.evaluations as u64,
             seed: s.campaign.seed,
             threads: 0,
-            progress: true,
+            progress: Reporter::silent(),
             init_from: None,
             seeds_extra: false,
             stop: StopRequest::default(),
@@ -215,35 +214,6 @@ fn options(s: &Scenario, dir: &Path, threads: usize) -> CampaignOptions {
         checkpoint_every: Some(s.campaign.checkpoint_every.max(1) as u64),
         checkpoint_path: Some(checkpoint_path(dir)),
         stop_after: None,
-    }
-}
-
-/// A progress bar (evaluations, evaluations/s, ETA, fail rate, mean f_suit) fed by the
-/// campaign's per-batch log ([`on_batch`]); hidden unless `show`. `done` evaluations are
-/// already counted (a resumed campaign).
-pub fn progress_bar(show: bool, budget: u64, done: u64) -> ProgressBar {
-    if !show {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(budget);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {pos}/{len} evals, {per_sec}, ETA {eta} | {msg}",
-        )
-        .expect("a valid template")
-        .progress_chars("=> "),
-    );
-    bar.set_position(done);
-    bar.reset_eta();
-    bar
-}
-
-/// The per-batch callback of a campaign that moves `bar` and shows the fail rate and the
-/// mean f_suit.
-pub fn on_batch(bar: &ProgressBar) -> impl FnMut(&LogRow) -> ControlFlow<()> + '_ {
-    move |row: &LogRow| {
-        run_dir::show_row(bar, row);
-        ControlFlow::Continue(())
     }
 }
 
@@ -421,8 +391,9 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
         evaluator.scenario().to_toml_string().as_bytes(),
     )
     .map_err(|e| e.to_string())?;
-    let bar = progress_bar(config.progress, state.budget, 0);
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
+    let progress = &config.progress;
+    progress.start(state.budget, 0);
+    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
         .with_budget(state.budget)
         .with_stop(config.stop.clone());
     let rescued = writer.rescues();
@@ -434,7 +405,7 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
     )
     .map_err(|e| e.to_string())?;
     rescue(&mut state, dir);
-    bar.finish_and_clear();
+    progress.finish();
     Ok(Campaign {
         evaluator,
         state,
@@ -474,7 +445,7 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
 
 /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
 /// had never stopped.
-pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, String> {
+pub fn resume(dir: &Path, threads: usize, progress: &Reporter) -> Result<Campaign, String> {
     resume_to(dir, threads, progress, None, &StopRequest::default())
 }
 
@@ -485,7 +456,7 @@ pub fn resume(dir: &Path, threads: usize, progress: bool) -> Result<Campaign, St
 pub fn resume_to(
     dir: &Path,
     threads: usize,
-    progress: bool,
+    progress: &Reporter,
     budget: Option<u64>,
     stop: &StopRequest,
 ) -> Result<Campaign, String> {
@@ -505,8 +476,8 @@ pub fn resume_to(
     // The evaluations past the checkpoint are regenerated exactly: drop their rows.
     reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
         .map_err(|e| e.to_string())?;
-    let bar = progress_bar(progress, state.budget, state.evaluations);
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), bar.clone())
+    progress.start(state.budget, state.evaluations);
+    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
         .with_budget(state.budget)
         .with_stop(stop.clone());
     let rescued = writer.rescues();
@@ -518,7 +489,7 @@ pub fn resume_to(
     )
     .map_err(|e| e.to_string())?;
     rescue(&mut state, dir);
-    bar.finish_and_clear();
+    progress.finish();
     Ok(Campaign {
         evaluator,
         state,
@@ -763,4 +734,55 @@ fn record_best(
         .map_err(|e| e.to_string())?
         .series
         .ok_or_else(|| "the evaluation kept no time series".to_string())
+}
+
+/// Writes the report of run directory `dir` (its archive, scenario and checkpoint) to
+/// `out` (default `dir/report.html`; [`crate::report::write_report_of`]).
+pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, outputs::OutputError> {
+    let run = read_run_dir(dir)?;
+    let toml = run.scenario_toml.ok_or_else(|| {
+        outputs::OutputError::Invalid(format!(
+            "{}: no {RESOLVED_SCENARIO} (not a run directory?)",
+            dir.display()
+        ))
+    })?;
+    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
+        .map_err(|e| outputs::OutputError::Invalid(format!("{}: {e}", dir.display())))?;
+    let progress = match &run.checkpoint {
+        Some(c) => crate::report::Progress {
+            evaluations: c.evaluations,
+            budget: Some(c.budget),
+            finished: c.finished,
+        },
+        None => crate::report::Progress {
+            evaluations: run.results.curve.last().map_or(0, |p| p.evaluations),
+            budget: None,
+            finished: false,
+        },
+    };
+    crate::report::write_report_of(&run.results, &scenario, progress, dir, out)
+}
+
+/// The comparison of run directories `a` and `b` as one HTML page written to `out`
+/// ([`crate::report::write_comparison_of`]).
+pub fn write_comparison_report(
+    a: &Path,
+    b: &Path,
+    out: &Path,
+) -> Result<PathBuf, outputs::OutputError> {
+    let (run_a, run_b) = (read_run_dir(a)?, read_run_dir(b)?);
+    let unreadable = format!("no readable {RESOLVED_SCENARIO}");
+    let scenario = |run: &RunRecord| {
+        run.scenario_toml
+            .as_deref()
+            .and_then(|t| Scenario::from_toml_str(t, RESOLVED_SCENARIO).ok())
+    };
+    let (sa, sb) = (scenario(&run_a), scenario(&run_b));
+    let side =
+        [(a, &run_a, &sa), (b, &run_b, &sb)].map(|(dir, run, s)| crate::report::ComparedRun {
+            dir,
+            results: &run.results,
+            scenario: s.as_ref().ok_or(unreadable.as_str()),
+        });
+    crate::report::write_comparison_of(&side[0], &side[1], out)
 }
