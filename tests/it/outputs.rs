@@ -207,14 +207,22 @@ fn archive_json_writes_a_measure_not_measured_as_null_and_reads_older_archives()
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\"reba_peak\": null"));
     assert_eq!(outputs::read_archive_json(&path).unwrap(), none);
-    // The record's keys sit flat in each morphology, in record order.
-    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let keys: Vec<&String> = json["morphologies"][0]
-        .as_object()
-        .unwrap()
-        .keys()
+    // The record's keys sit flat in each morphology, in record order, between f_suit and
+    // the parameters (their places in the text: a parsed `Value` sorts its keys).
+    let first = &text[text.find("\"morphologies\"").unwrap()..];
+    let at = |k: &str| first.find(&format!("\"{k}\":")).unwrap();
+    let places: Vec<usize> = std::iter::once("f_suit")
+        .chain(EvaluationRecord::COLUMNS.iter().copied())
+        .chain(["parameters"])
+        .map(at)
         .collect();
-    assert_eq!(keys[6..18], EvaluationRecord::COLUMNS[..]);
+    assert!(places.is_sorted(), "{places:?}");
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        json["morphologies"][0].as_object().unwrap().len(),
+        20,
+        "height_m, bmi, sex, weight, status, f_suit, the 12 measures, parameters, found_at"
+    );
     // An archive.json written before REBA and the simulated time were kept (no such keys)
     // reads, those not measured, everything else as written.
     let mut json = json;
