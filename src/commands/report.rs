@@ -18,10 +18,10 @@ pub struct Args {
 /// Runs `wsm report`.
 pub fn run(args: &Args) -> Result<(), String> {
     let path = match &args.other {
-        None => wsm_core::report::write_report(&args.run_dir, args.out.as_deref()),
+        None => wsm_core::campaign::write_report(&args.run_dir, args.out.as_deref()),
         Some(b) => {
             let out = (args.out.clone()).unwrap_or_else(|| b.join("compare.html"));
-            wsm_core::report::write_comparison_report(&args.run_dir, b, &out)
+            wsm_core::campaign::write_comparison_report(&args.run_dir, b, &out)
         }
     }
     .map_err(|e| e.to_string())?;
