@@ -81,19 +81,19 @@ pub fn behaviour_words(m: &MorphologyResult, eps_p: f64, eps_r_deg: f64) -> Stri
         Status::NotEvaluated => "no behaviour evaluated yet".into(),
         Status::Terminated => format!(
             "every behaviour tried ended early (the best: {})",
-            m.termination
-                .as_deref()
+            (m.record.termination.as_deref())
                 .unwrap_or("terminated")
                 .replace('_', " ")
         ),
-        Status::Inaccurate if m.eps_p.is_finite() && m.eps_p > eps_p => format!(
+        Status::Inaccurate if m.record.eps_p.is_some_and(|e| e > eps_p) => format!(
             "the best behaviour found misses the holes by {:.0} mm on average (ε_p ≤ {:.0} mm)",
-            m.eps_p * 1e3,
+            m.record.eps_p.unwrap_or(f64::NAN) * 1e3,
             eps_p * 1e3
         ),
-        Status::Inaccurate if m.eps_r.is_finite() && m.eps_r > eps_r_deg => format!(
+        Status::Inaccurate if m.record.eps_r.is_some_and(|e| e > eps_r_deg) => format!(
             "the best behaviour found holds the tool {:.1}° off the hole axis (ε_r ≤ {:.1}°)",
-            m.eps_r, eps_r_deg
+            m.record.eps_r.unwrap_or(f64::NAN),
+            eps_r_deg
         ),
         Status::Inaccurate => "the best behaviour found does not meet C_perf".into(),
     }
@@ -193,17 +193,11 @@ mod tests {
             weight: None,
             status,
             f_suit: 1.0,
-            f_perf: 1.0,
-            f_ergo: 1.0,
-            eps_p,
-            eps_r: 1.0,
-            termination: None,
-            belt_contact_time: 0.0,
-            belt_peak_force: 0.0,
-            reba_peak: f64::NAN,
-            reba_mean: f64::NAN,
-            reba_continuous_peak: f64::NAN,
-            reba_continuous_mean: f64::NAN,
+            record: crate::results::EvaluationRecord {
+                eps_p: eps_p.is_finite().then_some(eps_p),
+                eps_r: Some(1.0),
+                ..Default::default()
+            },
             parameters: vec![0.0; 10],
             found_at: 1,
         }

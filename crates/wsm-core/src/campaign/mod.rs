@@ -28,7 +28,7 @@ use mtme::{
     AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, Candidate, LogRow, Optimizer,
 };
 
-pub use evaluator::{ActivityEvaluator, EvalMeta};
+pub use evaluator::ActivityEvaluator;
 pub use run_dir::{
     ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, LOCK, LogRepair,
     RESOLVED_SCENARIO, RunDirError, RunLock, RunRecord, RunWriter, read_run_dir,
@@ -40,13 +40,15 @@ pub use stop::StopRequest;
 use crate::activity::evaluate::params_from_genome;
 use crate::outputs;
 use crate::progress::Reporter;
-use crate::results::{CampaignResults, CurvePoint, Grid, MorphologyResult, Status, Workforce};
+use crate::results::{
+    CampaignResults, CurvePoint, EvaluationRecord, Grid, MorphologyResult, Status, Workforce,
+};
 use crate::scenario::Scenario;
 use crate::statics::{CellStatics, StaticMap, StaticVerdict};
 use run_dir::write_archive_outputs;
 
 /// The optimiser type of a campaign.
-pub type CampaignOptimizer = AnyOptimizer<EvalMeta>;
+pub type CampaignOptimizer = AnyOptimizer<EvaluationRecord>;
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -345,7 +347,7 @@ pub(crate) fn check_state(
     scenario: &Scenario,
     dir: &Path,
 ) -> Result<(), String> {
-    mtme::checkpoint::check_state::<EvalMeta, _>(
+    mtme::checkpoint::check_state::<EvaluationRecord, _>(
         state,
         &checkpoint_path(dir),
         scenario.morphologies().len(),
@@ -619,12 +621,11 @@ pub fn results(campaign: &Campaign) -> CampaignResults {
 pub fn results_of(
     ev: &ActivityEvaluator,
     algorithm: &str,
-    archive: &mtme::Archive<EvalMeta>,
+    archive: &mtme::Archive<EvaluationRecord>,
     log: &[LogRow],
 ) -> CampaignResults {
     let s = ev.scenario();
     let weights = s.population.weights();
-    let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
     let morphologies: Vec<MorphologyResult> = ev
         .morphologies()
         .iter()
@@ -637,17 +638,7 @@ pub fn results_of(
                 weight: weights.as_ref().map(|w| w[task]),
                 status: Status::NotEvaluated,
                 f_suit: f64::NAN,
-                f_perf: f64::NAN,
-                f_ergo: f64::NAN,
-                eps_p: f64::NAN,
-                eps_r: f64::NAN,
-                termination: None,
-                belt_contact_time: f64::NAN,
-                belt_peak_force: f64::NAN,
-                reba_peak: f64::NAN,
-                reba_mean: f64::NAN,
-                reba_continuous_peak: f64::NAN,
-                reba_continuous_mean: f64::NAN,
+                record: EvaluationRecord::default(),
                 parameters: vec![f64::NAN; wbc::OPTIMISED_NAMES.len()],
                 found_at: 0,
             },
@@ -658,21 +649,14 @@ pub fn results_of(
                 weight: weights.as_ref().map(|w| w[task]),
                 status: Status::of(e.feasible, e.meta.termination.is_some(), e.error.is_some()),
                 f_suit: e.cost,
-                f_perf: e.meta.f_perf.unwrap_or(f64::INFINITY),
-                f_ergo: e.meta.f_ergo,
-                eps_p: e.meta.eps_p.unwrap_or(f64::INFINITY),
-                eps_r: e.meta.eps_r.unwrap_or(f64::INFINITY),
-                termination: e
-                    .meta
-                    .termination
-                    .clone()
-                    .or_else(|| e.error.clone().map(|_| "numerical".to_string())),
-                belt_contact_time: e.meta.belt_contact_time,
-                belt_peak_force: e.meta.belt_peak_force,
-                reba_peak: nan(e.meta.reba_peak),
-                reba_mean: nan(e.meta.reba_mean),
-                reba_continuous_peak: nan(e.meta.reba_continuous_peak),
-                reba_continuous_mean: nan(e.meta.reba_continuous_mean),
+                record: EvaluationRecord {
+                    termination: e
+                        .meta
+                        .termination
+                        .clone()
+                        .or_else(|| e.error.clone().map(|_| "numerical".to_string())),
+                    ..e.meta.clone()
+                },
                 parameters: s.search.to_physical(&e.genome).to_vec(),
                 found_at: e.found_at,
             },
@@ -820,18 +804,29 @@ pub fn write_outputs(campaign: &Campaign, dir: &Path) -> WrittenOutputs {
         }
     }
     // The motion of every cell's best behaviour, for the report's viewer.
-    let elites: Vec<(usize, dhm::Morphology, Vec<f64>)> = (0..ev.morphologies().len())
-        .filter_map(|t| {
-            let e = archive.get(t)?;
-            Some((t, ev.morphologies()[t], e.genome.clone()))
-        })
-        .collect();
-    match crate::report::motion::keep_motions(s, &elites, dir) {
-        Ok((path, stats, _)) => {
-            files.push(path);
-            failures.extend(stats.failures);
+    if s.campaign.motions {
+        let elites: Vec<(usize, dhm::Morphology, Vec<f64>)> = (0..ev.morphologies().len())
+            .filter_map(|t| {
+                let e = archive.get(t)?;
+                Some((t, ev.morphologies()[t], e.genome.clone()))
+            })
+            .collect();
+        match crate::report::motion::keep_motions(s, &elites, dir) {
+            Ok((path, stats, _)) => {
+                files.push(path);
+                failures.extend(stats.failures);
+            }
+            Err(e) => failures.push(format!("{}: {e}", crate::report::motion::MOTIONS)),
         }
-        Err(e) => failures.push(format!("{}: {e}", crate::report::motion::MOTIONS)),
+    } else {
+        // A motions file of an earlier run with motions would no longer match the elites.
+        let stale = dir.join(crate::report::motion::MOTIONS);
+        match std::fs::remove_file(&stale) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                failures.push(format!("{}: {e}", stale.display()))
+            }
+            _ => {}
+        }
     }
     let progress = crate::report::Progress {
         evaluations: campaign.state.evaluations,
@@ -858,4 +853,55 @@ fn record_best(
         .map_err(|e| e.to_string())?
         .series
         .ok_or_else(|| "the evaluation kept no time series".to_string())
+}
+
+/// Writes the report of run directory `dir` (its archive, scenario and checkpoint) to
+/// `out` (default `dir/report.html`; [`crate::report::write_report_of`]).
+pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, outputs::OutputError> {
+    let run = read_run_dir(dir)?;
+    let toml = run.scenario_toml.ok_or_else(|| {
+        outputs::OutputError::Invalid(format!(
+            "{}: no {RESOLVED_SCENARIO} (not a run directory?)",
+            dir.display()
+        ))
+    })?;
+    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
+        .map_err(|e| outputs::OutputError::Invalid(format!("{}: {e}", dir.display())))?;
+    let progress = match &run.checkpoint {
+        Some(c) => crate::report::Progress {
+            evaluations: c.evaluations,
+            budget: Some(c.budget),
+            finished: c.finished,
+        },
+        None => crate::report::Progress {
+            evaluations: run.results.curve.last().map_or(0, |p| p.evaluations),
+            budget: None,
+            finished: false,
+        },
+    };
+    crate::report::write_report_of(&run.results, &scenario, progress, dir, out)
+}
+
+/// The comparison of run directories `a` and `b` as one HTML page written to `out`
+/// ([`crate::report::write_comparison_of`]).
+pub fn write_comparison_report(
+    a: &Path,
+    b: &Path,
+    out: &Path,
+) -> Result<PathBuf, outputs::OutputError> {
+    let (run_a, run_b) = (read_run_dir(a)?, read_run_dir(b)?);
+    let unreadable = format!("no readable {RESOLVED_SCENARIO}");
+    let scenario = |run: &RunRecord| {
+        run.scenario_toml
+            .as_deref()
+            .and_then(|t| Scenario::from_toml_str(t, RESOLVED_SCENARIO).ok())
+    };
+    let (sa, sb) = (scenario(&run_a), scenario(&run_b));
+    let side =
+        [(a, &run_a, &sa), (b, &run_b, &sb)].map(|(dir, run, s)| crate::report::ComparedRun {
+            dir,
+            results: &run.results,
+            scenario: s.as_ref().ok_or(unreadable.as_str()),
+        });
+    crate::report::write_comparison_of(&side[0], &side[1], out)
 }

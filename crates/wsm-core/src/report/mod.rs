@@ -15,7 +15,6 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use crate::activity::series::TimeSeries;
-use crate::campaign::{RESOLVED_SCENARIO, RunRecord, read_run_dir};
 use crate::outputs::{OutputError, write_atomic};
 use crate::results::{CampaignResults, Status};
 use crate::scenario::Scenario;
@@ -308,7 +307,7 @@ pub fn series_file(stem: &str) -> String {
 /// ([`crate::reba`]) with the tool's mass as load; [`SERIES_COLUMNS`]), atomically.
 pub fn write_series_csv(ts: &TimeSeries, tool_mass: f64, path: &Path) -> Result<(), OutputError> {
     let task = crate::reba::tool_task(tool_mass);
-    let reba = crate::reba::reba_series(ts, &task);
+    let reba = crate::reba::reba_series(ts.postures(), &task);
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(SERIES_COLUMNS)?;
     for k in 0..ts.t.len() {
@@ -452,37 +451,23 @@ pub fn write_run_report(
     Ok(path)
 }
 
-/// Writes the report of run directory `dir` (its archive, scenario and checkpoint) to
-/// `out` (default `dir/report.html`); recordings are linked relative to `out`.
-pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputError> {
-    let run = read_run_dir(dir)?;
-    let toml = run.scenario_toml.ok_or_else(|| {
-        OutputError::Invalid(format!(
-            "{}: no {RESOLVED_SCENARIO} (not a run directory?)",
-            dir.display()
-        ))
-    })?;
-    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
-        .map_err(|e| OutputError::Invalid(format!("{}: {e}", dir.display())))?;
-    let progress = match &run.checkpoint {
-        Some(c) => Progress {
-            evaluations: c.evaluations,
-            budget: Some(c.budget),
-            finished: c.finished,
-        },
-        None => Progress {
-            evaluations: run.results.curve.last().map_or(0, |p| p.evaluations),
-            budget: None,
-            finished: false,
-        },
-    };
+/// Writes the report of run directory `dir`, given what it holds (its archive `results`,
+/// its `scenario` and how far its campaign got: `crate::campaign::write_report` reads
+/// them), to `out` (default `dir/report.html`); recordings are linked relative to `out`.
+pub fn write_report_of(
+    results: &CampaignResults,
+    scenario: &Scenario,
+    progress: Progress,
+    dir: &Path,
+    out: Option<&Path>,
+) -> Result<PathBuf, OutputError> {
     let out = out.map_or_else(|| dir.join(REPORT), Path::to_path_buf);
     let base = out.parent().unwrap_or(Path::new("."));
     let rec = recordings(dir);
     let links: Vec<String> = rec.iter().map(|n| relative(&dir.join(n), base)).collect();
     let series = series_section(dir, &rec);
-    let motion = run_motion_section(dir, &run.results, &scenario);
-    let html = report_html_with_motion(&run.results, &scenario, progress, &links, &series, &motion);
+    let motion = run_motion_section(dir, results, scenario);
+    let html = report_html_with_motion(results, scenario, progress, &links, &series, &motion);
     write_atomic(&out, html.as_bytes())?;
     Ok(out)
 }
@@ -496,22 +481,18 @@ fn run_motion_section(dir: &Path, results: &CampaignResults, scenario: &Scenario
 }
 
 /// The viewer's section of a comparison: the same cell of both runs side by side, in step.
-fn comparison_motion_section(runs: [(&Path, &RunRecord); 2]) -> String {
+fn comparison_motion_section(runs: [&ComparedRun<'_>; 2]) -> String {
     let mut out = Vec::new();
     let mut notes = Vec::new();
-    for ((dir, run), tag) in runs.into_iter().zip(["A", "B"]) {
-        let scenario = run
-            .scenario_toml
-            .as_deref()
-            .and_then(|t| Scenario::from_toml_str(t, RESOLVED_SCENARIO).ok());
-        let json = match scenario {
-            Some(s) => motion::run_viewer_json(dir, &run.results, &s),
-            None => Err(format!("no readable {RESOLVED_SCENARIO}")),
+    for (run, tag) in runs.into_iter().zip(["A", "B"]) {
+        let json = match run.scenario {
+            Ok(s) => motion::run_viewer_json(run.dir, run.results, s),
+            Err(e) => Err(e.to_string()),
         };
         if let Err(e) = &json {
             notes.push(format!("{tag}: {e}"));
         }
-        out.push((format!("{tag}: {}", dir.display()), json.ok()));
+        out.push((format!("{tag}: {}", run.dir.display()), json.ok()));
     }
     motion::section_html(&out, &notes.join(" "))
 }
@@ -527,22 +508,38 @@ fn relative(path: &Path, base: &Path) -> String {
         .unwrap_or_else(|_| path.to_string_lossy().to_string())
 }
 
+/// One side of a comparison ([`write_comparison_of`]): a run directory and what it holds.
+#[derive(Debug, Clone, Copy)]
+pub struct ComparedRun<'a> {
+    /// The run directory.
+    pub dir: &'a Path,
+    /// Its archive.
+    pub results: &'a CampaignResults,
+    /// Its scenario, or why it could not be read (said under the motion viewer).
+    pub scenario: Result<&'a Scenario, &'a str>,
+}
+
 /// The comparison of two run directories on the same grid as one self-contained HTML page
 /// (`wsm report RUN_A RUN_B`): the text summary of `wsm compare`, both maps side by side
 /// (hovering a cell shows both verdicts), the morphologies whose verdict differs, and both
-/// fail-rate curves. Written to `out`.
-pub fn write_comparison_report(a: &Path, b: &Path, out: &Path) -> Result<PathBuf, OutputError> {
-    let (run_a, run_b) = (read_run_dir(a)?, read_run_dir(b)?);
-    let motion = comparison_motion_section([(a, &run_a), (b, &run_b)]);
-    let (ra, rb) = (run_a.results, run_b.results);
-    let summary = crate::outputs::compare_summary(&ra, &rb)?;
+/// fail-rate curves, from what runs `a` and `b` hold
+/// (`crate::campaign::write_comparison_report` reads them). Written to `out`.
+pub fn write_comparison_of(
+    a: &ComparedRun<'_>,
+    b: &ComparedRun<'_>,
+    out: &Path,
+) -> Result<PathBuf, OutputError> {
+    let motion = comparison_motion_section([a, b]);
+    let (ra, rb) = (a.results, b.results);
+    let (a, b) = (a.dir, b.dir);
+    let summary = crate::outputs::compare_summary(ra, rb)?;
     let mut h = String::new();
     let _ = write!(
         h,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wsm comparison</title><style>{STYLE}</style></head><body><h1>Comparison</h1><pre id=\"summary\">{}</pre>",
         svg::escape(&summary)
     );
-    for (tag, dir, r) in [("A", a, &ra), ("B", b, &rb)] {
+    for (tag, dir, r) in [("A", a, ra), ("B", b, rb)] {
         let _ = write!(
             h,
             "<figure><figcaption>{tag}: {} · {} ({})</figcaption>{}</figure>",
@@ -572,7 +569,7 @@ pub fn write_comparison_report(a: &Path, b: &Path, out: &Path) -> Result<PathBuf
         }
     }
     h.push_str("</table><h2>Fail rate</h2>");
-    for (tag, r) in [("A", &ra), ("B", &rb)] {
+    for (tag, r) in [("A", ra), ("B", rb)] {
         let pts: Vec<(f64, f64)> = r
             .curve
             .iter()

@@ -189,7 +189,7 @@ impl CellMotion {
         };
         let nq = ts.q[0].len();
         let nj = ts.joint_effort.first().map_or(0, Vec::len);
-        let reba = crate::reba::reba_series(ts, &crate::reba::tool_task(tool_mass));
+        let reba = crate::reba::reba_series(ts.postures(), &crate::reba::tool_task(tool_mass));
         let at = |v: &[f64], k: usize| v.get(k).copied().unwrap_or(f64::NAN);
         let series = chan(SERIES.len(), &|c, k| match c {
             0 => at(&ts.back_flexion, k),

@@ -593,6 +593,12 @@ pub struct CampaignDefaults {
     /// `until = "settled"`: the archive's update rate must stay below 5 % for this many
     /// consecutive batches (default 3).
     pub settle_batches: usize,
+    /// Whether every cell's best behaviour is replayed once at the end of a campaign and
+    /// kept compactly (`motions.json.gz`) for the report's 3D viewer. Default true; the
+    /// replay costs one evaluation per evaluated cell (about a minute for a 5 × 5 grid on
+    /// two cores) and about 50 kB of report per cell. With false the report shows the map
+    /// without the viewer.
+    pub motions: bool,
 }
 
 impl Default for CampaignDefaults {
@@ -606,6 +612,7 @@ impl Default for CampaignDefaults {
             statics: true,
             until: "budget".into(),
             settle_batches: 3,
+            motions: true,
         }
     }
 }
