@@ -99,6 +99,8 @@ fn synthetic() -> CampaignResults {
                 },
                 parameters,
                 found_at: (i * N + j + 1) as u64 * 37,
+                label: (status != Status::Suitable).then_some(wsm_core::labels::Label::Open),
+                why: (status != Status::Suitable).then(|| format!("cell {i} {j}: open")),
             });
         }
     }
@@ -144,9 +146,10 @@ fn archive_csv_parses_back_to_the_input() {
         .collect();
     expected.extend(r.parameter_names.iter().cloned());
     expected.push("found_at".into());
+    expected.extend(["label".into(), "why".into()]);
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(header, expected);
-    assert_eq!(header.len(), 6 + 12 + 10 + 1);
+    assert_eq!(header.len(), 6 + 12 + 10 + 1 + 2);
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
     assert_eq!(rows.len(), 100);
     let at = |name: &str| header.iter().position(|c| c == name).unwrap();
@@ -165,6 +168,8 @@ fn archive_csv_parses_back_to_the_input() {
         let params: Vec<f64> = (18..28).map(f).collect();
         assert_eq!(params, m.parameters);
         assert_eq!(row[28].parse::<u64>().unwrap(), m.found_at);
+        assert_eq!(&row[29], m.label.map_or("", |l| l.as_str()));
+        assert_eq!(&row[30], m.why.as_deref().unwrap_or(""));
     }
     // A measure not measured is an empty cell.
     let mut r = r;
@@ -218,9 +223,15 @@ fn archive_json_writes_a_measure_not_measured_as_null_and_reads_older_archives()
         .collect();
     assert!(places.is_sorted(), "{places:?}");
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // label and why only on a cell that is not suitable.
+    let labelled = if r.morphologies[0].label.is_some() {
+        2
+    } else {
+        0
+    };
     assert_eq!(
         json["morphologies"][0].as_object().unwrap().len(),
-        20,
+        20 + labelled,
         "height_m, bmi, sex, weight, status, f_suit, the 12 measures, parameters, found_at"
     );
     // An archive.json written before REBA and the simulated time were kept (no such keys)

@@ -180,6 +180,8 @@ fn result(sex: wsm_core::dhm::Sex, weight: f64, status: Status) -> MorphologyRes
         record: wsm_core::results::EvaluationRecord::default(),
         parameters: vec![],
         found_at: 1,
+        label: None,
+        why: None,
     }
 }
 

@@ -181,6 +181,24 @@ pub fn section_html(
     h
 }
 
+/// Sets the label and sentence of every cell of `results` ([`cell_labels`]) with the
+/// thresholds of `scenario`.
+pub fn apply(
+    results: &mut crate::results::CampaignResults,
+    statics: Option<&crate::statics::StaticMap>,
+    search_over: bool,
+    scenario: &crate::scenario::Scenario,
+) {
+    let t = &scenario.thresholds;
+    let labels = cell_labels(results, statics, search_over, t.eps_p, t.eps_r_deg);
+    for (m, l) in results.morphologies.iter_mut().zip(labels) {
+        (m.label, m.why) = match l {
+            Some((l, s)) => (Some(l), Some(s)),
+            None => (None, None),
+        };
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,6 +218,8 @@ mod tests {
             },
             parameters: vec![0.0; 10],
             found_at: 1,
+            label: None,
+            why: None,
         }
     }
 

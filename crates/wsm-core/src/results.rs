@@ -258,6 +258,13 @@ pub struct MorphologyResult {
     pub parameters: Vec<f64>,
     /// Evaluation index (1-based) at which this elite was found.
     pub found_at: u64,
+    /// Why the cell is not suitable ([`crate::labels`]): proven unable, open or unable
+    /// in motion; `None` for a suitable cell (or before the labels were computed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<crate::labels::Label>,
+    /// The label in words, one sentence ([`crate::labels::sentence`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub why: Option<String>,
 }
 
 /// One point of a campaign's progress curve.

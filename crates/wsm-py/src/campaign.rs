@@ -591,6 +591,8 @@ fn record_number_columns() -> Vec<&'static str> {
 ///   `reba_peak`, `reba_mean`, `reba_continuous_peak`, `reba_continuous_mean` (NaN when
 ///   not evaluated or not measured);
 /// * `termination`: object array of the early-termination reason or `None`;
+/// * `label`, `why`: why a morphology is not suitable (`"proven_unable"`, `"open"`,
+///   `"unable_in_motion"`) and a sentence saying it, `None` when suitable;
 /// * `parameters`: shape (n, 10), the elite's controller parameters in physical units
 ///   (`parameter_names`);
 /// * `found_at`: 1-based evaluation index at which the elite was found (0: none);
@@ -720,6 +722,26 @@ impl Archive {
         object_array(py, &t)
     }
 
+    /// Why each morphology is not suitable (object array): `"proven_unable"`, `"open"` or
+    /// `"unable_in_motion"`, `None` when suitable (`wsm_core::labels`).
+    #[getter]
+    fn label<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let t: Vec<Option<&str>> = (self.results.morphologies.iter())
+            .map(|m| m.label.map(|l| l.as_str()))
+            .collect();
+        object_array(py, &t)
+    }
+
+    /// The label in words, one sentence per morphology that is not suitable (object
+    /// array, `None` when suitable).
+    #[getter]
+    fn why<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let t: Vec<Option<&str>> = (self.results.morphologies.iter())
+            .map(|m| m.why.as_deref())
+            .collect();
+        object_array(py, &t)
+    }
+
     /// The elites' parameters in physical units, shape (n, 10).
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -808,7 +830,7 @@ impl Archive {
         // Every per-morphology column, then one column per parameter.
         let mut fields = vec!["height", "bmi", "status", "f_suit"];
         fields.extend(EvaluationRecord::COLUMNS);
-        fields.push("found_at");
+        fields.extend(["found_at", "label", "why"]);
         for name in fields {
             cols.set_item(name, slf.getattr(name)?)?;
         }

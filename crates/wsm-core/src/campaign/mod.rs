@@ -609,12 +609,20 @@ pub fn resume_to(
 
 /// The archive of a campaign as [`CampaignResults`] (what every output reads).
 pub fn results(campaign: &Campaign) -> CampaignResults {
-    results_of(
+    let mut r = results_of(
         &campaign.evaluator,
         campaign.state.optimizer.name(),
         campaign.state.optimizer.archive(),
         &campaign.state.log,
-    )
+    );
+    let over = campaign.state.finished || campaign.settled.is_some();
+    crate::labels::apply(
+        &mut r,
+        campaign.statics.as_ref(),
+        over,
+        campaign.evaluator.scenario(),
+    );
+    r
 }
 
 /// An archive and its log as [`CampaignResults`].
@@ -641,6 +649,8 @@ pub fn results_of(
                 record: EvaluationRecord::default(),
                 parameters: vec![f64::NAN; wbc::OPTIMISED_NAMES.len()],
                 found_at: 0,
+                label: None,
+                why: None,
             },
             Some(e) => MorphologyResult {
                 height_m: m.height_m,
@@ -659,6 +669,8 @@ pub fn results_of(
                 },
                 parameters: s.search.to_physical(&e.genome).to_vec(),
                 found_at: e.found_at,
+                label: None,
+                why: None,
             },
         })
         .collect();

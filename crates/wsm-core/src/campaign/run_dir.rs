@@ -618,6 +618,8 @@ pub struct RunWriter<'a> {
     settle: Option<super::SettleRule>,
     /// Why the campaign stopped settled ([`RunWriter::settled`]).
     settled: Arc<Mutex<Option<String>>>,
+    /// The run's static map (`reach.json`), read at the first batch.
+    statics: Option<Option<crate::statics::StaticMap>>,
     /// Every failed write so far.
     pub failures: Vec<String>,
     /// The work saved outside the run directory ([`RunWriter::rescues`]).
@@ -643,6 +645,7 @@ impl<'a> RunWriter<'a> {
             stop: StopRequest::default(),
             settle: None,
             settled: Arc::default(),
+            statics: None,
             failures: Vec::new(),
             rescued: Arc::default(),
         }
@@ -697,7 +700,12 @@ impl CampaignObserver<EvaluationRecord> for RunWriter<'_> {
                 self.pending.len()
             )),
         }
-        let results = results_of(self.evaluator, self.algorithm, batch.archive, batch.log);
+        let mut results = results_of(self.evaluator, self.algorithm, batch.archive, batch.log);
+        if self.statics.is_none() {
+            self.statics = Some(super::read_statics(&self.dir));
+        }
+        let statics = self.statics.as_ref().and_then(Option::as_ref);
+        crate::labels::apply(&mut results, statics, false, self.evaluator.scenario());
         let (_, failures) = write_archive_outputs(&results, batch.log, &self.dir);
         for f in failures {
             self.report(f);

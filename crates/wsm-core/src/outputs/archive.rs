@@ -15,7 +15,8 @@ use crate::results::{CampaignResults, CurvePoint, EvaluationRecord, MorphologyRe
 /// Writes one CSV row per morphology ([`archive_columns`]): `height_m, bmi, sex, weight`
 /// (share of the workforce, empty without a reference population), `status, f_suit`, the
 /// elite's record ([`EvaluationRecord::COLUMNS`], empty where not measured), one column
-/// per parameter named by `parameter_names` (physical units), then `found_at`. Floats are
+/// per parameter named by `parameter_names` (physical units), then `found_at`, then `label`
+/// and `why` (why a cell is not suitable, [`crate::labels`]; empty when suitable). Floats are
 /// written in Rust's shortest round-trip form, so they parse back to the same values.
 pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), OutputError> {
     let n_par = results.parameter_names.len();
@@ -40,6 +41,8 @@ pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), O
         row.extend(m.record.cells());
         row.extend(m.parameters.iter().map(f64::to_string));
         row.push(m.found_at.to_string());
+        row.push(m.label.map_or("", crate::labels::Label::as_str).to_string());
+        row.push(m.why.clone().unwrap_or_default());
         w.write_record(&row)?;
     }
     write_atomic(path, &finish(w)?)
@@ -51,6 +54,7 @@ pub fn archive_columns(parameter_names: &[String]) -> Vec<&str> {
     h.extend(EvaluationRecord::COLUMNS);
     h.extend(parameter_names.iter().map(String::as_str));
     h.push("found_at");
+    h.extend(["label", "why"]);
     h
 }
 
@@ -232,6 +236,10 @@ struct RawMorphology {
     record: EvaluationRecord,
     parameters: Vec<Option<f64>>,
     found_at: u64,
+    #[serde(default)]
+    label: Option<crate::labels::Label>,
+    #[serde(default)]
+    why: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -262,6 +270,8 @@ impl From<RawResults> for CampaignResults {
                     record: m.record,
                     parameters: nums(m.parameters),
                     found_at: m.found_at,
+                    label: m.label,
+                    why: m.why,
                 })
                 .collect(),
             grids: r.grids,

@@ -236,6 +236,12 @@ fn draw_cells<DB: DrawingBackend>(
                 2,
             )?;
         }
+        // The label of a cell that is not suitable, in its top-left corner.
+        if let Some(l) = m.label {
+            let mark = font(12.0, BLACK, HPos::Left, VPos::Top);
+            let ((l0, t0), _) = rect;
+            text(area, label_mark(l), (l0 + 3, t0 + 2), &mark)?;
+        }
         // Thin separators on the left and top edges of every cell.
         let ((l, t), (r, b)) = rect;
         line(area, vec![(l, b), (l, t), (r, t)], color::CELL_BORDER, 1)?;
@@ -382,5 +388,29 @@ fn draw_legend<DB: DrawingBackend>(area: &Area<DB>, top: i32) -> Result<(), Outp
     let y = top + 60;
     line(area, vec![(x, y), (x + 22, y)], color::CONTOUR, 2)?;
     text(area, "f_ergo percentiles", (x + 30, y), &label)?;
-    text(area, "over M_p+", (x + 30, y + 17), &label)
+    text(area, "over M_p+", (x + 30, y + 17), &label)?;
+    // The labels of the cells that are not suitable (crate::labels).
+    let y = top + 100;
+    for (k, (l, words)) in [
+        (crate::labels::Label::ProvenUnable, "proven unable"),
+        (crate::labels::Label::Open, "open"),
+        (crate::labels::Label::UnableInMotion, "unable in motion"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let y = y + 22 * k as i32;
+        text(area, label_mark(l), (x + 6, y), &label)?;
+        text(area, words, (x + 30, y), &label)?;
+    }
+    Ok(())
+}
+
+/// The mark of a label on the map: `P` proven unable, `O` open, `M` unable in motion.
+fn label_mark(l: crate::labels::Label) -> &'static str {
+    match l {
+        crate::labels::Label::ProvenUnable => "P",
+        crate::labels::Label::Open => "O",
+        crate::labels::Label::UnableInMotion => "M",
+    }
 }
