@@ -234,12 +234,14 @@ fn archive_json_writes_a_measure_not_measured_as_null_and_reads_older_archives()
         20 + labelled,
         "height_m, bmi, sex, weight, status, f_suit, the 12 measures, parameters, found_at"
     );
-    // An archive.json written before REBA and the simulated time were kept (no such keys)
-    // reads, those not measured, everything else as written.
+    // An archive.json written before REBA, the simulated time and the labels were kept
+    // (no such keys) reads, those not measured, everything else as written.
     let mut json = json;
     for m in json["morphologies"].as_array_mut().unwrap() {
         let m = m.as_object_mut().unwrap();
-        m.retain(|k, _| !k.starts_with("reba_") && k != "simulated");
+        m.retain(|k, _| {
+            !k.starts_with("reba_") && !["simulated", "label", "why"].contains(&k.as_str())
+        });
         assert_eq!(m.len(), 15);
     }
     std::fs::write(&path, serde_json::to_vec(&json).unwrap()).unwrap();
