@@ -11,7 +11,7 @@
 //!   rest or not, and no proof).
 //!
 //! A sentence per cell says it in words, e.g. "1.50 m, BMI 16: reachable at rest with the
-//! CoM 11 mm inside the support polygon and lumbar flexion at 45 % of capacity; the best
+//! CoM 11 mm inside the support polygon and right ankle inversion at 45 % of capacity; the best
 //! behaviour found misses the holes by 52 mm on average (ε_p ≤ 50 mm); open".
 
 use serde::{Deserialize, Serialize};
