@@ -351,3 +351,17 @@ fn a_campaign_spends_nothing_on_a_worker_proven_unable() {
     archive.insert(1, &[0.5; 10], mtme::Evaluation::new(1.0, true, ()), 1);
     assert!(rule.settled(&archive, &[]).unwrap().contains("every cell"));
 }
+
+/// The static map does not depend on the thread count (rows of the grid in parallel, each
+/// row in BMI order with its warm starts).
+#[test]
+fn the_static_map_is_the_same_on_one_and_two_threads() {
+    let mut s = scenario_b();
+    s.population.heights = wsm_core::scenario::Axis::List(vec![1.50, 1.95]);
+    s.population.bmis = wsm_core::scenario::Axis::List(vec![16.0, 25.0, 34.0]);
+    let one = statics::StaticMap::compute(&s, 1).unwrap();
+    let two = statics::StaticMap::compute(&s, 2).unwrap();
+    assert_eq!(one.cells.len(), 6);
+    assert_eq!(one.cells, two.cells);
+    assert_eq!(one.grids, two.grids);
+}
