@@ -27,14 +27,13 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use rayon::prelude::*;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::archive::{Archive, ArchiveStats};
-use crate::checkpoint::{load_json, save_json};
+use crate::checkpoint::load_json;
 use crate::error::MtmeError;
-use crate::eval::{Candidate, Evaluation, Evaluator, Meta, evaluate_safely};
+use crate::eval::{Candidate, Evaluation, Evaluator, Meta};
 use crate::optimizer::{Optimizer, TellReport};
 
 /// Version of the checkpoint format.
@@ -374,101 +373,30 @@ pub fn load_checkpoint<O: DeserializeOwned>(path: &Path) -> Result<CampaignState
 }
 
 /// Continues a campaign from `state` until its budget is spent, the optimiser has nothing
-/// left to propose, `options.stop_after` is reached or `progress` breaks.
+/// left to propose, `options.stop_after` is reached or `progress` breaks: the
+/// [`crate::stepwise::CampaignDriver`] with [`crate::stepwise::evaluate_locally`].
 ///
 /// # Errors
 /// [`MtmeError::InvalidConfig`] if the evaluator's dimensions differ from the optimiser's;
 /// thread-pool, `tell` or checkpoint failures.
 pub fn continue_campaign<E, O, P>(
-    mut state: CampaignState<O>,
+    state: CampaignState<O>,
     evaluator: &E,
     options: &CampaignOptions,
-    mut progress: P,
+    progress: P,
 ) -> Result<CampaignState<O>, MtmeError>
 where
     E: Evaluator,
     O: Optimizer<E::Meta> + Serialize,
     P: CampaignObserver<E::Meta>,
 {
-    let opt = &state.optimizer;
-    if opt.archive().n_tasks() != evaluator.n_tasks() || opt.genome_dim() != evaluator.genome_dim()
-    {
-        return Err(MtmeError::InvalidConfig(format!(
-            "optimiser has {} tasks x {} genes, evaluator {} x {}",
-            opt.archive().n_tasks(),
-            opt.genome_dim(),
-            evaluator.n_tasks(),
-            evaluator.genome_dim()
-        )));
-    }
-    if state.evaluations != state.optimizer.evaluations() {
-        return Err(MtmeError::InvalidConfig(format!(
-            "inconsistent state: {} evaluations recorded, the optimiser has {}",
-            state.evaluations,
-            state.optimizer.evaluations()
-        )));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()?;
-    let checkpoint = |s: &CampaignState<O>| match &options.checkpoint_path {
-        Some(path) => save_json(s, path),
-        None => Ok(()),
-    };
-    let every = options.checkpoint_every.filter(|&n| n > 0);
-    let mut next_checkpoint = every.map(|n| (state.optimizer.evaluations() / n + 1) * n);
-    loop {
-        let done = state.optimizer.evaluations();
-        if done < state.budget && options.stop_after.is_some_and(|s| done >= s) {
-            break;
-        }
-        let Some(batch) = state.next_batch() else {
-            break;
-        };
-        let tick = progress.evaluation_done();
-        let results = pool.install(|| {
-            batch
-                .candidates
-                .par_iter()
-                .map(|c| {
-                    let r = evaluate_safely(evaluator, c);
-                    if let Some(tick) = &tick {
-                        tick();
-                    }
-                    r
-                })
-                .collect::<Vec<_>>()
-        });
-        let told = results.clone();
-        let (row, _) = state.record_results(&batch, results)?;
-        let stop = progress
-            .on_batch(&BatchReport {
-                row: &row,
-                candidates: &batch.candidates,
-                results: &told,
-                archive: state.optimizer.archive(),
-                log: &state.log,
-            })
-            .is_break();
-        if let (Some(n), Some(next)) = (every, next_checkpoint)
-            && row.evaluations >= next
-            && row.evaluations < state.budget
-            && !stop
-        {
-            // A failed checkpoint is reported and tried again after the next batch.
-            match checkpoint(&state) {
-                Ok(()) => next_checkpoint = Some((row.evaluations / n + 1) * n),
-                Err(e) => progress.checkpoint_failed(&e),
-            }
-        }
-        if stop {
-            break;
-        }
-    }
-    if let Err(e) = checkpoint(&state) {
-        progress.checkpoint_failed(&e);
-        state.checkpoint_error = Some(e.to_string());
-    }
-    progress.finished();
-    Ok(state)
+    let mut driver = crate::stepwise::CampaignDriver::new(
+        state,
+        evaluator.n_tasks(),
+        evaluator.genome_dim(),
+        options,
+        progress,
+    )?;
+    crate::stepwise::evaluate_locally(&mut driver, evaluator, options.threads)?;
+    Ok(driver.finish())
 }

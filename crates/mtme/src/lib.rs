@@ -78,6 +78,7 @@ pub mod optimizer;
 pub mod problems;
 pub mod random_search;
 pub mod sampling;
+pub mod stepwise;
 
 pub use any::{ALGORITHM_NAMES, AlgorithmConfig, AnyOptimizer};
 pub use archive::{Archive, ArchiveStats, Elite};
@@ -96,3 +97,4 @@ pub use mt_cma_me::{MtCmaMe, MtCmaMeConfig};
 pub use mtme::{Mtme, MtmeConfig};
 pub use optimizer::{Optimizer, TellReport};
 pub use random_search::{RandomSearch, RandomSearchConfig};
+pub use stepwise::{CampaignDriver, evaluate_locally};
