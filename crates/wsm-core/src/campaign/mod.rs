@@ -16,17 +16,16 @@
 //! | `best_<which>.mcap` | recordings of the best behaviour of the smallest / largest / middle morphology |
 //! | `motions.json.gz` | the motion of every cell's best behaviour, replayed at the end, for the report's 3D viewer (`report::motion`) |
 
+mod driver;
 mod evaluator;
 pub mod run_dir;
 mod stop;
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
-use mtme::{
-    AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, Candidate, LogRow, Optimizer,
-};
+use mtme::{AlgorithmConfig, AnyOptimizer, CampaignState, Candidate, LogRow, Optimizer};
 
+pub use driver::{ActivityMeta, RunDriver};
 pub use evaluator::{ActivityEvaluator, EvalMeta};
 pub use run_dir::{
     ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, LOCK, LogRepair,
@@ -36,7 +35,6 @@ pub use run_dir::{
 pub use stop::StopRequest;
 
 use crate::activity::evaluate::params_from_genome;
-use crate::outputs;
 use crate::progress::Reporter;
 use crate::results::{CampaignResults, CurvePoint, Grid, MorphologyResult, Status, Workforce};
 use crate::scenario::Scenario;
@@ -206,15 +204,6 @@ pub fn thread_count(requested: usize) -> (usize, Option<String>) {
     }
 }
 
-fn options(s: &Scenario, dir: &Path, threads: usize) -> CampaignOptions {
-    CampaignOptions {
-        threads: thread_count(threads).0,
-        checkpoint_every: Some(s.campaign.checkpoint_every.max(1) as u64),
-        checkpoint_path: Some(checkpoint_path(dir)),
-        stop_after: None,
-    }
-}
-
 /// A campaign that has not started: the evaluator of the scenario as run
 /// ([`Scenario::resolved`]), the optimiser built from `config.algorithm`, and its seeds
 /// (the scenario's, then the warm start's) evaluated first.
@@ -363,54 +352,9 @@ fn rescue(state: &mut CampaignState<CampaignOptimizer>, dir: &Path) {
 /// Runs a new campaign of `scenario` into `dir` (created; an existing checkpoint there is
 /// an error: use [`resume`]).
 pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Campaign, String> {
-    let start = Instant::now();
-    let Campaign {
-        evaluator, state, ..
-    } = new_campaign(&scenario, config)?;
-    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
-    if checkpoint_path(dir).exists() {
-        return Err(format!(
-            "{} already holds a campaign; use --resume {} or another --out",
-            dir.display(),
-            dir.display()
-        ));
-    }
-    if dir.join(crate::sweep::MANIFEST).exists() {
-        return Err(format!(
-            "{} holds a sweep ({}); use another --out",
-            dir.display(),
-            crate::sweep::MANIFEST
-        ));
-    }
-    // A log without a checkpoint is a start killed before its first checkpoint: anew.
-    reconcile_evaluations(dir, None, &parameter_names()).map_err(|e| e.to_string())?;
-    outputs::write_atomic(
-        &dir.join(RESOLVED_SCENARIO),
-        evaluator.scenario().to_toml_string().as_bytes(),
-    )
-    .map_err(|e| e.to_string())?;
-    let progress = &config.progress;
-    progress.start(state.budget, 0);
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
-        .with_budget(state.budget)
-        .with_stop(config.stop.clone());
-    let rescued = writer.rescues();
-    let mut state = mtme::continue_campaign(
-        state,
-        &evaluator,
-        &options(evaluator.scenario(), dir, config.threads),
-        writer,
-    )
-    .map_err(|e| e.to_string())?;
-    rescue(&mut state, dir);
-    progress.finish();
-    Ok(Campaign {
-        evaluator,
-        state,
-        wall_time: start.elapsed().as_secs_f64(),
-        rescued: take(&rescued),
-        lock: Some(lock),
-    })
+    let mut driver = RunDriver::create(scenario, config, dir)?;
+    driver.evaluate_locally(config.threads)?;
+    Ok(driver.finish())
 }
 
 /// The optimised parameters' names (the parameter columns of `evaluations.csv`).
@@ -458,43 +402,9 @@ pub fn resume_to(
     budget: Option<u64>,
     stop: &StopRequest,
 ) -> Result<Campaign, String> {
-    let start = Instant::now();
-    if !dir.is_dir() {
-        return Err(format!("{}: no such run directory", dir.display()));
-    }
-    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
-    let Campaign {
-        evaluator,
-        mut state,
-        ..
-    } = load(dir)?;
-    if let Some(b) = budget {
-        state.extend_budget(b).map_err(|e| e.to_string())?;
-    }
-    // The evaluations past the checkpoint are regenerated exactly: drop their rows.
-    reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
-        .map_err(|e| e.to_string())?;
-    progress.start(state.budget, state.evaluations);
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
-        .with_budget(state.budget)
-        .with_stop(stop.clone());
-    let rescued = writer.rescues();
-    let mut state = mtme::continue_campaign(
-        state,
-        &evaluator,
-        &options(evaluator.scenario(), dir, threads),
-        writer,
-    )
-    .map_err(|e| e.to_string())?;
-    rescue(&mut state, dir);
-    progress.finish();
-    Ok(Campaign {
-        evaluator,
-        state,
-        wall_time: start.elapsed().as_secs_f64(),
-        rescued: take(&rescued),
-        lock: Some(lock),
-    })
+    let mut driver = RunDriver::resume(dir, progress, budget, stop)?;
+    driver.evaluate_locally(threads)?;
+    Ok(driver.finish())
 }
 
 /// The archive of a campaign as [`CampaignResults`] (what every output reads).

@@ -619,9 +619,9 @@ pub fn evaluation_rows(
 /// (evaluation rows that could not be appended are kept and appended with the next batch;
 /// the checkpoint holds the archive in any case). It stops the campaign after the batch
 /// when its [`StopRequest`] asks to.
-pub struct RunWriter<'a> {
+pub struct RunWriter {
     dir: PathBuf,
-    evaluator: &'a ActivityEvaluator,
+    evaluator: Arc<ActivityEvaluator>,
     algorithm: &'static str,
     progress: Reporter,
     pending: Vec<EvaluationRow>,
@@ -636,11 +636,11 @@ pub struct RunWriter<'a> {
     rescued: Arc<Mutex<Vec<String>>>,
 }
 
-impl<'a> RunWriter<'a> {
+impl RunWriter {
     /// A writer into `dir` for a campaign of `algorithm` on `evaluator`.
     pub fn new(
         dir: &Path,
-        evaluator: &'a ActivityEvaluator,
+        evaluator: Arc<ActivityEvaluator>,
         algorithm: &'static str,
         progress: Reporter,
     ) -> Self {
@@ -683,9 +683,9 @@ impl<'a> RunWriter<'a> {
     }
 }
 
-impl CampaignObserver<EvalMeta> for RunWriter<'_> {
+impl CampaignObserver<EvalMeta> for RunWriter {
     fn on_batch(&mut self, batch: &BatchReport<'_, EvalMeta>) -> ControlFlow<()> {
-        self.pending.extend(evaluation_rows(self.evaluator, batch));
+        self.pending.extend(evaluation_rows(&self.evaluator, batch));
         let path = self.dir.join(EVALUATIONS);
         match outputs::append_evaluations(&path, &self.parameter_names, &self.pending) {
             Ok(()) => self.pending.clear(),
@@ -694,7 +694,7 @@ impl CampaignObserver<EvalMeta> for RunWriter<'_> {
                 self.pending.len()
             )),
         }
-        let results = results_of(self.evaluator, self.algorithm, batch.archive, batch.log);
+        let results = results_of(&self.evaluator, self.algorithm, batch.archive, batch.log);
         let (_, failures) = write_archive_outputs(&results, batch.log, &self.dir);
         for f in failures {
             self.report(f);

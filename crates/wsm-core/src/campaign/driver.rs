@@ -1,0 +1,208 @@
+//! A campaign over its run directory, one batch at a time: [`RunDriver`]. `wsm campaign`
+//! ([`super::run`], [`super::resume_to`]) is this driver evaluating every batch on this
+//! machine's threads ([`RunDriver::evaluate_locally`]); the Python bindings drive the
+//! same one with the batches evaluated on a Dask cluster. Both write the same run
+//! directory (lock, `resolved_scenario.toml`, `evaluations.csv`, the live archive, map and
+//! report after every batch, checkpoints), so either resumes the other's.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use mtme::{CampaignDriver, CampaignOptions, CampaignState, Candidate, Evaluation, Optimizer};
+
+use super::{
+    ActivityEvaluator, Campaign, CampaignConfig, CampaignOptimizer, RESOLVED_SCENARIO, RunLock,
+    RunWriter, StopRequest, checkpoint_path, load, new_campaign, parameter_names,
+    reconcile_evaluations, rescue, take, thread_count,
+};
+use crate::outputs;
+use crate::progress::Reporter;
+use crate::scenario::Scenario;
+
+/// What an evaluation of the activity records.
+pub type ActivityMeta = <ActivityEvaluator as mtme::Evaluator>::Meta;
+
+/// A campaign in progress in its run directory, whose lock it holds: [`RunDriver::ask`]
+/// the next batch, evaluate it anywhere, [`RunDriver::tell`] the results in batch order
+/// (the evaluations are appended to `evaluations.csv`, the archive outputs and the report
+/// rewritten, the checkpoint written when due), then [`RunDriver::finish`].
+pub struct RunDriver {
+    evaluator: Arc<ActivityEvaluator>,
+    driver: CampaignDriver<CampaignOptimizer, RunWriter>,
+    dir: PathBuf,
+    lock: RunLock,
+    rescued: Arc<Mutex<Vec<String>>>,
+    progress: Reporter,
+    start: Instant,
+}
+
+impl RunDriver {
+    /// Starts a new campaign of `scenario` into `dir` (created; an existing campaign or
+    /// sweep there is an error: resume it with [`RunDriver::resume`]). `config.threads`
+    /// is [`RunDriver::evaluate_locally`]'s business, not the driver's.
+    pub fn create(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Self, String> {
+        let start = Instant::now();
+        let Campaign {
+            evaluator, state, ..
+        } = new_campaign(&scenario, config)?;
+        let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
+        if checkpoint_path(dir).exists() {
+            return Err(format!(
+                "{} already holds a campaign; use --resume {} or another --out",
+                dir.display(),
+                dir.display()
+            ));
+        }
+        if dir.join(crate::sweep::MANIFEST).exists() {
+            return Err(format!(
+                "{} holds a sweep ({}); use another --out",
+                dir.display(),
+                crate::sweep::MANIFEST
+            ));
+        }
+        // A log without a checkpoint is a start killed before its first checkpoint: anew.
+        reconcile_evaluations(dir, None, &parameter_names()).map_err(|e| e.to_string())?;
+        outputs::write_atomic(
+            &dir.join(RESOLVED_SCENARIO),
+            evaluator.scenario().to_toml_string().as_bytes(),
+        )
+        .map_err(|e| e.to_string())?;
+        let progress = config.progress.clone();
+        progress.start(state.budget, 0);
+        Self::start(evaluator, state, dir, lock, progress, &config.stop, start)
+    }
+
+    /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
+    /// had never stopped, with the budget raised to `budget` first when given (see
+    /// `mtme::CampaignState::extend_budget`). `stop` is asked after every batch.
+    pub fn resume(
+        dir: &Path,
+        progress: &Reporter,
+        budget: Option<u64>,
+        stop: &StopRequest,
+    ) -> Result<Self, String> {
+        let start = Instant::now();
+        if !dir.is_dir() {
+            return Err(format!("{}: no such run directory", dir.display()));
+        }
+        let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
+        let Campaign {
+            evaluator,
+            mut state,
+            ..
+        } = load(dir)?;
+        if let Some(b) = budget {
+            state.extend_budget(b).map_err(|e| e.to_string())?;
+        }
+        // The evaluations past the checkpoint are regenerated exactly: drop their rows.
+        reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
+            .map_err(|e| e.to_string())?;
+        progress.start(state.budget, state.evaluations);
+        Self::start(evaluator, state, dir, lock, progress.clone(), stop, start)
+    }
+
+    fn start(
+        evaluator: ActivityEvaluator,
+        state: CampaignState<CampaignOptimizer>,
+        dir: &Path,
+        lock: RunLock,
+        progress: Reporter,
+        stop: &StopRequest,
+        start: Instant,
+    ) -> Result<Self, String> {
+        let evaluator = Arc::new(evaluator);
+        let writer = RunWriter::new(
+            dir,
+            Arc::clone(&evaluator),
+            state.optimizer.name(),
+            progress.clone(),
+        )
+        .with_budget(state.budget)
+        .with_stop(stop.clone());
+        let rescued = writer.rescues();
+        let options = CampaignOptions {
+            threads: 0,
+            checkpoint_every: Some(evaluator.scenario().campaign.checkpoint_every.max(1) as u64),
+            checkpoint_path: Some(checkpoint_path(dir)),
+            stop_after: None,
+        };
+        let n_tasks = evaluator.morphologies().len();
+        let genome_dim = mtme::Evaluator::genome_dim(&*evaluator);
+        let driver = CampaignDriver::new(state, n_tasks, genome_dim, &options, writer)
+            .map_err(|e| e.to_string())?;
+        Ok(RunDriver {
+            evaluator,
+            driver,
+            dir: dir.to_path_buf(),
+            lock,
+            rescued,
+            progress,
+            start,
+        })
+    }
+
+    /// The evaluator (the scenario as run, its morphologies).
+    pub fn evaluator(&self) -> &ActivityEvaluator {
+        &self.evaluator
+    }
+
+    /// The campaign's state so far (archive, log, counts).
+    pub fn state(&self) -> &CampaignState<CampaignOptimizer> {
+        self.driver.state()
+    }
+
+    /// The run directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Whether the stop request stopped the campaign (after a batch).
+    pub fn stopped(&self) -> bool {
+        self.driver.stopped()
+    }
+
+    /// The next batch (the same one until it is told); `None` when the campaign is over
+    /// (budget spent, or stopped).
+    pub fn ask(&mut self) -> Option<&[Candidate]> {
+        self.driver.ask()
+    }
+
+    /// Records the results of the batch asked, in batch order, and writes the run
+    /// directory's live outputs and, when due, its checkpoint.
+    /// [`ControlFlow::Break`]: the stop request asked to stop.
+    pub fn tell(
+        &mut self,
+        results: Vec<Evaluation<ActivityMeta>>,
+    ) -> Result<ControlFlow<()>, String> {
+        self.driver.tell(results).map_err(|e| e.to_string())
+    }
+
+    /// Evaluates every remaining batch on `threads` threads of this machine (0: all
+    /// cores; capped at the cores).
+    pub fn evaluate_locally(&mut self, threads: usize) -> Result<(), String> {
+        let threads = thread_count(threads).0;
+        mtme::evaluate_locally(&mut self.driver, &*self.evaluator, threads)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Ends the campaign (finished or stopped): the checkpoint (saved to a rescue file
+    /// when it cannot be written in the run directory), the progress closed. The
+    /// [`Campaign`] keeps the directory's lock for its final outputs
+    /// ([`super::write_outputs`]).
+    pub fn finish(self) -> Campaign {
+        let mut state = self.driver.finish();
+        rescue(&mut state, &self.dir);
+        self.progress.finish();
+        let evaluator = Arc::try_unwrap(self.evaluator)
+            .unwrap_or_else(|shared| ActivityEvaluator::new(shared.scenario().clone()));
+        Campaign {
+            evaluator,
+            state,
+            wall_time: self.start.elapsed().as_secs_f64(),
+            rescued: take(&self.rescued),
+            lock: Some(self.lock),
+        }
+    }
+}
