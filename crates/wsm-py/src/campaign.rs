@@ -208,13 +208,13 @@ fn check_interrupt(py: Python<'_>) -> PyResult<()> {
 
 /// A campaign's progress on Python's `sys.stderr` (so that a notebook shows it): one line
 /// per batch ([`BatchClock::line`]) when `lines`, and the warnings in any case.
-struct StderrProgress {
+pub(crate) struct StderrProgress {
     lines: bool,
     clock: Mutex<Option<BatchClock>>,
 }
 
 impl StderrProgress {
-    fn new(lines: bool) -> Self {
+    pub(crate) fn new(lines: bool) -> Self {
         StderrProgress {
             lines,
             clock: Mutex::new(None),
@@ -224,6 +224,11 @@ impl StderrProgress {
     /// Writes `line` to `sys.stderr` (a failure to write is ignored: it must not stop
     /// the campaign). Running Python code runs a pending Ctrl-C handler: its
     /// `KeyboardInterrupt` is kept for [`check_interrupt`], not lost with the write.
+    /// Writes `warning: message` to `sys.stderr`.
+    pub(crate) fn warn(message: &str) {
+        Self::write(&format!("warning: {message}"));
+    }
+
     fn write(line: &str) {
         Python::attach(|py| {
             let written = py.import("sys").and_then(|sys| {

@@ -42,6 +42,7 @@ mod convert;
 mod evaluation;
 mod human;
 mod optimizer;
+mod run_driver;
 mod scenario;
 
 use numpy::PyArray2;
@@ -101,6 +102,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<campaign::Archive>()?;
     m.add_class::<optimizer::PyOptimizer>()?;
     m.add_class::<optimizer::TellReport>()?;
+    m.add_class::<run_driver::PyRunDriver>()?;
     m.add_function(wrap_pyfunction!(scenario::as_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(evaluation::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(evaluation::evaluate_batch, m)?)?;

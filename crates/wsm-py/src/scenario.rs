@@ -149,14 +149,22 @@ impl PyScenario {
 impl PyScenario {
     /// Reads a scenario file; a bare name such as `"scenario_b"` or `"scenario_b.toml"` that
     /// is no file on disk is the scenario of that name built into the package
-    /// (`wsm.SCENARIOS`), from any folder.
+    /// (`wsm.SCENARIOS`), from any folder. `overrides`: `(key, value)` pairs applied to
+    /// the file's text first, each a dotted key and a TOML value, exactly as `wsm
+    /// campaign --set KEY=VALUE`.
     #[staticmethod]
-    fn from_toml(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Self> {
+    #[pyo3(signature = (path, overrides = None))]
+    fn from_toml(
+        py: Python<'_>,
+        path: &Bound<'_, PyAny>,
+        overrides: Option<Vec<(String, String)>>,
+    ) -> PyResult<Self> {
         let path: PathBuf = path
             .extract()
             .map_err(|_| value_error(format!("path must be a str or path-like, got {path}")))?;
+        let overrides = overrides.unwrap_or_default();
         let s = py
-            .detach(|| Scenario::from_file(&path))
+            .detach(|| Scenario::from_file_with(&path, &overrides))
             .map_err(scenario_error)?;
         Ok(PyScenario::new(s, path.display().to_string()))
     }
@@ -588,7 +596,7 @@ pub(crate) fn as_scenario<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, P
     let s = if obj.cast::<PyMapping>().is_ok() {
         PyScenario::from_dict(obj)?
     } else if obj.extract::<PathBuf>().is_ok() {
-        PyScenario::from_toml(py, obj)?
+        PyScenario::from_toml(py, obj, None)?
     } else {
         return Err(value_error(format!(
             "scenario must be a wsm.Scenario, a path or a dict, got {}",
