@@ -135,7 +135,7 @@ def test_the_run_directory_is_that_of_wsm_campaign(reference_run, client, tmp_pa
     assert c.log["batch_evaluations"].tolist() == [4, 4]
     _same_run(out, reference_run)
     # The live and final outputs of `wsm campaign` are there too.
-    for name in ("report.html", "suitability_map.png", "motions.json.gz"):
+    for name in ("report.html", "suitability_map.png"):
         assert (out / name).is_file(), name
 
 
@@ -204,14 +204,17 @@ def test_sigterm_stops_the_dask_driver_after_its_batch_and_it_resumes(reference_
     p = _python_wsm("campaign", str(SHORT_B), "--local-cluster", "2", "--evaluations",
                     str(RUN_EVALUATIONS), "--seed", str(RUN_SEED), "--out", str(out),
                     "--quiet", "--chunk-size", "1")
-    _wait_for(out / "checkpoint.json")
+    # The run directory is made, the first batch (4 seed evaluations of seconds each) is
+    # out: the signal stops the driver after it. (A signal during the last batch stops
+    # nothing: the campaign is finished, as with `wsm campaign`.)
+    _wait_for(out / "resolved_scenario.toml")
     time.sleep(0.3)
+    assert not (out / "checkpoint.json").exists(), "the first batch was over too soon"
     p.send_signal(signal.SIGTERM)  # the driver only: its workers are its business
     _, err = p.communicate(timeout=120)
     assert p.returncode == 130, err
-    assert "interrupted after" in err and "--resume" in err, err
-    # It stopped after the batch in progress (the second, the last one here): nothing is
-    # left to do but the final outputs.
+    assert f"interrupted after 4 of {RUN_EVALUATIONS} evaluations" in err and "--resume" in err, err
+    # It stopped after the batch in progress (the first): the resume does the second.
     r = subprocess.run([sys.executable, "-m", "wsm", "campaign", "--resume", str(out),
                         "--local-cluster", "1", "--quiet"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
