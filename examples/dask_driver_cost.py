@@ -73,6 +73,7 @@ def main() -> None:
     b = wsm.Scenario.from_toml("scenario_b")
     d = b.to_dict()
     d["campaign"]["record"] = []
+    d["campaign"]["motions"] = False  # the final replay would simulate the synthetic elites
     with_cp = wsm.Scenario.from_dict(d)
     d["campaign"]["checkpoint_every"] = 10**8
     without_cp = wsm.Scenario.from_dict(d)
@@ -130,9 +131,10 @@ def main() -> None:
     if not args.no_eval:
         t0 = time.perf_counter()
         e = wsm.evaluate_batch(b, g[:2], t[:2], threads=1)
-        dt = (time.perf_counter() - t0) / 2
-        print(f"one evaluation of scenario B: {dt:.2f} s (mean of 2, one thread; "
-              f"simulated {e.simulated.tolist()} s)")
+        wall = time.perf_counter() - t0
+        sim = float(np.sum(e.simulated))
+        print(f"scenario B on one thread: {wall:.2f} s for {sim:.2f} s of simulated activity "
+              f"(2 evaluations), {10 * wall / max(sim, 1e-9):.2f} s per 10 s evaluation")
 
 
 if __name__ == "__main__":
