@@ -468,9 +468,10 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
         c.evaluator.scenario().to_toml_string(),
     )
     .unwrap();
+    let evaluator = std::sync::Arc::new(c.evaluator);
     let writer = RunWriter::new(
         &dir,
-        &c.evaluator,
+        std::sync::Arc::clone(&evaluator),
         mtme::Optimizer::name(&c.state.optimizer),
         Default::default(),
     );
@@ -480,7 +481,7 @@ fn a_run_directory_from_before_reba_reads_and_resumes() {
         checkpoint_path: Some(dir.join(CHECKPOINT)),
         stop_after: Some(4),
     };
-    let state = mtme::continue_campaign(c.state, &c.evaluator, &options, writer).unwrap();
+    let state = mtme::continue_campaign(c.state, &*evaluator, &options, writer).unwrap();
     assert_eq!((state.evaluations, state.finished), (4, false));
     let first = read_evaluations_csv(&dir.join(EVALUATIONS)).unwrap();
     assert_eq!(first.len(), 4);

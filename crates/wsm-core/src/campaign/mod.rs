@@ -16,18 +16,17 @@
 //! | `best_<which>.mcap` | recordings of the best behaviour of the smallest / largest / middle morphology |
 //! | `motions.json.gz` | the motion of every cell's best behaviour, replayed at the end, for the report's 3D viewer (`report::motion`) |
 
+mod driver;
 mod evaluator;
 pub mod run_dir;
 mod settle;
 mod stop;
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
-use mtme::{
-    AlgorithmConfig, AnyOptimizer, CampaignOptions, CampaignState, Candidate, LogRow, Optimizer,
-};
+use mtme::{AlgorithmConfig, AnyOptimizer, CampaignState, Candidate, LogRow, Optimizer};
 
+pub use driver::{ActivityMeta, RunDriver};
 pub use evaluator::ActivityEvaluator;
 pub use run_dir::{
     ARCHIVE_OUTPUTS, CHECKPOINT, CheckpointSummary, EVALUATIONS, LOCK, LogRepair,
@@ -269,15 +268,6 @@ pub fn thread_count(requested: usize) -> (usize, Option<String>) {
     }
 }
 
-fn options(s: &Scenario, dir: &Path, threads: usize) -> CampaignOptions {
-    CampaignOptions {
-        threads: thread_count(threads).0,
-        checkpoint_every: Some(s.campaign.checkpoint_every.max(1) as u64),
-        checkpoint_path: Some(checkpoint_path(dir)),
-        stop_after: None,
-    }
-}
-
 /// A campaign that has not started: the evaluator of the scenario as run
 /// ([`Scenario::resolved`]), the optimiser built from `config.algorithm`, and its seeds
 /// (the scenario's, then the warm start's) evaluated first.
@@ -446,65 +436,9 @@ fn rescue(state: &mut CampaignState<CampaignOptimizer>, dir: &Path) {
 /// Runs a new campaign of `scenario` into `dir` (created; an existing checkpoint there is
 /// an error: use [`resume`]).
 pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Campaign, String> {
-    let start = Instant::now();
-    let Campaign {
-        evaluator,
-        state,
-        statics,
-        ..
-    } = new_campaign(&scenario, config)?;
-    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
-    if checkpoint_path(dir).exists() {
-        return Err(format!(
-            "{} already holds a campaign; use --resume {} or another --out",
-            dir.display(),
-            dir.display()
-        ));
-    }
-    if dir.join(crate::sweep::MANIFEST).exists() {
-        return Err(format!(
-            "{} holds a sweep ({}); use another --out",
-            dir.display(),
-            crate::sweep::MANIFEST
-        ));
-    }
-    // A log without a checkpoint is a start killed before its first checkpoint: anew.
-    reconcile_evaluations(dir, None, &parameter_names()).map_err(|e| e.to_string())?;
-    outputs::write_atomic(
-        &dir.join(RESOLVED_SCENARIO),
-        evaluator.scenario().to_toml_string().as_bytes(),
-    )
-    .map_err(|e| e.to_string())?;
-    if let Some(map) = &statics {
-        outputs::write_reach_outputs(map, evaluator.scenario(), dir).map_err(|e| e.to_string())?;
-    }
-    let progress = &config.progress;
-    progress.start(state.budget, 0);
-    let settle = SettleRule::of(evaluator.scenario(), statics.as_ref());
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
-        .with_budget(state.budget)
-        .with_stop(config.stop.clone())
-        .with_settle(settle);
-    let rescued = writer.rescues();
-    let settled = writer.settled();
-    let mut state = mtme::continue_campaign(
-        state,
-        &evaluator,
-        &options(evaluator.scenario(), dir, config.threads),
-        writer,
-    )
-    .map_err(|e| e.to_string())?;
-    rescue(&mut state, dir);
-    progress.finish();
-    Ok(Campaign {
-        evaluator,
-        state,
-        wall_time: start.elapsed().as_secs_f64(),
-        rescued: take(&rescued),
-        lock: Some(lock),
-        statics,
-        settled: settled.lock().unwrap_or_else(|p| p.into_inner()).take(),
-    })
+    let mut driver = RunDriver::create(scenario, config, dir)?;
+    driver.evaluate_locally(config.threads)?;
+    Ok(driver.finish())
 }
 
 /// The static map of run directory `dir` (`reach.json`), when it has one that reads.
@@ -562,49 +496,9 @@ pub fn resume_to(
     budget: Option<u64>,
     stop: &StopRequest,
 ) -> Result<Campaign, String> {
-    let start = Instant::now();
-    if !dir.is_dir() {
-        return Err(format!("{}: no such run directory", dir.display()));
-    }
-    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
-    let Campaign {
-        evaluator,
-        mut state,
-        statics,
-        ..
-    } = load(dir)?;
-    if let Some(b) = budget {
-        state.extend_budget(b).map_err(|e| e.to_string())?;
-    }
-    // The evaluations past the checkpoint are regenerated exactly: drop their rows.
-    reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
-        .map_err(|e| e.to_string())?;
-    progress.start(state.budget, state.evaluations);
-    let settle = SettleRule::of(evaluator.scenario(), statics.as_ref());
-    let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
-        .with_budget(state.budget)
-        .with_stop(stop.clone())
-        .with_settle(settle);
-    let rescued = writer.rescues();
-    let settled = writer.settled();
-    let mut state = mtme::continue_campaign(
-        state,
-        &evaluator,
-        &options(evaluator.scenario(), dir, threads),
-        writer,
-    )
-    .map_err(|e| e.to_string())?;
-    rescue(&mut state, dir);
-    progress.finish();
-    Ok(Campaign {
-        evaluator,
-        state,
-        wall_time: start.elapsed().as_secs_f64(),
-        rescued: take(&rescued),
-        lock: Some(lock),
-        statics,
-        settled: settled.lock().unwrap_or_else(|p| p.into_inner()).take(),
-    })
+    let mut driver = RunDriver::resume(dir, progress, budget, stop)?;
+    driver.evaluate_locally(threads)?;
+    Ok(driver.finish())
 }
 
 /// The archive of a campaign as [`CampaignResults`] (what every output reads).

@@ -603,9 +603,9 @@ pub fn evaluation_rows(
 /// (evaluation rows that could not be appended are kept and appended with the next batch;
 /// the checkpoint holds the archive in any case). It stops the campaign after the batch
 /// when its [`StopRequest`] asks to.
-pub struct RunWriter<'a> {
+pub struct RunWriter {
     dir: PathBuf,
-    evaluator: &'a ActivityEvaluator,
+    evaluator: Arc<ActivityEvaluator>,
     algorithm: &'static str,
     progress: Reporter,
     pending: Vec<EvaluationRow>,
@@ -626,11 +626,11 @@ pub struct RunWriter<'a> {
     rescued: Arc<Mutex<Vec<String>>>,
 }
 
-impl<'a> RunWriter<'a> {
+impl RunWriter {
     /// A writer into `dir` for a campaign of `algorithm` on `evaluator`.
     pub fn new(
         dir: &Path,
-        evaluator: &'a ActivityEvaluator,
+        evaluator: Arc<ActivityEvaluator>,
         algorithm: &'static str,
         progress: Reporter,
     ) -> Self {
@@ -689,9 +689,9 @@ impl<'a> RunWriter<'a> {
     }
 }
 
-impl CampaignObserver<EvaluationRecord> for RunWriter<'_> {
+impl CampaignObserver<EvaluationRecord> for RunWriter {
     fn on_batch(&mut self, batch: &BatchReport<'_, EvaluationRecord>) -> ControlFlow<()> {
-        self.pending.extend(evaluation_rows(self.evaluator, batch));
+        self.pending.extend(evaluation_rows(&self.evaluator, batch));
         let path = self.dir.join(EVALUATIONS);
         match outputs::append_evaluations(&path, &self.parameter_names, &self.pending) {
             Ok(()) => self.pending.clear(),
@@ -700,7 +700,7 @@ impl CampaignObserver<EvaluationRecord> for RunWriter<'_> {
                 self.pending.len()
             )),
         }
-        let mut results = results_of(self.evaluator, self.algorithm, batch.archive, batch.log);
+        let mut results = results_of(&self.evaluator, self.algorithm, batch.archive, batch.log);
         if self.statics.is_none() {
             self.statics = Some(super::read_statics(&self.dir));
         }
