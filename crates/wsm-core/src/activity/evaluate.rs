@@ -11,11 +11,15 @@ use nalgebra::{DVector, Isometry3, Vector3};
 use serde::{Deserialize, Serialize};
 use wbc::{Controller, ControllerParams, Foot};
 
-use super::analysis::{back_flexion_deg, com_margin, joint_effort, lumbar_dofs};
-use super::costs::{CostAccumulator, Costs, Termination};
+use super::analysis::{back_flexion_deg, joint_effort};
+use super::costs::{Costs, Termination};
+use super::observers::{
+    Control, CostTerms, Diagnostics, EarlyStop, Flow, Recorder, Step, StepObserver, hold_error,
+};
+use super::schedule::{Schedule, StepPlan};
 use super::series::TimeSeries;
 use super::stance::{feet_placements, standing_configuration};
-use super::timeline::{ControlledFrame, Phase, Timeline};
+use super::timeline::{ControlledFrame, Timeline};
 use super::world::{add_workstation, tool_payload};
 use crate::physics::{PhysicsHuman, WorldBuilder};
 use crate::reba::{RebaSampler, RebaSummary};
@@ -72,7 +76,7 @@ pub struct Outcome {
     /// Largest normal force between the belt and the upper body or the tool [N].
     pub belt_peak_force: f64,
     /// When C_perf went out of reach by each factor of [`STOP_MARGINS`]
-    /// ([`CostAccumulator::out_of_reach`]): (margin, activity time [s], f_perf over the
+    /// ([`super::CostAccumulator::out_of_reach`]): (margin, activity time [s], f_perf over the
     /// hold steps so far), in increasing margin, for the margins reached. A stop at
     /// margin m (`simulation.stop_when_infeasible`, `simulation.infeasible_margin`) ends
     /// the evaluation at that time and reports that f_perf.
@@ -105,21 +109,39 @@ pub fn params_from_genome(scenario: &Scenario, genome: &[f64]) -> ControllerPara
 
 struct Run<'a> {
     scenario: &'a Scenario,
-    acc: CostAccumulator,
     timing: Timing,
-    series: Option<TimeSeries>,
-    effort: Vec<f64>,
     steps: usize,
     foot_slide: f64,
     foot_tilt_deg: f64,
-    max_torque_ratio: f64,
     belt: BeltContact,
     /// Per dhm body, whether it is a lower-body segment.
     lower_body: Vec<bool>,
-    /// (margin, time, f_perf so far) when C_perf went out of reach by each margin.
-    out_of_reach: Vec<(f64, f64, f64)>,
+    /// The per-step consumers.
+    measures: Measures<'a>,
+}
+
+/// The per-step consumers of an evaluation ([`super::observers`]), in the order the loop
+/// calls them.
+struct Measures<'a> {
+    diagnostics: Diagnostics,
+    costs: CostTerms,
+    early_stop: EarlyStop<'a>,
     /// REBA of the sampled postures.
     reba: RebaSampler,
+    /// The time series, when asked for.
+    recorder: Option<Recorder>,
+}
+
+impl Measures<'_> {
+    fn all(&mut self) -> [&mut dyn StepObserver; 5] {
+        [
+            &mut self.diagnostics,
+            &mut self.costs,
+            &mut self.early_stop,
+            &mut self.reba,
+            &mut self.recorder,
+        ]
+    }
 }
 
 /// The upper body's and the tool's contact with the belt, accumulated per step.
@@ -145,34 +167,31 @@ pub fn evaluate(
     let dof_names: Vec<String> = model.dofs.iter().map(|d| d.name.clone()).collect();
     let mut run = Run {
         scenario,
-        acc: CostAccumulator::default(),
         timing: Timing::default(),
-        reba: RebaSampler::new(&dof_names, crate::reba::tool_task(scenario.tool.mass)),
-        series: opts.series.then(|| TimeSeries {
-            dof_names,
-            joint_names: model.joints.iter().map(|j| j.name.clone()).collect(),
-            body_names: model.bodies.iter().map(|b| b.name.clone()).collect(),
-            ..TimeSeries::default()
-        }),
-        effort: Vec::new(),
         steps: 0,
         foot_slide: 0.0,
         foot_tilt_deg: 0.0,
-        max_torque_ratio: 0.0,
         belt: BeltContact::default(),
         lower_body: model
             .bodies
             .iter()
             .map(|b| b.segment.is_none_or(|seg| seg.is_lower_body()))
             .collect(),
-        out_of_reach: Vec::new(),
+        measures: Measures {
+            diagnostics: Diagnostics::default(),
+            costs: CostTerms::default(),
+            early_stop: EarlyStop::new(scenario),
+            reba: RebaSampler::new(&dof_names, crate::reba::tool_task(scenario.tool.mass)),
+            recorder: opts.series.then(|| Recorder::new(&model)),
+        },
     };
     let result = run.simulate(model, params);
     let (simulated, ended) = match result {
         Ok(t) => (t, None),
         Err(e) => (e.time, Some(e)),
     };
-    let costs = run.acc.finish(&scenario.thresholds, ended.is_some());
+    let m = run.measures;
+    let costs = m.costs.acc.finish(&scenario.thresholds, ended.is_some());
     let total = t_start.elapsed().as_secs_f64();
     run.timing.other = (total - run.timing.controller - run.timing.physics).max(0.0);
     Ok(Outcome {
@@ -182,13 +201,13 @@ pub fn evaluate(
         steps: run.steps,
         foot_slide: run.foot_slide,
         foot_tilt_deg: run.foot_tilt_deg,
-        max_torque_ratio: run.max_torque_ratio,
+        max_torque_ratio: m.costs.max_torque_ratio,
         belt_contact_time: run.belt.time,
         belt_peak_force: run.belt.peak_force,
-        out_of_reach: run.out_of_reach,
-        reba: run.reba.summary(),
+        out_of_reach: m.early_stop.out_of_reach,
+        reba: m.reba.summary(),
         timing: run.timing,
-        series: run.series,
+        series: m.recorder.map(|r| r.series),
     })
 }
 
@@ -356,192 +375,202 @@ impl Run<'_> {
         Ok(())
     }
 
-    /// Runs the activity; Ok(simulated time) when it completes.
-    // long: the control loop, read as one sequence per step (state, references, controller,
-    // costs, physics, checks); its set-up steps are `stand`, `settle` and `controller_for`.
+    /// Runs the activity; Ok(simulated time) when it completes. In stages: the stance and
+    /// its settle, the controller and the schedule of references (all fixed before the
+    /// first step), then the control loop ([`Self::control_step`]).
     fn simulate(&mut self, model: Model, params: &ControllerParams) -> Result<f64, Ended> {
-        let s = self.scenario;
         let mut stance = self.stand(&model, params)?;
         self.settle(&mut stance)?;
         let (q0, v0) = (stance.q0.clone(), DVector::zeros(model.nv()));
         let (left, right) = stance.feet;
         let (conveyor, pelvis_z0) = (stance.conveyor, q0[2]);
-        // The controller's model; after the grasp it carries the tool and its tip frame.
-        let mut ctrl_model = model.clone();
-        let mut data = Data::new(&ctrl_model);
-        let mut ctrl = controller_for(&ctrl_model, params, &stance)?;
+        let mut ctrl = controller_for(&model, params, &stance)?;
         let mut physics = stance.physics;
-        compute_all_terms(&model, &mut data, &q0, &v0);
-        // The CoM moves from where it stands to its reference during settle + reach.
-        let sole = model.sole.expect("the human has soles");
-        let extent =
-            wbc::tasks::com::support_extent(&[left, right], (0.5 * sole.length, 0.5 * sole.width));
-        let com_x0 = wbc::tasks::com::normalized_x(data.com.x, extent);
-        let com_shift = s.timeline.settle + s.timeline.reach;
+        // The controller's model without the tool and its Data (until the grasp).
+        let mut free = Data::new(&model);
+        compute_all_terms(&model, &mut free, &q0, &v0);
+        let schedule = self.schedule(&model, &free, (left, right), params)?;
         let grip = model.frame_id("right_grip").expect("right_grip");
-        let start = frame_placement(&model, &data, grip);
-        if let Some(detail) = out_of_reach(&model, &data, &Vector3::from(s.tool.holder_position)) {
-            return Err(end(Termination::ToolNotReached, 0.0, detail));
-        }
-        let timeline = Timeline::new(s, (start.translation.vector, start.rotation));
-        // The worker first looks 1 m straight ahead along its line of sight.
-        let gaze_frame = frame_placement(&model, &data, model.frame_id("gaze").expect("gaze"));
-        let gaze_start = gaze_frame * nalgebra::Point3::new(1.0, 0.0, 0.0);
-        let gaze_start = gaze_start.coords;
-        let dt = s.simulation.physics.dt;
-        let n_steps = (timeline.duration / dt).round() as usize;
-        let lumbar = lumbar_dofs(&model);
         let hand_body = model.body_id("right_hand").expect("right_hand");
         let soles = Soles::new(&model, &physics);
-        let hold_steps = (0..n_steps)
-            .filter(|&k| matches!(timeline.phase(k as f64 * dt), Phase::Hold(_)))
-            .count();
-        let mut grasped = false;
-        let mut predicted: Option<DVector<f64>> = None;
+        for o in self.measures.all() {
+            o.begin(&schedule);
+        }
+        // The controller's model with the tool, built at the grasp (the tool's pose in the
+        // hand is where the physics has the hand then), with its Data.
+        let mut tooled: Option<(Model, Data)> = None;
         // The CoM jump when the tool is picked up, faded out over the approach.
         let mut com_jump = nalgebra::Vector2::zeros();
-        for k in 0..n_steps {
-            let t = k as f64 * dt;
-            let (q, v_measured) = physics.state();
-            if !grasped && t >= timeline.grasp_time {
-                let com_before = data.com;
-                self.grasp(&mut physics, &mut ctrl_model, &mut ctrl, hand_body, grip, t)?;
-                data = Data::new(&ctrl_model);
-                compute_all_terms(&ctrl_model, &mut data, &q, &v_measured);
-                com_jump = (data.com - com_before).xy();
-                grasped = true;
+        let mut effort = Vec::new();
+        let dt = schedule.dt;
+        for (k, plan) in schedule.steps.iter().enumerate() {
+            let t = plan.t;
+            let state = physics.state();
+            if schedule.grasp_step == Some(k) {
+                let (q, v_measured) = &state;
+                let with_tool = self.grasp(&mut physics, &model, &mut ctrl, hand_body, grip, t)?;
+                let mut data = Data::new(&with_tool);
+                compute_all_terms(&with_tool, &mut data, q, v_measured);
+                com_jump = (data.com - free.com).xy();
+                tooled = Some((with_tool, data));
             }
-            let tc = Instant::now();
-            // The rigid-contact controller sees the velocity after a plastic impact on its
-            // contacts (wbc::estimation: Rapier's soft contacts let the feet rock).
-            compute_all_terms(&ctrl_model, &mut data, &q, &v_measured);
-            let v = ctrl
-                .contact_consistent_velocity(&ctrl_model, &data, &v_measured)
-                .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
-            if s.simulation.single_dynamics_pass {
-                update_velocity_terms(&ctrl_model, &mut data, &v);
-            } else {
-                compute_all_terms(&ctrl_model, &mut data, &q, &v);
+            debug_assert!(tooled.is_some() || plan.frame == ControlledFrame::Grip);
+            ctrl.set_hand_reference(Some(plan.reference));
+            ctrl.set_com_x_ref(plan.com_x_ref);
+            if let Some(fade) = plan.com_fade {
+                ctrl.set_com_offset(com_jump * fade);
             }
-            let (frame, reference) = timeline.reference(t);
-            debug_assert!(grasped || frame == ControlledFrame::Grip);
-            ctrl.set_hand_reference(Some(reference));
-            let (sc, _, _) = wbc::min_jerk_profile(t, com_shift);
-            ctrl.set_com_x_ref(com_x0 + (params.com_x_ref - com_x0) * sc);
-            if grasped {
-                let (sg, _, _) =
-                    wbc::min_jerk_profile(t - timeline.grasp_time, s.timeline.approach);
-                ctrl.set_com_offset(com_jump * (1.0 - sg));
-            }
-            ctrl.set_gaze_target(Some(timeline.gaze_target(t, &gaze_start)));
-            let out = ctrl.step(&ctrl_model, &data, &q, &v);
-            self.timing.controller += tc.elapsed().as_secs_f64();
-            super::diagnostics::log_state(
+            ctrl.set_gaze_target(Some(plan.gaze));
+            let (ctrl_model, data) = match &mut tooled {
+                Some((m, d)) => (&*m, d),
+                None => (&model, &mut free),
+            };
+            let stepped = self.control_step(
                 &model,
+                (ctrl_model, data),
+                &mut ctrl,
                 &physics,
-                t,
-                &q,
-                &v_measured,
-                &v,
-                predicted.as_ref(),
-                dt,
-                out.is_ok(),
-            );
-            let out = out.map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))?;
-            super::diagnostics::log_qp(&model, &out);
-            if tracing::enabled!(tracing::Level::TRACE) {
-                predicted = Some(&v + &out.dv * dt);
-            }
-            // Costs and series on the state the torques were computed for.
-            joint_effort(&model, &out.tau, &mut self.effort);
-            for (t, d) in out.tau.iter().zip(&model.dofs) {
-                self.max_torque_ratio = self.max_torque_ratio.max(t.abs() / d.tau_max);
-            }
-            self.acc.add_effort(&self.effort);
-            let hand_frame = ctrl.hand_frame();
-            let pose = frame_placement(&ctrl_model, &data, hand_frame);
-            let tracking = (pose.translation.vector - reference.pose.translation.vector).norm();
-            if let (Phase::Hold(_), Some((_, target, rot))) =
-                (timeline.phase(t), timeline.hold_target(t))
-            {
-                let axis = Vector3::from(s.tool.tip_offset).normalize();
-                let angle = (pose.rotation * axis).angle(&(rot * axis)).to_degrees();
-                self.acc
-                    .add_hold((pose.translation.vector - target).norm(), angle);
-                if self.note_out_of_reach(hold_steps, t) {
-                    return Ok(t + dt);
-                }
-            }
-            if k % s.simulation.record_every.max(1) == 0 {
-                // REBA of every sample, the series kept or not.
-                let back_flexion = back_flexion_deg(&model, &data);
-                self.reba
-                    .add(t, q.as_slice().get(7..).unwrap_or(&[]), back_flexion);
-                if let Some(series) = self.series.as_mut() {
-                    let sample = Sample {
-                        t,
-                        tracking,
-                        belt_force: self.belt.force,
-                        back_flexion,
-                    };
-                    record(
-                        series,
-                        &model,
-                        &data,
-                        &physics,
-                        &q,
-                        &out.tau,
-                        &self.effort,
-                        &lumbar,
-                        sample,
-                    );
-                }
-            }
+                state,
+                plan,
+                &mut effort,
+            )?;
+            let Some(tau) = stepped else {
+                return Ok(t + dt);
+            };
             let tp = Instant::now();
-            let stepped = physics.apply_torques(&out.tau).and_then(|_| physics.step());
+            let stepped = physics.apply_torques(&tau).and_then(|_| physics.step());
             self.timing.physics += tp.elapsed().as_secs_f64();
             self.steps += 1;
             stepped.map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
             self.check_feet(&physics, &soles, t + dt)?;
             self.check_safety(&physics, conveyor, pelvis_z0, t + dt, dt)?;
         }
-        Ok(n_steps as f64 * dt)
+        Ok(schedule.steps.len() as f64 * dt)
     }
 
-    /// Notes the margins by which C_perf went out of reach at this hold step; returns
-    /// whether the evaluation stops here (`simulation.stop_when_infeasible`).
-    fn note_out_of_reach(&mut self, hold_steps: usize, t: f64) -> bool {
+    /// The schedule of the activity for the human `model` standing on `feet` (its
+    /// kinematics at the standing configuration in `data`): the timeline from where its
+    /// grip is, the CoM from where it stands to the behaviour's reference during settle +
+    /// reach, the gaze from 1 m straight ahead along its line of sight. A tool holder out
+    /// of any reach ends the activity before it starts.
+    fn schedule(
+        &self,
+        model: &Model,
+        data: &Data,
+        (left, right): (Isometry3<f64>, Isometry3<f64>),
+        params: &ControllerParams,
+    ) -> Result<Schedule, Ended> {
         let s = self.scenario;
-        let mut stop = false;
-        for &m in STOP_MARGINS.iter().skip(self.out_of_reach.len()) {
-            if !self.acc.out_of_reach(&s.thresholds, hold_steps, m) {
-                break;
-            }
-            let f_perf = self.acc.finish(&s.thresholds, false).f_perf;
-            self.out_of_reach.push((m, t, f_perf));
+        let sole = model.sole.expect("the human has soles");
+        let extent =
+            wbc::tasks::com::support_extent(&[left, right], (0.5 * sole.length, 0.5 * sole.width));
+        let com_x0 = wbc::tasks::com::normalized_x(data.com.x, extent);
+        let grip = model.frame_id("right_grip").expect("right_grip");
+        let start = frame_placement(model, data, grip);
+        if let Some(detail) = out_of_reach(model, data, &Vector3::from(s.tool.holder_position)) {
+            return Err(end(Termination::ToolNotReached, 0.0, detail));
         }
-        if s.simulation.stop_when_infeasible {
-            stop = self
-                .acc
-                .out_of_reach(&s.thresholds, hold_steps, s.simulation.infeasible_margin);
-        }
-        stop
+        let timeline = Timeline::new(s, (start.translation.vector, start.rotation));
+        let gaze_frame = frame_placement(model, data, model.frame_id("gaze").expect("gaze"));
+        let gaze_start = (gaze_frame * nalgebra::Point3::new(1.0, 0.0, 0.0)).coords;
+        Ok(Schedule::new(
+            s,
+            &timeline,
+            com_x0,
+            params.com_x_ref,
+            &gaze_start,
+        ))
     }
 
-    fn grasp(
+    /// One control step on the physics' `state` (q, ν measured): the controller's
+    /// dynamics (on `ctrl_model`, the human with or without the tool, and its `data`) and
+    /// torques, then the measures ([`Measures`]). The torques to apply, `None` when a
+    /// measure stops the activity here.
+    #[allow(clippy::too_many_arguments)]
+    fn control_step(
         &mut self,
+        human: &Model,
+        (ctrl_model, data): (&Model, &mut Data),
+        ctrl: &mut Controller,
+        physics: &PhysicsHuman,
+        (q, v_measured): (DVector<f64>, DVector<f64>),
+        plan: &StepPlan,
+        effort: &mut Vec<f64>,
+    ) -> Result<Option<DVector<f64>>, Ended> {
+        let s = self.scenario;
+        let (t, dt) = (plan.t, s.simulation.physics.dt);
+        let tc = Instant::now();
+        // The rigid-contact controller sees the velocity after a plastic impact on its
+        // contacts (wbc::estimation: Rapier's soft contacts let the feet rock).
+        compute_all_terms(ctrl_model, data, &q, &v_measured);
+        let v = ctrl
+            .contact_consistent_velocity(ctrl_model, data, &v_measured)
+            .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
+        if s.simulation.single_dynamics_pass {
+            update_velocity_terms(ctrl_model, data, &v);
+        } else {
+            compute_all_terms(ctrl_model, data, &q, &v);
+        }
+        let out = ctrl.step(ctrl_model, data, &q, &v);
+        self.timing.controller += tc.elapsed().as_secs_f64();
+        let control = Control {
+            human,
+            physics,
+            t,
+            dt,
+            q: &q,
+            v_measured: &v_measured,
+            v: &v,
+            out: out.as_ref(),
+        };
+        for o in self.measures.all() {
+            o.controlled(&control);
+        }
+        let out = out.map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))?;
+        // The measures, on the state the torques were computed for.
+        joint_effort(human, &out.tau, effort);
+        let hand = frame_placement(ctrl_model, data, ctrl.hand_frame());
+        let step = Step {
+            plan,
+            human,
+            data,
+            physics,
+            q: &q,
+            tau: &out.tau,
+            effort,
+            hand,
+            hold_error: plan
+                .hold
+                .as_ref()
+                .map(|target| hold_error(&hand, target, s.tool.tip_offset)),
+            back_flexion: plan.sampled.then(|| back_flexion_deg(human, data)),
+            belt_force: self.belt.force,
+        };
+        for o in self.measures.all() {
+            if o.step(&step) == Flow::Stop {
+                return Ok(None);
+            }
+        }
+        Ok(Some(out.tau))
+    }
+
+    /// Checks the grasp and welds the tool to the hand where it is (no jump); the
+    /// controller's model with the tool (`human` with the tool's inertia on the hand and
+    /// the [`TOOL_TIP_FRAME`]), which the hand task then controls.
+    fn grasp(
+        &self,
         physics: &mut PhysicsHuman,
-        model: &mut Model,
+        human: &Model,
         ctrl: &mut Controller,
         hand_body: usize,
         grip: usize,
         t: f64,
-    ) -> Result<(), Ended> {
+    ) -> Result<Model, Ended> {
         let s = self.scenario;
         let hand = physics
             .body_pose(hand_body)
             .ok_or_else(|| end(Termination::Numerical, t, "no hand pose"))?;
-        let grip_world = hand * model.frames[grip].placement;
+        let grip_world = hand * human.frames[grip].placement;
         let handle = Vector3::from(s.tool.holder_position);
         let miss = (grip_world.translation.vector - handle).norm();
         if miss > s.thresholds.grasp_tolerance {
@@ -551,7 +580,6 @@ impl Run<'_> {
                 format!("grip {miss:.3} m from the handle at the grasp"),
             ));
         }
-        // The tool is welded where it is relative to the hand: no jump.
         let tool_world = physics
             .tool_pose()
             .ok_or_else(|| end(Termination::Numerical, t, "no tool"))?;
@@ -559,18 +587,19 @@ impl Run<'_> {
         physics
             .attach_tool(hand_body, &hand_to_tool)
             .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
-        model.add_payload(hand_body, &tool_payload(s, &hand_to_tool));
+        let mut with_tool = human.clone();
+        with_tool.add_payload(hand_body, &tool_payload(s, &hand_to_tool));
         let tip = hand_to_tool
             * Isometry3::translation(
                 s.tool.tip_offset[0],
                 s.tool.tip_offset[1],
                 s.tool.tip_offset[2],
             );
-        model.add_frame(TOOL_TIP_FRAME, hand_body, tip);
-        ctrl.set_hand_frame(model, TOOL_TIP_FRAME)
-            .map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))
+        with_tool.add_frame(TOOL_TIP_FRAME, hand_body, tip);
+        ctrl.set_hand_frame(&with_tool, TOOL_TIP_FRAME)
+            .map_err(|e| end(Termination::ControllerFailure, t, e.to_string()))?;
+        Ok(with_tool)
     }
-
     /// The feet as the physics moves them: records the largest slide and tilt, and ends
     /// the activity as a fall when a sole has rolled over (tilt beyond
     /// `thresholds.foot_tilt_deg`) or lifted (beyond `thresholds.foot_lift`): the flat
@@ -672,74 +701,4 @@ impl Run<'_> {
         }
         Ok(())
     }
-}
-
-/// The scalars of one recorded sample computed in the control loop.
-#[derive(Debug, Clone, Copy)]
-struct Sample {
-    /// Time [s].
-    t: f64,
-    /// Hand / tool tracking error [m].
-    tracking: f64,
-    /// Belt normal force of the last step [N].
-    belt_force: f64,
-    /// Trunk flexion [deg] (`back_flexion_deg`, also what the REBA of the sample used).
-    back_flexion: f64,
-}
-
-#[allow(clippy::too_many_arguments)]
-fn record(
-    series: &mut TimeSeries,
-    model: &Model,
-    data: &Data,
-    physics: &PhysicsHuman,
-    q: &DVector<f64>,
-    tau: &DVector<f64>,
-    effort: &[f64],
-    lumbar: &[usize],
-    sample: Sample,
-) {
-    let Sample {
-        t,
-        tracking,
-        belt_force,
-        back_flexion,
-    } = sample;
-    series.t.push(t);
-    series.belt_force.push(belt_force);
-    series.q.push(q.iter().cloned().collect());
-    series.tau.push(tau.iter().cloned().collect());
-    series.tau_normalised.push(
-        model
-            .dofs
-            .iter()
-            .enumerate()
-            .map(|(i, d)| tau[i] / d.tau_max)
-            .collect(),
-    );
-    series.joint_effort.push(effort.to_vec());
-    let l = |k: usize| {
-        lumbar
-            .get(k)
-            .map_or(0.0, |&d| tau[d] / model.dofs[d].tau_max)
-    };
-    series.lumbar.push([l(0), l(1), l(2)]);
-    series.com.push([data.com.x, data.com.y, data.com.z]);
-    series.back_flexion.push(back_flexion);
-    series.com_margin.push(com_margin(model, data, &data.com));
-    series.tracking_error.push(tracking);
-    series.body_poses.push(
-        (0..model.bodies.len())
-            .map(|b| {
-                frame_placement(
-                    model,
-                    data,
-                    model.frame_id(&model.bodies[b].name).expect("body frame"),
-                )
-            })
-            .collect(),
-    );
-    series
-        .tool_pose
-        .push(physics.tool_pose().unwrap_or_else(Isometry3::identity));
 }

@@ -5,6 +5,8 @@ pub mod analysis;
 pub mod costs;
 pub mod diagnostics;
 pub mod evaluate;
+mod observers;
+mod schedule;
 pub mod series;
 pub mod stance;
 pub mod timeline;
