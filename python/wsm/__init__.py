@@ -30,7 +30,11 @@ degrees where the name says so (``eps_r``, ``back_flexion``). Genomes are the 10
 optimised controller parameters normalised to [0, 1] on the scenario's search ranges.
 Every array argument may be any array-like: it is converted with
 ``np.require(x, np.float64, ["C", "A"])`` (``int64`` for task indices). Every result is a
-new array. Invalid arguments raise :class:`ValueError`.
+new array. Invalid arguments raise :class:`ValueError`; wsm-core's errors raise one of its
+subclasses by kind: :class:`ScenarioError` (a scenario that is not valid),
+:class:`CampaignError` (a campaign that cannot be run as asked), :class:`RunDirectoryError`
+(a run directory that is not one, is busy, or whose files disagree); a file that cannot be
+read or written raises :class:`OSError`.
 """
 
 
@@ -45,9 +49,12 @@ from ._native import (
     Archive,
     BatchResult,
     Campaign,
+    CampaignError,
     EvaluationResult,
     ParameterSpace,
+    RunDirectoryError,
     Scenario,
+    ScenarioError,
     write_report,
 )
 
@@ -56,12 +63,15 @@ __all__ = [
     "Archive",
     "BatchResult",
     "Campaign",
+    "CampaignError",
     "EvaluationResult",
     "HumanModel",
     "PARAMETER_NAMES",
     "SCENARIOS",
     "ParameterSpace",
+    "RunDirectoryError",
     "Scenario",
+    "ScenarioError",
     "__version__",
     "distributed",
     "evaluate",

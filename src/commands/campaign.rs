@@ -60,7 +60,8 @@ pub fn run(args: &Args) -> Result<(), String> {
                 &progress,
                 args.evaluations,
                 &stop,
-            )?;
+            )
+            .map_err(|e| e.to_string())?;
             (run, dir.clone(), before)
         }
         None => {
@@ -89,7 +90,9 @@ pub fn run(args: &Args) -> Result<(), String> {
                 let suffix = format!("-{}-{}", config.algorithm.name(), config.seed);
                 super::default_dir(path, &suffix)
             });
-            (wsm_core::campaign::run(scenario, &config, &dir)?, dir, 0)
+            let run =
+                wsm_core::campaign::run(scenario, &config, &dir).map_err(|e| e.to_string())?;
+            (run, dir, 0)
         }
     };
     super::conclude(&run, &dir, &stop, "campaign", done_before)

@@ -35,7 +35,8 @@ pub fn run(args: &Args) -> Result<(), String> {
             }
             _ => RunCurve::read(Path::new(r), None),
         })
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, _>>()
+        .map_err(|e: wsm_core::Error| e.to_string())?;
     let refs = (args.reference.as_deref())
         .map(|p| wsm_core::reference::read_reference_csv(p).map_err(|e| e.to_string()))
         .transpose()?;

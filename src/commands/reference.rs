@@ -70,7 +70,8 @@ pub fn run(args: &Args) -> Result<(), String> {
     let stop = crate::interrupt::stop_on_signal();
     let (run, dir) = match &args.resume {
         Some(dir) => (
-            wsm_core::campaign::resume_to(dir, args.threads, &progress, None, &stop)?,
+            wsm_core::campaign::resume_to(dir, args.threads, &progress, None, &stop)
+                .map_err(|e| e.to_string())?,
             dir.clone(),
         ),
         None => {
@@ -93,7 +94,9 @@ pub fn run(args: &Args) -> Result<(), String> {
             };
             let dir = (args.run_dir.clone())
                 .unwrap_or_else(|| Path::new("runs").join(reference_dir_name(path)));
-            (wsm_core::campaign::run(scenario, &config, &dir)?, dir)
+            let run =
+                wsm_core::campaign::run(scenario, &config, &dir).map_err(|e| e.to_string())?;
+            (run, dir)
         }
     };
     super::conclude(&run, &dir, &stop, "reference", 0)?;
@@ -135,7 +138,8 @@ fn panel_scenario(args: &Args, path: &Path) -> Result<Scenario, String> {
 /// the reference rows of run directories as their checkpoints stand, merged into those of
 /// existing reference files ([`wsm_core::reference::merge_sources`]).
 fn from_runs(files: &[PathBuf], dirs: &[PathBuf], out: &Path) -> Result<(), String> {
-    let (merged, lines) = wsm_core::reference::merge_sources(files, dirs)?;
+    let (merged, lines) =
+        wsm_core::reference::merge_sources(files, dirs).map_err(|e| e.to_string())?;
     for line in &lines {
         println!("{line}");
     }

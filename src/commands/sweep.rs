@@ -43,7 +43,7 @@ pub fn run(args: &Args) -> Result<(), String> {
     let spec = spec_of(args)?;
     // Every value's scenario is validated before the first campaign runs.
     for &v in &spec.axis.values {
-        sweep::scenario_at(&spec, v)?;
+        sweep::scenario_at(&spec, v).map_err(|e| e.to_string())?;
     }
     super::warn_about_threads(args.threads);
     let out = args.out.clone().unwrap_or_else(|| {
@@ -66,7 +66,8 @@ pub fn run(args: &Args) -> Result<(), String> {
             c.state.evaluations,
             dir.display()
         );
-    })?;
+    })
+    .map_err(|e| e.to_string())?;
     let ok = sweep::all_suitable_values(&points);
     match (ok.first(), ok.last()) {
         (Some(lo), Some(hi)) => println!(

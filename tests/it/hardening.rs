@@ -37,12 +37,17 @@ fn resuming_a_run_whose_scenario_was_edited_is_refused_naming_the_key() {
     let path = dir.join("resolved_scenario.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("eps_p = 0.05"));
-    std::fs::write(&path, text.replace("eps_p = 0.05", "eps_p = 0.6")).unwrap();
+    // A valid value (0.6 m, out of range, failed as a bad scenario whose path happened to
+    // contain "edited"): the refusal is the fingerprint's.
+    std::fs::write(&path, text.replace("eps_p = 0.05", "eps_p = 0.06")).unwrap();
     let e = wsm_core::campaign::resume(&dir, 1, &Default::default())
         .err()
         .unwrap();
+    // A run directory whose files disagree, told apart from a bad scenario or an I/O error.
+    assert!(matches!(e, wsm_core::Error::RunDirectory(_)), "{e:?}");
+    let e = e.to_string();
     assert!(
-        e.contains("thresholds.eps_p") && e.contains("edited"),
+        e.contains("thresholds.eps_p") && e.contains("was edited since"),
         "{e}"
     );
     let _ = std::fs::remove_dir_all(&dir);

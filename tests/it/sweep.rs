@@ -139,6 +139,7 @@ fn a_tiny_sweep_writes_its_report_warm_starts_and_continues() {
         |_, _, _| {},
     )
     .unwrap_err();
-    assert!(err.contains("holds another sweep"), "{err}");
+    assert!(matches!(err, wsm_core::Error::RunDirectory(_)), "{err:?}");
+    assert!(err.to_string().contains("holds another sweep"), "{err}");
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -69,6 +69,8 @@ def test_the_stub_lists_every_public_name_of_the_module_and_nothing_else():
             missing -= record | ARCHIVE_DYNAMIC
         assert missing == set(), f"{name}: in _native.pyi, missing at run time"
         extra = _public(dir(cls)) - declared
+        if issubclass(cls, BaseException):
+            extra -= _public(dir(BaseException))  # args, with_traceback, add_note
         assert extra == set(), f"{name}: at run time, missing from _native.pyi"
 
 

@@ -12,6 +12,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::campaign::{EVALUATIONS, RESOLVED_SCENARIO};
+use crate::error::Error;
 use crate::outputs::{self, EvaluationRow, OutputError};
 use crate::reference::ReferenceRow;
 use crate::results::{CurvePoint, Status};
@@ -47,28 +48,27 @@ pub struct MapPoint {
 impl RunCurve {
     /// Reads `dir` (its resolved scenario and evaluation log); `label` overrides the
     /// algorithm name.
-    pub fn read(dir: &Path, label: Option<&str>) -> Result<RunCurve, String> {
+    pub fn read(dir: &Path, label: Option<&str>) -> Result<RunCurve, Error> {
         let scenario = Scenario::from_resolved_file(&dir.join(RESOLVED_SCENARIO))
-            .map_err(|e| format!("{}: {e}", dir.display()))?;
+            .map_err(|e| Error::from(e).context(&dir.display().to_string()))?;
         let path = dir.join(EVALUATIONS);
-        let evaluations =
-            outputs::read_evaluations_csv(&path).map_err(|e: OutputError| e.to_string())?;
+        let evaluations = outputs::read_evaluations_csv(&path)?;
         // The checkpoint (when there is one) fits the scenario: same grid, same genome.
-        crate::campaign::read_run_dir(dir).map_err(|e| e.to_string())?;
+        crate::campaign::read_run_dir(dir)?;
         let n = scenario.morphologies().len();
         if evaluations.is_empty() {
-            return Err(format!(
+            return Err(Error::RunDirectory(format!(
                 "{}: no evaluation yet, so no curve to plot; give runs that have evaluated",
                 path.display()
-            ));
+            )));
         }
         if let Some(e) = evaluations.iter().find(|e| e.task >= n) {
-            return Err(format!(
+            return Err(Error::RunDirectory(format!(
                 "{}: evaluation {} is of task {}, while the run's scenario has {n} morphologies",
                 path.display(),
                 e.evaluation,
                 e.task
-            ));
+            )));
         }
         Ok(RunCurve {
             dir: dir.to_path_buf(),

@@ -19,6 +19,7 @@ pub mod activity;
 pub mod assets;
 pub mod campaign;
 pub mod convergence;
+pub mod error;
 pub mod human_summary;
 pub mod outputs;
 pub mod physics;
@@ -32,3 +33,5 @@ pub mod results;
 pub mod scenario;
 pub mod statics;
 pub mod sweep;
+
+pub use error::Error;

@@ -19,6 +19,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::activity::evaluate::{EvalOptions, evaluate, params_from_genome};
+use crate::error::Error;
 use crate::outputs::{OutputError, write_atomic};
 use crate::results::{CampaignResults, EvaluationRecord, Status};
 use crate::scenario::Scenario;
@@ -182,7 +183,7 @@ pub struct Replay {
 
 /// Re-evaluates the behaviour of `row` on its morphology (the scenario's sex), to its
 /// end as the reference search did (no early stop of an inaccurate behaviour).
-pub fn replay(scenario: &Scenario, row: &ReferenceRow) -> Result<Replay, String> {
+pub fn replay(scenario: &Scenario, row: &ReferenceRow) -> Result<Replay, Error> {
     let now = rescore(scenario, row)?;
     Ok(Replay {
         verdict: now.verdict,
@@ -194,13 +195,14 @@ pub fn replay(scenario: &Scenario, row: &ReferenceRow) -> Result<Replay, String>
 /// of the re-evaluation, the behaviour and the evaluation count kept. For reference files
 /// made before a change of the model or of the activity: their behaviours stay
 /// candidates, their old costs do not.
-pub fn rescore(scenario: &Scenario, row: &ReferenceRow) -> Result<ReferenceRow, String> {
+pub fn rescore(scenario: &Scenario, row: &ReferenceRow) -> Result<ReferenceRow, Error> {
     let morph = dhm::Morphology::new(row.height_m, row.bmi, scenario.population.first_sex())
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Error::Campaign(e.to_string()))?;
     let mut scenario = scenario.clone();
     scenario.simulation.stop_when_infeasible = false;
     let params = params_from_genome(&scenario, &row.genome);
-    let o = evaluate(&scenario, &morph, &params, EvalOptions::default())?;
+    let o =
+        evaluate(&scenario, &morph, &params, EvalOptions::default()).map_err(Error::Campaign)?;
     Ok(ReferenceRow {
         verdict: Status::of(
             o.costs.c_perf && o.ended.is_none(),
@@ -217,11 +219,10 @@ pub fn rescore(scenario: &Scenario, row: &ReferenceRow) -> Result<ReferenceRow, 
 /// The reference rows of run directory `dir` as its checkpoint stands (elites, their
 /// genomes, and the evaluations spent per morphology according to `evaluations.csv` up to
 /// the checkpoint), its scenario, and a line saying how far it got.
-pub fn rows_of_run(dir: &Path) -> Result<(Vec<ReferenceRow>, Scenario, String), String> {
+pub fn rows_of_run(dir: &Path) -> Result<(Vec<ReferenceRow>, Scenario, String), Error> {
     let campaign = crate::campaign::load(dir)?;
     let state = &campaign.state;
-    let evals = crate::outputs::read_evaluations_csv(&dir.join(crate::campaign::EVALUATIONS))
-        .map_err(|e| e.to_string())?;
+    let evals = crate::outputs::read_evaluations_csv(&dir.join(crate::campaign::EVALUATIONS))?;
     let results = crate::campaign::results(&campaign);
     let mut per_task = vec![0u64; results.morphologies.len()];
     // Rows past the checkpoint belong to evaluations a resume would redo.
@@ -274,7 +275,7 @@ fn same_activity(a: &Scenario, b: &Scenario) -> bool {
 pub fn merge_sources(
     files: &[std::path::PathBuf],
     dirs: &[std::path::PathBuf],
-) -> Result<(Vec<ReferenceRow>, Vec<String>), String> {
+) -> Result<(Vec<ReferenceRow>, Vec<String>), Error> {
     use rayon::prelude::*;
     let mut runs = Vec::new();
     let mut first: Option<Scenario> = None;
@@ -283,11 +284,11 @@ pub fn merge_sources(
         match &first {
             None => first = Some(scenario.clone()),
             Some(f) if !same_activity(f, &scenario) => {
-                return Err(format!(
+                return Err(Error::Campaign(format!(
                     "{}: its scenario differs from {}'s beyond the population and the campaign",
                     dir.display(),
                     dirs[0].display()
-                ));
+                )));
             }
             Some(_) => {}
         }
@@ -297,14 +298,21 @@ pub fn merge_sources(
     let mut lines = Vec::new();
     for file in files {
         let Some(scenario) = &first else {
-            return Err("a reference file is merged into runs: give at least one run".into());
+            return Err(Error::Campaign(
+                "a reference file is merged into runs: give at least one run".into(),
+            ));
         };
-        let rows = read_reference_csv(file).map_err(|e| e.to_string())?;
+        // Not a reference file (or not one of this activity) is a bad request, not a
+        // bad run directory.
+        let rows = read_reference_csv(file).map_err(|e| match e {
+            OutputError::Io { .. } => Error::from(e),
+            e => Error::Campaign(e.to_string()),
+        })?;
         let rows = rows
             .par_iter()
             .map(|r| rescore(scenario, r))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| format!("{}: {e}", file.display()))?;
+            .map_err(|e| e.context(&file.display().to_string()))?;
         lines.push(format!(
             "{}: {} reference rows, re-evaluated",
             file.display(),

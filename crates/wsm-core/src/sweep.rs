@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::campaign::{self, Campaign, CampaignConfig, StopRequest};
+use crate::error::Error;
 use crate::outputs::{OutputError, status_counts, write_atomic};
 use crate::progress::Reporter;
 use crate::report::{STYLE, escape, svg_line_plot, svg_suitability_map};
@@ -39,7 +40,11 @@ pub struct SweepAxis {
 /// decimals: a reversed range (`1.0:0.6:3`), or one whose ends are equal or nearly so
 /// (`0.8:0.8:3`), would run the same campaign several times or sweep backwards; it is
 /// refused with the values it would give.
-pub fn parse_axis(spec: &str) -> Result<SweepAxis, String> {
+pub fn parse_axis(spec: &str) -> Result<SweepAxis, Error> {
+    axis_of(spec).map_err(Error::Campaign)
+}
+
+fn axis_of(spec: &str) -> Result<SweepAxis, String> {
     let err = || format!("`{spec}`: expected KEY=START:STOP:N, e.g. conveyor.depth=0.6:1.0:5");
     let (key, range) = spec.split_once('=').ok_or_else(err)?;
     let parts: Vec<&str> = range.split(':').map(str::trim).collect();
@@ -126,7 +131,7 @@ fn run_dir_name(i: usize, axis: &SweepAxis) -> String {
 }
 
 /// Checks `out/sweep.json` against `spec` (a different sweep there is an error) or writes it.
-fn check_manifest(spec: &SweepSpec, out: &Path) -> Result<(), String> {
+fn check_manifest(spec: &SweepSpec, out: &Path) -> Result<(), Error> {
     let path = out.join(MANIFEST);
     if let Some(f) = [
         campaign::CHECKPOINT,
@@ -136,30 +141,35 @@ fn check_manifest(spec: &SweepSpec, out: &Path) -> Result<(), String> {
     .iter()
     .find(|f| out.join(f).exists())
     {
-        return Err(format!(
+        return Err(Error::RunDirectory(format!(
             "{} is a campaign's run directory (it holds {f}), not a sweep directory; use \
              another --out",
             out.display()
-        ));
+        )));
     }
     if path.exists() {
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let then: SweepSpec =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io {
+            message: format!("{}: {source}", path.display()),
+            source,
+        })?;
+        let then: SweepSpec = serde_json::from_str(&text)
+            .map_err(|e| Error::RunDirectory(format!("{}: {e}", path.display())))?;
         if &then != spec {
-            return Err(format!(
+            return Err(Error::RunDirectory(format!(
                 "{} holds another sweep ({} over {:?}); use another --out",
                 out.display(),
                 then.axis.key,
                 then.axis.values
-            ));
+            )));
         }
         return Ok(());
     }
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|source| Error::Io {
+        message: format!("{}: {source}", out.display()),
+        source,
+    })?;
     let json = serde_json::to_string_pretty(spec).expect("a sweep spec serialises");
-    write_atomic(&path, json.as_bytes()).map_err(|e| e.to_string())
+    Ok(write_atomic(&path, json.as_bytes())?)
 }
 
 /// The scenario of `spec` at the axis value `value`. Sweeping the belt's depth or its
@@ -167,15 +177,14 @@ fn check_manifest(spec: &SweepSpec, out: &Path) -> Result<(), String> {
 /// x shifts by the same amount), so that every value is the same workstation with a
 /// different belt; any other key is set as `--set KEY=VALUE` would. The scenario is
 /// validated like a file.
-pub fn scenario_at(spec: &SweepSpec, value: f64) -> Result<Scenario, String> {
+pub fn scenario_at(spec: &SweepSpec, value: f64) -> Result<Scenario, Error> {
     let key = spec.axis.key.as_str();
     if key != "conveyor.depth" && key != "conveyor.front_x" {
         let mut overrides = spec.overrides.clone();
         overrides.push((key.to_string(), value.to_string()));
-        return Scenario::from_file_with(&spec.scenario, &overrides).map_err(|e| e.to_string());
+        return Ok(Scenario::from_file_with(&spec.scenario, &overrides)?);
     }
-    let mut s =
-        Scenario::from_file_with(&spec.scenario, &spec.overrides).map_err(|e| e.to_string())?;
+    let mut s = Scenario::from_file_with(&spec.scenario, &spec.overrides)?;
     let far = s.conveyor.front_x + s.conveyor.depth;
     if key == "conveyor.depth" {
         s.conveyor.depth = value;
@@ -187,7 +196,7 @@ pub fn scenario_at(spec: &SweepSpec, value: f64) -> Result<Scenario, String> {
         h.position[0] += dx;
     }
     s.validate()
-        .map_err(|(k, m)| format!("{key} = {value}: `{k}`: {m}"))?;
+        .map_err(|(k, m)| Error::Scenario(format!("{key} = {value}: `{k}`: {m}")))?;
     Ok(s)
 }
 
@@ -202,7 +211,7 @@ fn campaign_of(
     threads: usize,
     progress: &Reporter,
     stop: &StopRequest,
-) -> Result<(Campaign, bool), String> {
+) -> Result<(Campaign, bool), Error> {
     if dir.join(campaign::CHECKPOINT).exists() {
         let c = campaign::load(dir)?;
         return if c.state.finished {
@@ -238,8 +247,8 @@ pub fn run_sweep(
     progress: &Reporter,
     stop: &StopRequest,
     mut on_value: impl FnMut(usize, &Campaign, &Path),
-) -> Result<Vec<SweepPoint>, String> {
-    let _lock = campaign::RunLock::acquire(out).map_err(|e| e.to_string())?;
+) -> Result<Vec<SweepPoint>, Error> {
+    let _lock = campaign::RunLock::acquire(out)?;
     check_manifest(spec, out)?;
     let mut points = Vec::new();
     let mut previous: Option<PathBuf> = None;
@@ -256,10 +265,14 @@ pub fn run_sweep(
             }
         }
         if let Some(e) = &c.state.checkpoint_error {
-            return Err(format!("{}: checkpoint not written: {e}", dir.display()));
+            let message = format!("{}: checkpoint not written: {e}", dir.display());
+            let source = std::io::Error::other(e.clone());
+            return Err(Error::Io { message, source });
         }
         if !c.rescued.is_empty() {
-            return Err(format!("{}: {}", dir.display(), c.rescued.join("; ")));
+            let message = format!("{}: {}", dir.display(), c.rescued.join("; "));
+            let source = std::io::Error::other(c.rescued.join("; "));
+            return Err(Error::Io { message, source });
         }
         on_value(i, &c, &dir);
         points.push(SweepPoint {
@@ -274,9 +287,9 @@ pub fn run_sweep(
         }
         previous = Some(dir);
     }
-    write_sweep_csv(&spec.axis.key, &points, &out.join("sweep.csv")).map_err(|e| e.to_string())?;
+    write_sweep_csv(&spec.axis.key, &points, &out.join("sweep.csv"))?;
     let html = sweep_html(spec, &points);
-    write_atomic(&out.join("sweep.html"), html.as_bytes()).map_err(|e| e.to_string())?;
+    write_atomic(&out.join("sweep.html"), html.as_bytes())?;
     Ok(points)
 }
 

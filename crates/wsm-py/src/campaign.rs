@@ -22,6 +22,7 @@ use wsm_core::scenario::{Scenario, Search};
 
 use crate::args::{column, count, fixed_rows_out, object_array, rows_out, str_array, value_error};
 use crate::convert::py_to_toml;
+use crate::errors::{CampaignError, RunDirectoryError, core_error};
 use crate::scenario::{N_PARAMS, PyScenario};
 
 /// The algorithm of a campaign of `scenario`: `algorithm` is a name, a mapping of settings
@@ -89,7 +90,7 @@ pub(crate) fn campaign_config(
     c.evaluations = count(evaluations, "evaluations")?.unwrap_or(c.evaluations);
     c.seed = count(seed, "seed")?.unwrap_or(c.seed);
     if c.evaluations == 0 {
-        return Err(value_error("evaluations must be at least 1"));
+        return Err(CampaignError::new_err("evaluations must be at least 1"));
     }
     Ok(c)
 }
@@ -145,9 +146,9 @@ pub(crate) fn run_campaign(
                     config.progress.warning(&format!("output skipped: {f}"));
                 }
             }
-            Ok::<_, String>(c)
+            Ok::<_, wsm_core::Error>(c)
         });
-        let c = c.map_err(value_error)?;
+        let c = c.map_err(core_error)?;
         if let Some(message) = stop.interruption(&c, &dir, "wsm campaign --resume") {
             return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(message));
         }
@@ -156,7 +157,7 @@ pub(crate) fn run_campaign(
     let start = Instant::now();
     let Campaign {
         evaluator, state, ..
-    } = wsm_core::campaign::new_campaign(s, &config).map_err(value_error)?;
+    } = wsm_core::campaign::new_campaign(s, &config).map_err(core_error)?;
     let options = CampaignOptions {
         threads: config.threads,
         ..CampaignOptions::default()
@@ -180,7 +181,7 @@ pub(crate) fn run_campaign(
     if let Some(e) = interrupted {
         return Err(e);
     }
-    let state = result.map_err(|e| value_error(e.to_string()))?;
+    let state = result.map_err(|e| core_error(e.into()))?;
     let c = Campaign {
         evaluator,
         state,
@@ -325,12 +326,14 @@ impl PyCampaign {
 /// file it parses itself, and is named so).
 fn read_error(dir: &std::path::Path, e: OutputError) -> PyErr {
     match &e {
-        OutputError::Json(_) => value_error(format!("{}: {e}", dir.join("archive.json").display())),
+        OutputError::Json(_) => {
+            RunDirectoryError::new_err(format!("{}: {e}", dir.join("archive.json").display()))
+        }
         OutputError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
             PyFileNotFoundError::new_err(e.to_string())
         }
         OutputError::Io { .. } => PyOSError::new_err(e.to_string()),
-        _ => value_error(e.to_string()),
+        _ => RunDirectoryError::new_err(e.to_string()),
     }
 }
 

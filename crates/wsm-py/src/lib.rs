@@ -39,6 +39,7 @@
 mod args;
 mod campaign;
 mod convert;
+mod errors;
 mod evaluation;
 mod human;
 mod optimizer;
@@ -86,7 +87,7 @@ fn colour_scale<'py>(py: Python<'py>, name: &str, n: usize) -> PyResult<Bound<'p
 fn write_report(run_dir: std::path::PathBuf, out: Option<std::path::PathBuf>) -> PyResult<String> {
     wsm_core::campaign::write_report(&run_dir, out.as_deref())
         .map(|p| p.to_string_lossy().to_string())
-        .map_err(|e| value_error(e.to_string()))
+        .map_err(|e| errors::core_error(e.into()))
 }
 
 /// The `wsm._native` extension module.
@@ -107,6 +108,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(campaign::run_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(colour_scale, m)?)?;
     m.add_function(wrap_pyfunction!(write_report, m)?)?;
+    errors::add(m)?;
     m.add("PARAMETER_NAMES", wsm_core::wbc::OPTIMISED_NAMES.to_vec())?;
     m.add("ALGORITHMS", wsm_core::mtme::ALGORITHM_NAMES.to_vec())?;
     // The scenarios built into the wheel: `Scenario.from_toml` finds them by bare name.

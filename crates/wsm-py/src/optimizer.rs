@@ -185,7 +185,8 @@ impl PyOptimizer {
             }
             None => {
                 let config = campaign_config(s.scenario(), algorithm, settings, budget, seed)?;
-                wsm_core::campaign::new_campaign(s.scenario(), &config).map_err(value_error)?
+                wsm_core::campaign::new_campaign(s.scenario(), &config)
+                    .map_err(crate::errors::core_error)?
             }
         };
         Ok(PyOptimizer {

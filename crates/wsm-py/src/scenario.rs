@@ -21,7 +21,7 @@ pub(crate) const N_PARAMS: usize = wsm_core::wbc::OPTIMISED_NAMES.len();
 pub(crate) fn scenario_error(e: ScenarioError) -> PyErr {
     match &e {
         ScenarioError::Io { path, source } => io_error(std::path::Path::new(path), source),
-        _ => value_error(e.to_string()),
+        _ => crate::errors::ScenarioError::new_err(e.to_string()),
     }
 }
 

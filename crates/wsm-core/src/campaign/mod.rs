@@ -36,6 +36,7 @@ pub use run_dir::{
 pub use stop::StopRequest;
 
 use crate::activity::evaluate::params_from_genome;
+use crate::error::Error;
 use crate::outputs;
 use crate::progress::Reporter;
 use crate::results::{
@@ -92,8 +93,12 @@ impl CampaignConfig {
 
 /// The scenario's seed behaviours ([`crate::scenario::Search::seeds`]) as candidates:
 /// every seed on every morphology, seed after seed.
-pub fn seed_candidates(ev: &ActivityEvaluator) -> Result<Vec<Candidate>, String> {
-    let genomes = ev.scenario().search.seed_genomes()?;
+pub fn seed_candidates(ev: &ActivityEvaluator) -> Result<Vec<Candidate>, Error> {
+    let genomes = ev
+        .scenario()
+        .search
+        .seed_genomes()
+        .map_err(Error::Scenario)?;
     let n = mtme::Evaluator::n_tasks(ev);
     Ok(genomes
         .iter()
@@ -114,14 +119,15 @@ pub fn seed_candidates(ev: &ActivityEvaluator) -> Result<Vec<Candidate>, String>
 pub fn warm_start_candidates(
     ev: &ActivityEvaluator,
     source: &Path,
-) -> Result<Vec<Candidate>, String> {
+) -> Result<Vec<Candidate>, Error> {
+    let context = |e: Error| e.context("--init-from");
     let scenario = Scenario::from_resolved_file(&source.join(RESOLVED_SCENARIO))
-        .map_err(|e| format!("--init-from: {e}"))?;
+        .map_err(|e| context(e.into()))?;
     let state: CampaignState<CampaignOptimizer> =
-        mtme::load_checkpoint(&checkpoint_path(source)).map_err(|e| format!("--init-from: {e}"))?;
-    check_fingerprint(&state, &scenario, source).map_err(|e| format!("--init-from: {e}"))?;
+        mtme::load_checkpoint(&checkpoint_path(source)).map_err(|e| context(e.into()))?;
+    check_fingerprint(&state, &scenario, source).map_err(context)?;
     let src_morph = scenario.morphologies();
-    check_state(&state, &scenario, source).map_err(|e| format!("--init-from: {e}"))?;
+    check_state(&state, &scenario, source).map_err(context)?;
     let archive = state.optimizer.archive();
     let all: Vec<&dhm::Morphology> = src_morph.iter().chain(ev.morphologies()).collect();
     let extent = |f: fn(&dhm::Morphology) -> f64| {
@@ -220,14 +226,18 @@ fn options(s: &Scenario, dir: &Path, threads: usize) -> CampaignOptions {
 /// A campaign that has not started: the evaluator of the scenario as run
 /// ([`Scenario::resolved`]), the optimiser built from `config.algorithm`, and its seeds
 /// (the scenario's, then the warm start's) evaluated first.
-pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Campaign, String> {
+pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Campaign, Error> {
     if config.evaluations == 0 {
-        return Err("the evaluation budget must be at least 1".into());
+        return Err(Error::Campaign(
+            "the evaluation budget must be at least 1".into(),
+        ));
     }
     let resolved = scenario.resolved(config.algorithm.name(), config.evaluations, config.seed);
     let evaluator = ActivityEvaluator::new(resolved);
     if mtme::Evaluator::n_tasks(&evaluator) == 0 {
-        return Err("the population grid has no morphology".into());
+        return Err(Error::Campaign(
+            "the population grid has no morphology".into(),
+        ));
     }
     let optimizer: CampaignOptimizer = config
         .algorithm
@@ -237,7 +247,7 @@ pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Camp
             config.evaluations,
             config.seed,
         )
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| Error::Campaign(e.to_string()))?;
     let mut seeds = seed_candidates(&evaluator)?;
     if let Some(source) = &config.init_from {
         seeds.extend(warm_start_candidates(&evaluator, source)?);
@@ -265,14 +275,14 @@ pub(crate) fn check_state(
     state: &CampaignState<CampaignOptimizer>,
     scenario: &Scenario,
     dir: &Path,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     mtme::checkpoint::check_state::<EvaluationRecord, _>(
         state,
         &checkpoint_path(dir),
         scenario.morphologies().len(),
         wbc::OPTIMISED_NAMES.len(),
     )
-    .map_err(|e| e.to_string())
+    .map_err(|e| Error::RunDirectory(e.to_string()))
 }
 
 /// Refuses to resume a campaign whose `resolved_scenario.toml` no longer says what the
@@ -282,12 +292,12 @@ pub(crate) fn check_fingerprint(
     state: &CampaignState<CampaignOptimizer>,
     now: &Scenario,
     dir: &Path,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     let Some(stored) = &state.fingerprint else {
         return Ok(()); // a checkpoint from before fingerprints: nothing to compare
     };
     let then = Scenario::from_toml_str(stored, "the checkpoint's scenario")
-        .map_err(|e| format!("{}: {e}", checkpoint_path(dir).display()))?;
+        .map_err(|e| Error::RunDirectory(format!("{}: {e}", checkpoint_path(dir).display())))?;
     if &then == now {
         return Ok(());
     }
@@ -295,7 +305,7 @@ pub(crate) fn check_fingerprint(
     let a = toml::Value::try_from(&then).expect("a scenario serialises");
     let b = toml::Value::try_from(now).expect("a scenario serialises");
     diff_keys(&a, &b, "", &mut changed);
-    Err(format!(
+    Err(Error::RunDirectory(format!(
         "{} was edited since the campaign started ({}): resuming would mix two rules in one \
          archive; restore it, or start a new campaign with --out",
         dir.join(RESOLVED_SCENARIO).display(),
@@ -304,7 +314,7 @@ pub(crate) fn check_fingerprint(
         } else {
             format!("changed: {}", changed.join(", "))
         }
-    ))
+    )))
 }
 
 /// The dotted keys whose values differ between two TOML values.
@@ -364,33 +374,32 @@ fn rescue(state: &mut CampaignState<CampaignOptimizer>, dir: &Path) {
 
 /// Runs a new campaign of `scenario` into `dir` (created; an existing checkpoint there is
 /// an error: use [`resume`]).
-pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Campaign, String> {
+pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Campaign, Error> {
     let start = Instant::now();
     let Campaign {
         evaluator, state, ..
     } = new_campaign(&scenario, config)?;
-    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
+    let lock = RunLock::acquire(dir)?;
     if checkpoint_path(dir).exists() {
-        return Err(format!(
+        return Err(Error::RunDirectory(format!(
             "{} already holds a campaign; use --resume {} or another --out",
             dir.display(),
             dir.display()
-        ));
+        )));
     }
     if dir.join(crate::sweep::MANIFEST).exists() {
-        return Err(format!(
+        return Err(Error::RunDirectory(format!(
             "{} holds a sweep ({}); use another --out",
             dir.display(),
             crate::sweep::MANIFEST
-        ));
+        )));
     }
     // A log without a checkpoint is a start killed before its first checkpoint: anew.
-    reconcile_evaluations(dir, None, &parameter_names()).map_err(|e| e.to_string())?;
+    reconcile_evaluations(dir, None, &parameter_names())?;
     outputs::write_atomic(
         &dir.join(RESOLVED_SCENARIO),
         evaluator.scenario().to_toml_string().as_bytes(),
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     let progress = &config.progress;
     progress.start(state.budget, 0);
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
@@ -402,8 +411,7 @@ pub fn run(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Ca
         &evaluator,
         &options(evaluator.scenario(), dir, config.threads),
         writer,
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     rescue(&mut state, dir);
     progress.finish();
     Ok(Campaign {
@@ -427,11 +435,9 @@ fn take(shared: &std::sync::Mutex<Vec<String>>) -> Vec<String> {
 /// The campaign of run directory `dir` as its checkpoint holds it, without evaluating
 /// (finished or not): its scenario, archive, log and evaluation count, consistent with
 /// each other (unlike `archive.json`, which is written after every batch and may be newer).
-pub fn load(dir: &Path) -> Result<Campaign, String> {
-    let scenario =
-        Scenario::from_resolved_file(&dir.join(RESOLVED_SCENARIO)).map_err(|e| e.to_string())?;
-    let state: CampaignState<CampaignOptimizer> =
-        mtme::load_checkpoint(&checkpoint_path(dir)).map_err(|e| e.to_string())?;
+pub fn load(dir: &Path) -> Result<Campaign, Error> {
+    let scenario = Scenario::from_resolved_file(&dir.join(RESOLVED_SCENARIO))?;
+    let state: CampaignState<CampaignOptimizer> = mtme::load_checkpoint(&checkpoint_path(dir))?;
     check_fingerprint(&state, &scenario, dir)?;
     check_state(&state, &scenario, dir)?;
     Ok(Campaign {
@@ -445,7 +451,7 @@ pub fn load(dir: &Path) -> Result<Campaign, String> {
 
 /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
 /// had never stopped.
-pub fn resume(dir: &Path, threads: usize, progress: &Reporter) -> Result<Campaign, String> {
+pub fn resume(dir: &Path, threads: usize, progress: &Reporter) -> Result<Campaign, Error> {
     resume_to(dir, threads, progress, None, &StopRequest::default())
 }
 
@@ -459,23 +465,27 @@ pub fn resume_to(
     progress: &Reporter,
     budget: Option<u64>,
     stop: &StopRequest,
-) -> Result<Campaign, String> {
+) -> Result<Campaign, Error> {
     let start = Instant::now();
     if !dir.is_dir() {
-        return Err(format!("{}: no such run directory", dir.display()));
+        return Err(Error::RunDirectory(format!(
+            "{}: no such run directory",
+            dir.display()
+        )));
     }
-    let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
+    let lock = RunLock::acquire(dir)?;
     let Campaign {
         evaluator,
         mut state,
         ..
     } = load(dir)?;
     if let Some(b) = budget {
-        state.extend_budget(b).map_err(|e| e.to_string())?;
+        state
+            .extend_budget(b)
+            .map_err(|e| Error::Campaign(e.to_string()))?;
     }
     // The evaluations past the checkpoint are regenerated exactly: drop their rows.
-    reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
-        .map_err(|e| e.to_string())?;
+    reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())?;
     progress.start(state.budget, state.evaluations);
     let writer = RunWriter::new(dir, &evaluator, state.optimizer.name(), progress.clone())
         .with_budget(state.budget)
@@ -486,8 +496,7 @@ pub fn resume_to(
         &evaluator,
         &options(evaluator.scenario(), dir, threads),
         writer,
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     rescue(&mut state, dir);
     progress.finish();
     Ok(Campaign {

@@ -501,7 +501,7 @@ pub fn read_run_dir(dir: &Path) -> Result<RunRecord, outputs::OutputError> {
         if let Some(s) = &scenario {
             super::check_fingerprint(&state, s, dir)
                 .and_then(|()| super::check_state(&state, s, dir))
-                .map_err(outputs::OutputError::Invalid)?;
+                .map_err(|e| outputs::OutputError::Invalid(e.to_string()))?;
         }
         let archive = mtme::Optimizer::archive(&state.optimizer);
         Some(CheckpointSummary {
