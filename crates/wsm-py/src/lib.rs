@@ -85,9 +85,17 @@ fn colour_scale<'py>(py: Python<'py>, name: &str, n: usize) -> PyResult<Bound<'p
 #[pyfunction]
 #[pyo3(signature = (run_dir, out = None))]
 fn write_report(run_dir: std::path::PathBuf, out: Option<std::path::PathBuf>) -> PyResult<String> {
+    use wsm_core::outputs::OutputError;
     wsm_core::campaign::write_report(&run_dir, out.as_deref())
         .map(|p| p.to_string_lossy().to_string())
-        .map_err(|e| errors::core_error(e.into()))
+        .map_err(|e| match e {
+            // A file of the run directory that is not there: not a run directory (a
+            // ValueError, as before the error kinds), the message naming the file.
+            OutputError::Io { ref source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
+                errors::RunDirectoryError::new_err(e.to_string())
+            }
+            e => errors::core_error(e.into()),
+        })
 }
 
 /// The `wsm._native` extension module.
