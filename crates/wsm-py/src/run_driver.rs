@@ -17,6 +17,7 @@ use wsm_core::progress::Reporter;
 
 use crate::args::{rows_out, value_error};
 use crate::campaign::{PyCampaign, StderrProgress, campaign_config};
+use crate::errors::core_error;
 use crate::evaluation::BatchResult;
 use crate::scenario::{N_PARAMS, PyScenario};
 
@@ -93,7 +94,7 @@ impl PyRunDriver {
         let s = s.clone();
         let driver = py
             .detach(|| RunDriver::create(s, &config, &out_dir))
-            .map_err(value_error)?;
+            .map_err(core_error)?;
         Ok(PyRunDriver {
             driver: Some(driver),
             stop,
@@ -119,7 +120,7 @@ impl PyRunDriver {
         let reporter = Reporter::new(StderrProgress::new(progress));
         let driver = py
             .detach(|| RunDriver::resume(&out_dir, &reporter, evaluations, &stop))
-            .map_err(value_error)?;
+            .map_err(core_error)?;
         Ok(PyRunDriver {
             driver: Some(driver),
             stop,
@@ -164,7 +165,7 @@ impl PyRunDriver {
         }
         let results: Vec<_> = parts.iter().flat_map(|p| p.results.clone()).collect();
         drop(parts);
-        let flow = py.detach(|| driver.tell(results)).map_err(value_error)?;
+        let flow = py.detach(|| driver.tell(results)).map_err(core_error)?;
         let row = driver
             .state()
             .log

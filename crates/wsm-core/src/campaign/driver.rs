@@ -12,12 +12,13 @@ use std::time::Instant;
 
 use mtme::{CampaignDriver, CampaignOptions, CampaignState, Candidate, Evaluation, Optimizer};
 
+use super::SettleRule;
 use super::{
     ActivityEvaluator, Campaign, CampaignConfig, CampaignOptimizer, RESOLVED_SCENARIO, RunLock,
     RunWriter, StopRequest, checkpoint_path, load, new_campaign, parameter_names,
     reconcile_evaluations, rescue, take, thread_count,
 };
-use super::SettleRule;
+use crate::Error;
 use crate::outputs;
 use crate::progress::Reporter;
 use crate::scenario::Scenario;
@@ -48,7 +49,7 @@ impl RunDriver {
     /// Starts a new campaign of `scenario` into `dir` (created; an existing campaign or
     /// sweep there is an error: resume it with [`RunDriver::resume`]). `config.threads`
     /// is [`RunDriver::evaluate_locally`]'s business, not the driver's.
-    pub fn create(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Self, String> {
+    pub fn create(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Self, Error> {
         let start = Instant::now();
         let Campaign {
             evaluator,
@@ -56,35 +57,42 @@ impl RunDriver {
             statics,
             ..
         } = new_campaign(&scenario, config)?;
-        let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
+        let lock = RunLock::acquire(dir)?;
         if checkpoint_path(dir).exists() {
-            return Err(format!(
+            return Err(Error::RunDirectory(format!(
                 "{} already holds a campaign; use --resume {} or another --out",
                 dir.display(),
                 dir.display()
-            ));
+            )));
         }
         if dir.join(crate::sweep::MANIFEST).exists() {
-            return Err(format!(
+            return Err(Error::RunDirectory(format!(
                 "{} holds a sweep ({}); use another --out",
                 dir.display(),
                 crate::sweep::MANIFEST
-            ));
+            )));
         }
         // A log without a checkpoint is a start killed before its first checkpoint: anew.
-        reconcile_evaluations(dir, None, &parameter_names()).map_err(|e| e.to_string())?;
+        reconcile_evaluations(dir, None, &parameter_names())?;
         outputs::write_atomic(
             &dir.join(RESOLVED_SCENARIO),
             evaluator.scenario().to_toml_string().as_bytes(),
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         if let Some(map) = &statics {
-            outputs::write_reach_outputs(map, evaluator.scenario(), dir)
-                .map_err(|e| e.to_string())?;
+            outputs::write_reach_outputs(map, evaluator.scenario(), dir)?;
         }
         let progress = config.progress.clone();
         progress.start(state.budget, 0);
-        Self::start(evaluator, state, statics, dir, lock, progress, &config.stop, start)
+        Self::start(
+            evaluator,
+            state,
+            statics,
+            dir,
+            lock,
+            progress,
+            &config.stop,
+            start,
+        )
     }
 
     /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
@@ -95,12 +103,15 @@ impl RunDriver {
         progress: &Reporter,
         budget: Option<u64>,
         stop: &StopRequest,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let start = Instant::now();
         if !dir.is_dir() {
-            return Err(format!("{}: no such run directory", dir.display()));
+            return Err(Error::RunDirectory(format!(
+                "{}: no such run directory",
+                dir.display()
+            )));
         }
-        let lock = RunLock::acquire(dir).map_err(|e| e.to_string())?;
+        let lock = RunLock::acquire(dir)?;
         let Campaign {
             evaluator,
             mut state,
@@ -108,13 +119,23 @@ impl RunDriver {
             ..
         } = load(dir)?;
         if let Some(b) = budget {
-            state.extend_budget(b).map_err(|e| e.to_string())?;
+            state
+                .extend_budget(b)
+                .map_err(|e| Error::Campaign(e.to_string()))?;
         }
         // The evaluations past the checkpoint are regenerated exactly: drop their rows.
-        reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())
-            .map_err(|e| e.to_string())?;
+        reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())?;
         progress.start(state.budget, state.evaluations);
-        Self::start(evaluator, state, statics, dir, lock, progress.clone(), stop, start)
+        Self::start(
+            evaluator,
+            state,
+            statics,
+            dir,
+            lock,
+            progress.clone(),
+            stop,
+            start,
+        )
     }
 
     #[allow(clippy::too_many_arguments)] // the parts of a campaign, moved in once
@@ -127,7 +148,7 @@ impl RunDriver {
         progress: Reporter,
         stop: &StopRequest,
         start: Instant,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let evaluator = Arc::new(evaluator);
         let settle = SettleRule::of(evaluator.scenario(), statics.as_ref());
         let writer = RunWriter::new(
@@ -149,8 +170,7 @@ impl RunDriver {
         };
         let n_tasks = evaluator.morphologies().len();
         let genome_dim = mtme::Evaluator::genome_dim(&*evaluator);
-        let driver = CampaignDriver::new(state, n_tasks, genome_dim, &options, writer)
-            .map_err(|e| e.to_string())?;
+        let driver = CampaignDriver::new(state, n_tasks, genome_dim, &options, writer)?;
         Ok(RunDriver {
             evaluator,
             driver,
@@ -196,16 +216,19 @@ impl RunDriver {
     pub fn tell(
         &mut self,
         results: Vec<Evaluation<ActivityMeta>>,
-    ) -> Result<ControlFlow<()>, String> {
-        self.driver.tell(results).map_err(|e| e.to_string())
+    ) -> Result<ControlFlow<()>, Error> {
+        Ok(self.driver.tell(results)?)
     }
 
     /// Evaluates every remaining batch on `threads` threads of this machine (0: all
     /// cores; capped at the cores).
-    pub fn evaluate_locally(&mut self, threads: usize) -> Result<(), String> {
+    pub fn evaluate_locally(&mut self, threads: usize) -> Result<(), Error> {
         let threads = thread_count(threads).0;
-        mtme::evaluate_locally(&mut self.driver, &*self.evaluator, threads)
-            .map_err(|e| e.to_string())
+        Ok(mtme::evaluate_locally(
+            &mut self.driver,
+            &*self.evaluator,
+            threads,
+        )?)
     }
 
     /// Ends the campaign (finished or stopped): the checkpoint (saved to a rescue file
@@ -225,7 +248,11 @@ impl RunDriver {
             rescued: take(&self.rescued),
             lock: Some(self.lock),
             statics: self.statics,
-            settled: self.settled.lock().unwrap_or_else(|p| p.into_inner()).take(),
+            settled: self
+                .settled
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .take(),
         }
     }
 }
