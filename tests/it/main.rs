@@ -12,6 +12,7 @@ mod physics_common;
 mod activity;
 mod campaign;
 mod cli;
+mod golden;
 mod hardening;
 mod malformed_scenarios;
 mod outputs;
