@@ -1,7 +1,8 @@
-//! Locked DoFs welded into their parent's body (`PhysicsSettings::merge_locked_links`):
+//! DoFs locked at the build (`WorldBuilder::lock`) are welded into their parent's body:
 //! the locked toes are no Rapier links, yet the kinematics, the mass and the dynamics are
-//! those of dhm's human with the toes held at their angle, and the kinematic-joint path
-//! gives the same accelerations. Run with `cargo test --release`.
+//! those of dhm's human with the toes held at their angle, and toes locked after the build
+//! (`PhysicsHuman::lock_dofs`: kinematic joints) give the same accelerations. Run with
+//! `cargo test --release`.
 
 mod physics_common;
 
@@ -17,10 +18,9 @@ fn toes(model: &Model) -> Vec<usize> {
         .collect()
 }
 
-fn settings(merge: bool, dt: f64) -> PhysicsSettings {
+fn settings(dt: f64) -> PhysicsSettings {
     PhysicsSettings {
         joint_model: JointModel::Hybrid,
-        merge_locked_links: merge,
         dt,
         ..PhysicsSettings::default()
     }
@@ -46,12 +46,22 @@ fn q_with_toes(model: &Model, rng: &mut Rng, locked: &[usize], toe: f64) -> DVec
     }
 }
 
-fn world(model: &Model, s: PhysicsSettings, q: &DVector<f64>, locked: &[usize]) -> PhysicsHuman {
-    WorldBuilder::new(model, s)
-        .state(q, &DVector::zeros(model.nv()))
-        .lock(locked)
-        .build()
-        .unwrap()
+/// A world with `locked` welded at the build, or (`welded` false) locked after it as
+/// kinematic joints.
+fn world(
+    model: &Model,
+    s: PhysicsSettings,
+    q: &DVector<f64>,
+    locked: &[usize],
+    welded: bool,
+) -> PhysicsHuman {
+    let builder = WorldBuilder::new(model, s).state(q, &DVector::zeros(model.nv()));
+    if welded {
+        return builder.lock(locked).build().unwrap();
+    }
+    let mut w = builder.build().unwrap();
+    w.lock_dofs(locked).unwrap();
+    w
 }
 
 fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
@@ -68,7 +78,7 @@ fn welded_toes_keep_dhm_kinematics_and_mass() {
         let locked = toes(&model);
         let toe = 0.3;
         let q0 = q_with_toes(&model, &mut rng, &locked, toe);
-        let mut w = world(&model, settings(true, 0.002), &q0, &locked);
+        let mut w = world(&model, settings(0.002), &q0, &locked, true);
         assert_eq!(
             w.n_links(),
             29,
@@ -156,7 +166,7 @@ fn welded_and_kinematic_toes_give_the_locked_dynamics() {
         let model = human(h, bmi);
         let locked = toes(&model);
         let q0 = q_with_toes(&model, &mut rng, &locked, -0.2);
-        let mut worlds = [true, false].map(|m| world(&model, settings(m, dt), &q0, &locked));
+        let mut worlds = [true, false].map(|w| world(&model, settings(dt), &q0, &locked, w));
         for _ in 0..6 {
             let q = q_with_toes(&model, &mut rng, &locked, -0.2);
             let tau_a = DVector::from_fn(46, |i, _| rng.range(-0.3, 0.3) * model.dofs[i].tau_max);

@@ -135,3 +135,48 @@ fn semantic_errors_name_key_and_line() {
         }
     }
 }
+
+/// A retired switch ([`wsm_core::scenario::RETIRED_KEYS`]) in a scenario file is an error
+/// naming it; in the text the program wrote for a run before it was retired (a
+/// `resolved_scenario.toml`, a checkpoint's fingerprint, which carry every key) it is
+/// dropped, and the text loads as the same scenario.
+#[test]
+fn a_retired_switch_is_refused_in_a_file_and_dropped_from_a_written_run() {
+    let s = Scenario::from_file(Path::new("assets/scenario_b.toml")).unwrap();
+    let written = s.to_toml_string();
+    let old = written
+        .replace(
+            "[simulation]\n",
+            "[simulation]\nsingle_dynamics_pass = true\n",
+        )
+        .replace(
+            "[simulation.physics]\n",
+            "[simulation.physics]\nmerge_locked_links = false\n",
+        )
+        .replace(
+            "[controller.solver]\n",
+            "[controller.solver]\nfast_rotations = true\nreuse_factorizations = true\n",
+        );
+    for key in [
+        "single_dynamics_pass",
+        "merge_locked_links",
+        "fast_rotations",
+        "reuse_factorizations",
+    ] {
+        assert!(old.contains(&format!("\n{key} = ")), "{key} not inserted");
+    }
+    assert_eq!(
+        Scenario::from_written_toml_str(&old, "resolved_scenario.toml").unwrap(),
+        s
+    );
+    match Scenario::from_toml_str(&old, "old.toml") {
+        Err(ScenarioError::Invalid {
+            key, line, message, ..
+        }) => {
+            assert_eq!(key, "simulation.single_dynamics_pass");
+            assert_eq!(line, line_of(&old, "single_dynamics_pass = true"));
+            assert!(message.contains("retired"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -97,7 +97,7 @@ CASES = [
     ("dt_negative", [("dt = 0.002", "dt = -0.002")], "simulation.physics.dt", "dt = -0.002", "outside"),
     ("zero_solver_iterations", [("solver_iterations = 1", "solver_iterations = 0")], "simulation.physics.solver_iterations", "solver_iterations = 0", "outside"),
     ("friction_inf", [("solver_iterations = 1", "solver_iterations = 1\nfriction = inf")], "simulation.physics.friction", "friction = inf", "outside"),
-    ("merge_locked_links_not_bool", [("solver_iterations = 1", "solver_iterations = 1\nmerge_locked_links = 3")], "parse", "merge_locked_links = 3", "expected a boolean"),
+    ("merge_locked_links_retired", [("solver_iterations = 1", "solver_iterations = 1\nmerge_locked_links = true")], "simulation.physics.merge_locked_links", "merge_locked_links = true", "retired"),
     ("locked_dof_unknown", [("contact_settle = 0.1 ", "locked_dofs = [\"left_toe_extension\", \"no_such\"]\ncontact_settle = 0.1 ")], "simulation.locked_dofs[1]", "no_such", "no DoF is named"),
     ("locked_dof_twice", [("contact_settle = 0.1 ", "locked_dofs = [\"left_toe_extension\", \"left_toe_extension\"]\ncontact_settle = 0.1 ")], "simulation.locked_dofs[1]", "locked_dofs", "twice"),
     # --- campaign ---
@@ -114,6 +114,8 @@ CASES = [
     # --- physics keys added later (appended: the numbers above stay) ---
     ("prediction_distance_zero", [("solver_iterations = 1", "solver_iterations = 1\nprediction_distance = 0.0")], "simulation.physics.prediction_distance", "prediction_distance = 0.0", "outside"),
     ("max_ccd_substeps_negative", [("solver_iterations = 1", "solver_iterations = 1\nmax_ccd_substeps = -1")], "parse", "max_ccd_substeps = -1", "max_ccd_substeps"),
+    # --- switches retired once their speed-up was shown exact (appended) ---
+    ("single_dynamics_pass_retired", [("contact_settle = 0.1 ", "single_dynamics_pass = false\ncontact_settle = 0.1 ")], "simulation.single_dynamics_pass", "single_dynamics_pass = false", "retired"),
 ]
 
 

@@ -488,7 +488,7 @@ impl PyCampaign {
         self.scenario_toml
             .as_deref()
             .map(|t| {
-                Scenario::from_toml_str(t, origin)
+                Scenario::from_written_toml_str(t, origin)
                     .map(|s| PyScenario::new(s, origin))
                     .map_err(crate::scenario::scenario_error)
             })

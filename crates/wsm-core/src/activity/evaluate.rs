@@ -418,11 +418,7 @@ impl Run<'_> {
             let v = ctrl
                 .contact_consistent_velocity(&ctrl_model, &data, &v_measured)
                 .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
-            if s.simulation.single_dynamics_pass {
-                update_velocity_terms(&ctrl_model, &mut data, &v);
-            } else {
-                compute_all_terms(&ctrl_model, &mut data, &q, &v);
-            }
+            update_velocity_terms(&ctrl_model, &mut data, &v);
             let (frame, reference) = timeline.reference(t);
             debug_assert!(grasped || frame == ControlledFrame::Grip);
             ctrl.set_hand_reference(Some(reference));

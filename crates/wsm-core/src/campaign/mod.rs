@@ -284,7 +284,7 @@ pub(crate) fn check_fingerprint(
     let Some(stored) = &state.fingerprint else {
         return Ok(()); // a checkpoint from before fingerprints: nothing to compare
     };
-    let then = Scenario::from_toml_str(stored, "the checkpoint's scenario")
+    let then = Scenario::from_written_toml_str(stored, "the checkpoint's scenario")
         .map_err(|e| format!("{}: {e}", checkpoint_path(dir).display()))?;
     if &then == now {
         return Ok(());

@@ -167,11 +167,11 @@ impl<'a> WorldBuilder<'a> {
     }
 
     /// Actuated DoFs (dhm indices) locked for the whole simulation at their initial angle:
-    /// they transmit every load rigidly and ignore their torques. With
-    /// [`PhysicsSettings::merge_locked_links`] (the default) each one's link is welded to its
-    /// parent's body: no Rapier link, the same dynamics, fewer links to assemble; otherwise
-    /// its joint is kinematic ([`PhysicsHuman::lock_dofs`]). Only DoFs simulated as their own
-    /// revolute joint can be locked (the toes, elbows, knees…).
+    /// they transmit every load rigidly and ignore their torques. Each one's link is welded
+    /// to its parent's body: no Rapier link, the same dynamics, fewer links to assemble (a
+    /// DoF locked after the build, [`PhysicsHuman::lock_dofs`], becomes a kinematic joint
+    /// instead). Only DoFs simulated as their own revolute joint can be locked (the toes,
+    /// elbows, knees…).
     pub fn lock(mut self, dofs: &[usize]) -> Self {
         self.locked = dofs.to_vec();
         self
@@ -195,17 +195,12 @@ impl<'a> WorldBuilder<'a> {
             .iter()
             .map(|b| add_static(&mut world, b, s.friction))
             .collect();
-        let welded: &[usize] = if s.merge_locked_links {
-            &self.locked
-        } else {
-            &[]
-        };
         let Links {
             mut links,
             link_of_dhm,
             offset,
             welded,
-        } = add_links(&mut world, model, &self.q0, welded, s)?;
+        } = add_links(&mut world, model, &self.q0, &self.locked, s)?;
         let (body_link, human_colliders) =
             add_human_colliders(&mut world, model, &links, &link_of_dhm, &offset, s.friction)?;
         let feet = [Side::Left, Side::Right].map(|side| feet_bodies(model, side));

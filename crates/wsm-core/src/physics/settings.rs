@@ -37,11 +37,6 @@ pub struct PhysicsSettings {
     /// hybrid model uses a spherical joint (default 60°: the Euler map's condition number
     /// 1/cos θ₂ stays ≤ 2).
     pub spherical_max_middle_deg: f64,
-    /// DoFs locked for the whole simulation ([`crate::physics::WorldBuilder::lock`]) are
-    /// welded: their link is no Rapier link, its mass and colliders join its parent's body
-    /// (default true: two links fewer for the locked toes, the same dynamics, cheaper).
-    /// `false` keeps them as kinematic joints.
-    pub merge_locked_links: bool,
     /// Coulomb friction coefficient of the human, the ground and the workstation (default 1.0).
     pub friction: f64,
     /// Natural frequency [Hz] of the contact constraints against fixed bodies (ground,
@@ -76,7 +71,6 @@ impl Default for PhysicsSettings {
             stabilization_iterations: 1,
             joint_model: JointModel::Hybrid,
             spherical_max_middle_deg: 60.0,
-            merge_locked_links: true,
             friction: 1.0,
             contact_frequency: 60.0,
             contact_damping_ratio: 10.0,

@@ -452,7 +452,7 @@ pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, OutputErr
             dir.display()
         ))
     })?;
-    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
+    let scenario = Scenario::from_written_toml_str(&toml, RESOLVED_SCENARIO)
         .map_err(|e| OutputError::Invalid(format!("{}: {e}", dir.display())))?;
     let progress = match &run.checkpoint {
         Some(c) => Progress {
@@ -493,7 +493,7 @@ fn comparison_motion_section(runs: [(&Path, &RunRecord); 2]) -> String {
         let scenario = run
             .scenario_toml
             .as_deref()
-            .and_then(|t| Scenario::from_toml_str(t, RESOLVED_SCENARIO).ok());
+            .and_then(|t| Scenario::from_written_toml_str(t, RESOLVED_SCENARIO).ok());
         let json = match scenario {
             Some(s) => motion::run_viewer_json(dir, &run.results, &s),
             None => Err(format!("no readable {RESOLVED_SCENARIO}")),

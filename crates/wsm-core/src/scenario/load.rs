@@ -6,6 +6,30 @@ use std::path::Path;
 
 use super::Scenario;
 
+/// Keys of switches that were retired once their speed-up was shown exact, with what
+/// replaced them. A scenario file that still sets one gets an error naming it (the key
+/// has no effect any more); the `resolved_scenario.toml` and checkpoints of runs made
+/// before, which the program wrote with every key, load without them
+/// ([`Scenario::from_written_toml_str`]).
+pub const RETIRED_KEYS: [(&str, &str); 4] = [
+    (
+        "simulation.single_dynamics_pass",
+        "one dhm dynamics pass per step after the velocity estimate is the only path",
+    ),
+    (
+        "simulation.physics.merge_locked_links",
+        "the locked DoFs are always welded into their parent's body",
+    ),
+    (
+        "controller.solver.fast_rotations",
+        "the QP's Givens rotations without libm hypot are the only path",
+    ),
+    (
+        "controller.solver.reuse_factorizations",
+        "one mass-matrix factorisation per step is the only path",
+    ),
+];
+
 /// Why a scenario could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
@@ -42,11 +66,23 @@ pub enum ScenarioError {
 impl Scenario {
     /// Parses and validates scenario TOML text; `origin` names it in error messages.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
-            path: origin.to_string(),
-            message: e.to_string().trim_end().replace('\n', " | "),
-        })?;
+        let parsed: Result<Scenario, _> = toml::from_str(text);
         let keys = super::KeyLines::parse(text);
+        let scenario =
+            parsed.map_err(
+                |e| match RETIRED_KEYS.iter().find(|(k, _)| keys.contains(k)) {
+                    Some((key, what)) => ScenarioError::Invalid {
+                        path: origin.to_string(),
+                        line: keys.line(key),
+                        key: key.to_string(),
+                        message: format!("retired: {what}; delete the key"),
+                    },
+                    None => ScenarioError::Parse {
+                        path: origin.to_string(),
+                        message: e.to_string().trim_end().replace('\n', " | "),
+                    },
+                },
+            )?;
         scenario
             .validate_with(Some(&keys))
             .map_err(|(key, message)| ScenarioError::Invalid {
@@ -58,20 +94,27 @@ impl Scenario {
         Ok(scenario)
     }
 
-    /// Reads the `resolved_scenario.toml` of a run directory. Files written before the
-    /// optimised parameters were left out of `[controller]` still load (those values are
-    /// dropped: every genome sets them).
+    /// Reads the `resolved_scenario.toml` of a run directory
+    /// ([`Scenario::from_written_toml_str`]).
     pub fn from_resolved_file(path: &Path) -> Result<Scenario, ScenarioError> {
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
             path: path.display().to_string(),
             source,
         })?;
-        let origin = path.display().to_string();
-        let mut value: toml::Value = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
-            path: origin.clone(),
+        Scenario::from_written_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Parses scenario text the program wrote (a run's `resolved_scenario.toml`, a
+    /// checkpoint's fingerprint). Texts written before the optimised parameters were left
+    /// out of `[controller]` still load (those values are dropped: every genome sets them),
+    /// and so do texts written before a switch was retired ([`RETIRED_KEYS`]: dropped, the
+    /// retired paths gave the same evaluations to 1e-9, `tests/it/golden.rs`).
+    pub fn from_written_toml_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let mut value: toml::Value = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            path: origin.to_string(),
             message: e.to_string().trim_end().replace('\n', " | "),
         })?;
-        let stale = value
+        let mut stale = value
             .get_mut("controller")
             .and_then(toml::Value::as_table_mut)
             .is_some_and(|c| {
@@ -79,11 +122,20 @@ impl Scenario {
                 c.retain(|k, _| !wbc::OPTIMISED_NAMES.contains(&k));
                 c.len() != n
             });
+        for (key, _) in RETIRED_KEYS {
+            let (table, name) = key.rsplit_once('.').expect("a dotted key");
+            let parent = table
+                .split('.')
+                .try_fold(&mut value, |v, part| v.get_mut(part));
+            if let Some(t) = parent.and_then(toml::Value::as_table_mut) {
+                stale |= t.remove(name).is_some();
+            }
+        }
         if !stale {
-            return Scenario::from_toml_str(&text, &origin);
+            return Scenario::from_toml_str(text, origin);
         }
         let cleaned = toml::to_string_pretty(&value).expect("a TOML value serialises");
-        Scenario::from_toml_str(&cleaned, &origin)
+        Scenario::from_toml_str(&cleaned, origin)
     }
 
     /// Reads a scenario file with some values replaced: each override is a dotted key

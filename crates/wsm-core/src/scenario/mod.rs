@@ -13,7 +13,7 @@ mod validate;
 use serde::{Deserialize, Serialize};
 
 pub use bounds::{BOUNDS, Bound, MAX_DURATION, MAX_MORPHOLOGIES, SEARCH_LIMITS};
-pub use load::{ScenarioError, read_scenario_file};
+pub use load::{RETIRED_KEYS, ScenarioError, read_scenario_file};
 
 pub use spans::KeyLines;
 pub use validate::RECORDABLE;
@@ -539,10 +539,6 @@ pub struct Simulation {
     /// The margin of `stop_when_infeasible` (≥ 1; 1: as soon as C_perf is impossible).
     /// Default 2.
     pub infeasible_margin: f64,
-    /// After the contact-consistent velocity estimate, recompute only the velocity terms of
-    /// the dynamics (`dhm::update_velocity_terms`: same numbers, bit for bit) instead of
-    /// all of them. A speed-up kept switchable for benchmarks. Default true.
-    pub single_dynamics_pass: bool,
 }
 
 impl Default for Simulation {
@@ -554,7 +550,6 @@ impl Default for Simulation {
             contact_settle: 0.1,
             stop_when_infeasible: false,
             infeasible_margin: 2.0,
-            single_dynamics_pass: true,
         }
     }
 }
