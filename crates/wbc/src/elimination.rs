@@ -49,6 +49,10 @@ pub struct Elimination {
     pub unit: Vec<usize>,
     /// Z, row-major (ny × nz); unit rows are stored too.
     pub z: Vec<f64>,
+    /// Per dense row of Z, the columns [lo, hi) outside which it is zero (the base and
+    /// leg rows depend on the null-space coordinates w only): [`Elimination::add_row`]
+    /// skips the rest, which would add exact zeros.
+    range: Vec<(usize, usize)>,
     /// z₀ (ny).
     pub z0: Vec<f64>,
     /// Q of the QR of Kᵀ, column-major (|S| × |S|).
@@ -114,6 +118,7 @@ impl Elimination {
             foot1_cols,
             unit,
             z,
+            range: vec![(0, nz); ny],
             z0: vec![0.0; ny],
             q: vec![0.0; s * s],
             kt: vec![0.0; s * 6],
@@ -136,7 +141,8 @@ impl Elimination {
         if u != DENSE {
             out[u] += a;
         } else {
-            for (o, z) in out.iter_mut().zip(self.z_row(i)) {
+            let (lo, hi) = self.range[i];
+            for (o, z) in out[lo..hi].iter_mut().zip(&self.z_row(i)[lo..hi]) {
                 *o += a * z;
             }
         }
@@ -182,6 +188,7 @@ impl Elimination {
             }
             self.z[r * nz..(r + 1) * nz].copy_from_slice(&row);
             self.z0[r] = pc[r] + off;
+            self.range[r] = nonzero_range(self.z_row(r));
         }
         self.scratch = row;
     }
@@ -225,6 +232,7 @@ impl Elimination {
                 off += a * base0[k];
             }
             self.z0[i] = off;
+            self.range[i] = nonzero_range(self.z_row(i));
         }
         self.base = base;
     }
@@ -264,9 +272,17 @@ impl Elimination {
             for k in 6..s {
                 row[w0 + k - 6] = self.q[i + s * k];
             }
+            self.range[c] = nonzero_range(self.z_row(c));
         }
         true
     }
+}
+
+/// The columns [lo, hi) outside which `row` is zero.
+fn nonzero_range(row: &[f64]) -> (usize, usize) {
+    let lo = row.iter().position(|&x| x != 0.0).unwrap_or(0);
+    let hi = row.iter().rposition(|&x| x != 0.0).map_or(lo, |k| k + 1);
+    (lo, hi)
 }
 
 /// Householder QR of the column-major m × n matrix `a` (m ≥ n): R in its upper triangle,
@@ -321,10 +337,38 @@ fn householder_qr(a: &mut [f64], q: &mut [f64], v: &mut [f64], m: usize, n: usiz
 struct CostRows {
     /// Rows a_r, row-major (capacity × nz).
     a: Vec<f64>,
+    /// The columns of each row's nonzero entries, ascending (capacity × nz; the first
+    /// `nnz[r]` of row r).
+    idx: Vec<usize>,
+    nnz: Vec<usize>,
     w: Vec<f64>,
     o: Vec<f64>,
     n: usize,
 }
+
+impl CostRows {
+    /// Appends the row `a` with weight `w` and offset `o`.
+    fn push(&mut self, nz: usize, a: &[f64], w: f64, o: f64) {
+        let n = self.n;
+        self.a[n * nz..(n + 1) * nz].copy_from_slice(a);
+        let idx = &mut self.idx[n * nz..(n + 1) * nz];
+        let mut k = 0;
+        for (c, &x) in a.iter().enumerate() {
+            if x != 0.0 {
+                idx[k] = c;
+                k += 1;
+            }
+        }
+        self.nnz[n] = k;
+        self.w[n] = w;
+        self.o[n] = o;
+        self.n += 1;
+    }
+}
+
+/// A row with more nonzeros than this share of its length is accumulated into H as a
+/// dense row (contiguous updates), a sparser one through its nonzero columns only.
+const SPARSE_SHARE: f64 = 0.6;
 
 /// What the problem in z is written from.
 pub struct Sources<'a> {
@@ -364,6 +408,8 @@ impl EliminatedQp {
         EliminatedQp {
             rows: CostRows {
                 a: vec![0.0; cap * nz],
+                idx: vec![0; cap * nz],
+                nnz: vec![0; cap],
                 w: vec![0.0; cap],
                 o: vec![0.0; cap],
                 n: 0,
@@ -385,6 +431,19 @@ impl EliminatedQp {
             .filter(|&c| e.unit[c] != DENSE)
             .map(|c| (e.unit[c], 0.0, 0.0))
             .collect();
+        // The unit rows of Z (ν̇ outside S, f₂) recover as they are: written once here,
+        // [`EliminatedQp::recovery`] writes the others every step.
+        let mut rec_mat = DMatrix::zeros(layout.n, nz);
+        for (i, &u) in e.unit.iter().enumerate() {
+            if u != DENSE {
+                let x_row = if i < layout.nv {
+                    i
+                } else {
+                    layout.c_f + i - layout.nv
+                };
+                rec_mat[(x_row, u)] = 1.0;
+            }
+        }
         ReducedQp {
             ny: nz,
             h: DMatrix::zeros(nz, nz),
@@ -394,7 +453,7 @@ impl EliminatedQp {
             ci: vec![0.0; n_in * nz],
             di: vec![0.0; n_in],
             bounds,
-            rec_mat: DMatrix::zeros(layout.n, nz),
+            rec_mat,
             rec_off: DVector::zeros(layout.n),
         }
     }
@@ -454,13 +513,7 @@ impl EliminatedQp {
         r.g.fill(0.0);
         let rows = &mut self.rows;
         rows.n = 0;
-        let mut push = |a: &[f64], w: f64, o: f64| {
-            let n = rows.n;
-            rows.a[n * nz..(n + 1) * nz].copy_from_slice(a);
-            rows.w[n] = w;
-            rows.o[n] = o;
-            rows.n += 1;
-        };
+        let mut push = |a: &[f64], w: f64, o: f64| rows.push(nz, a, w, o);
         for i in 0..e.ny {
             let (p, q) = if i < l.nv {
                 (t.p_dv[i], t.q_dv[i])
@@ -494,22 +547,35 @@ impl EliminatedQp {
         }
         // g += Σ w o a; H += Σ w a aᵀ on the lower triangle (nalgebra's gemm would hand
         // this size to matrixmultiply, which allocates its packing buffers on every call
-        // and was no faster here).
+        // and was no faster here). Every entry sums its terms in the order of the rows
+        // either way; the sparse path only leaves out the products with a zero factor.
         let h = r.h.as_mut_slice();
+        let dense_from = (SPARSE_SHARE * nz as f64) as usize;
         for k in 0..rows.n {
             let (w, a) = (rows.w[k], &rows.a[k * nz..(k + 1) * nz]);
             if w == 0.0 {
                 continue;
             }
             let wo = w * rows.o[k];
-            for (c, &ac) in a.iter().enumerate() {
-                if ac == 0.0 {
-                    continue;
+            let idx = &rows.idx[k * nz..k * nz + rows.nnz[k]];
+            if idx.len() > dense_from {
+                for &c in idx {
+                    let ac = a[c];
+                    r.g[c] += wo * ac;
+                    let wc = w * ac;
+                    for (x, y) in h[c * nz + c..(c + 1) * nz].iter_mut().zip(&a[c..]) {
+                        *x += wc * y;
+                    }
                 }
-                r.g[c] += wo * ac;
-                let wc = w * ac;
-                for (x, y) in h[c * nz + c..(c + 1) * nz].iter_mut().zip(&a[c..]) {
-                    *x += wc * y;
+            } else {
+                for (p, &c) in idx.iter().enumerate() {
+                    let ac = a[c];
+                    r.g[c] += wo * ac;
+                    let wc = w * ac;
+                    let col = &mut h[c * nz..(c + 1) * nz];
+                    for &d in &idx[p..] {
+                        col[d] += wc * a[d];
+                    }
                 }
             }
         }
@@ -571,10 +637,10 @@ impl EliminatedQp {
             }
             r.rec_off[x_row] = off;
         };
-        for i in 0..l.nv {
+        for i in (0..l.nv).filter(|&i| e.unit[i] == DENSE) {
             put(i, e.z_row(i), e.z0[i]);
         }
-        for i in 0..6 * l.feet.len() {
+        for i in (0..6 * l.feet.len()).filter(|&i| e.unit[l.nv + i] == DENSE) {
             put(l.c_f + i, e.z_row(l.nv + i), e.z0[l.nv + i]);
         }
         for k in 0..l.na {
