@@ -47,13 +47,14 @@ pub struct PhysicsSettings {
     /// A body "touches" an object when a contact point is closer than this [m]
     /// (negative: penetrating) (default 0.001).
     pub touch_distance: f64,
-    /// Rapier's speculative-contact distance [m] (`normalized_prediction_distance`, Rapier
-    /// default 0.02): contact points closer than this enter the contact solver. Below the
-    /// toes' 3 mm ground clearance (`dhm::human::TOES_GROUND_CLEARANCE`) the toe boxes
-    /// stop adding contact rows while the sole is flat (default 0.002).
+    /// Rapier's speculative-contact distance [m] (`normalized_prediction_distance`):
+    /// contact points closer than this enter the contact solver (default 0.02, Rapier's).
+    /// Below the toes' 3 mm ground clearance (`dhm::human::TOES_GROUND_CLEARANCE`) the toe
+    /// boxes stop adding contact rows while the sole is flat: measured no faster, and not
+    /// exact once a foot tips (docs/physics.md), so not the default.
     pub prediction_distance: f64,
-    /// Rapier's `max_ccd_substeps` (Rapier default 1): 0 turns continuous collision
-    /// detection off world-wide (no body here moves fast enough to tunnel) (default 1).
+    /// Rapier's `max_ccd_substeps` (default 1, Rapier's): 0 turns continuous collision
+    /// detection off world-wide; measured no faster (docs/physics.md).
     pub max_ccd_substeps: usize,
     /// Divergence threshold on the pelvis linear speed [m/s] (default 20).
     pub max_linear_speed: f64,
