@@ -14,6 +14,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 use wsm_core::activity::evaluate::{EvalOptions, evaluate};
+use wsm_core::outputs::EvaluationRow;
 use wsm_core::results::Status;
 use wsm_core::scenario::Scenario;
 
@@ -66,7 +67,8 @@ fn main() -> Result<(), String> {
         .iter()
         .filter(|r| r.status == Status::Inaccurate)
         .collect();
-    inaccurate.sort_by(|a, b| a.f_perf.total_cmp(&b.f_perf));
+    let f_perf = |r: &&EvaluationRow| r.record.f_perf.unwrap_or(f64::NAN);
+    inaccurate.sort_by(|a, b| f_perf(a).total_cmp(&f_perf(b)));
     let best = n / 3;
     let step = ((inaccurate.len().saturating_sub(best)) / (n - best).max(1)).max(1);
     let sample: Vec<_> = inaccurate

@@ -7,10 +7,10 @@ use std::sync::{Arc, Mutex, OnceLock, Weak};
 
 use mtme::{BatchReport, CampaignObserver, LogRow};
 
-use super::{ActivityEvaluator, CampaignOptimizer, EvalMeta, StopRequest, results_of};
+use super::{ActivityEvaluator, CampaignOptimizer, StopRequest, results_of};
 use crate::outputs::{self, EvaluationRow};
 use crate::progress::Reporter;
-use crate::results::{CampaignResults, Status};
+use crate::results::{CampaignResults, EvaluationRecord, Status};
 
 /// The scenario as run (written first; `--resume` reads it).
 pub const RESOLVED_SCENARIO: &str = "resolved_scenario.toml";
@@ -371,7 +371,7 @@ fn log_error(path: &Path, message: String) -> RunDirError {
 }
 
 /// The byte length of the header and first `n` rows of the log `text`, each checked: the
-/// header is this campaign's (or an older binary's without the REBA columns), row `i`
+/// header is this campaign's (today's layout or an older binary's), row `i`
 /// has every column and evaluation number `i`.
 fn checked_rows(
     path: &Path,
@@ -381,14 +381,10 @@ fn checked_rows(
 ) -> Result<usize, RunDirError> {
     let mut lines = text.split_inclusive(|&b| b == b'\n');
     let header = lines.next().unwrap_or_default();
-    let want = outputs::evaluation_header(parameter_names);
-    let old = want[..want.len() - outputs::REBA_COLUMNS.len()].join(",");
     let got = String::from_utf8_lossy(header);
     let got = got.trim_end_matches(['\n', '\r']);
-    let columns = if got == want.join(",") {
-        want.len()
-    } else if got == old {
-        want.len() - outputs::REBA_COLUMNS.len()
+    let columns = if outputs::is_evaluation_header(got.split(','), parameter_names) {
+        got.split(',').count()
     } else {
         return Err(log_error(
             path,
@@ -572,7 +568,7 @@ pub fn check_archive_grid(
 /// The rows of `evaluations.csv` for one batch.
 pub fn evaluation_rows(
     ev: &ActivityEvaluator,
-    batch: &BatchReport<'_, EvalMeta>,
+    batch: &BatchReport<'_, EvaluationRecord>,
 ) -> Vec<EvaluationRow> {
     let first = batch.row.evaluations - batch.candidates.len() as u64;
     let s = ev.scenario();
@@ -583,7 +579,6 @@ pub fn evaluation_rows(
         .enumerate()
         .map(|(i, (c, r))| {
             let m = &ev.morphologies()[c.task];
-            let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
             let failed = r.is_error();
             EvaluationRow {
                 evaluation: first + i as u64 + 1,
@@ -593,18 +588,7 @@ pub fn evaluation_rows(
                 bmi: m.bmi,
                 status: Status::of(r.feasible && !failed, r.meta.termination.is_some(), failed),
                 f_suit: if failed { mtme::WORST_COST } else { r.cost },
-                f_perf: nan(r.meta.f_perf),
-                f_ergo: r.meta.f_ergo,
-                eps_p: nan(r.meta.eps_p),
-                eps_r: nan(r.meta.eps_r),
-                termination: r.meta.termination.clone(),
-                simulated: r.meta.simulated,
-                belt_contact_time: r.meta.belt_contact_time,
-                belt_peak_force: r.meta.belt_peak_force,
-                reba_peak: nan(r.meta.reba_peak),
-                reba_mean: nan(r.meta.reba_mean),
-                reba_continuous_peak: nan(r.meta.reba_continuous_peak),
-                reba_continuous_mean: nan(r.meta.reba_continuous_mean),
+                record: r.meta.clone(),
                 error: r.error.clone(),
                 parameters: s.search.to_physical(&c.genome).to_vec(),
             }
@@ -683,8 +667,8 @@ impl<'a> RunWriter<'a> {
     }
 }
 
-impl CampaignObserver<EvalMeta> for RunWriter<'_> {
-    fn on_batch(&mut self, batch: &BatchReport<'_, EvalMeta>) -> ControlFlow<()> {
+impl CampaignObserver<EvaluationRecord> for RunWriter<'_> {
+    fn on_batch(&mut self, batch: &BatchReport<'_, EvaluationRecord>) -> ControlFlow<()> {
         self.pending.extend(evaluation_rows(self.evaluator, batch));
         let path = self.dir.join(EVALUATIONS);
         match outputs::append_evaluations(&path, &self.parameter_names, &self.pending) {
