@@ -506,11 +506,7 @@ impl Run<'_> {
         let v = ctrl
             .contact_consistent_velocity(ctrl_model, data, &v_measured)
             .map_err(|e| end(Termination::Numerical, t, e.to_string()))?;
-        if s.simulation.single_dynamics_pass {
-            update_velocity_terms(ctrl_model, data, &v);
-        } else {
-            compute_all_terms(ctrl_model, data, &q, &v);
-        }
+        update_velocity_terms(ctrl_model, data, &v);
         let out = ctrl.step(ctrl_model, data, &q, &v);
         self.timing.controller += tc.elapsed().as_secs_f64();
         let control = Control {

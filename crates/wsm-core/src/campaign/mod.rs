@@ -367,7 +367,7 @@ pub(crate) fn check_fingerprint(
     let Some(stored) = &state.fingerprint else {
         return Ok(()); // a checkpoint from before fingerprints: nothing to compare
     };
-    let then = Scenario::from_toml_str(stored, "the checkpoint's scenario")
+    let then = Scenario::from_written_toml_str(stored, "the checkpoint's scenario")
         .map_err(|e| Error::RunDirectory(format!("{}: {e}", checkpoint_path(dir).display())))?;
     if &then == now {
         return Ok(());
@@ -779,7 +779,7 @@ pub fn write_report(dir: &Path, out: Option<&Path>) -> Result<PathBuf, outputs::
             dir.display()
         ))
     })?;
-    let scenario = Scenario::from_toml_str(&toml, RESOLVED_SCENARIO)
+    let scenario = Scenario::from_written_toml_str(&toml, RESOLVED_SCENARIO)
         .map_err(|e| outputs::OutputError::Invalid(format!("{}: {e}", dir.display())))?;
     let progress = match &run.checkpoint {
         Some(c) => crate::report::Progress {
@@ -808,7 +808,7 @@ pub fn write_comparison_report(
     let scenario = |run: &RunRecord| {
         run.scenario_toml
             .as_deref()
-            .and_then(|t| Scenario::from_toml_str(t, RESOLVED_SCENARIO).ok())
+            .and_then(|t| Scenario::from_written_toml_str(t, RESOLVED_SCENARIO).ok())
     };
     let (sa, sb) = (scenario(&run_a), scenario(&run_b));
     let side =
