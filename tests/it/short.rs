@@ -1,5 +1,6 @@
 //! The short scenario of the plumbing tests (`tests/scenarios/short_b.toml`): scenario B
-//! with a 3.4 s activity on a 2 × 2 grid, 8 evaluations, no recordings and no kept motions. This module gives
+//! with a 3.4 s activity on a 2 × 2 grid, 8 evaluations, no recordings, no kept motions
+//! and no statics (so that a campaign's first batch is exactly its seeds). This module gives
 //! it to the other modules and checks that it is B in everything else, so that a change to
 //! B that the short scenario misses fails here rather than in a test of run directories.
 

@@ -410,8 +410,11 @@ def test_tell_with_custom_costs(small_scenario):
 
 def test_seeds_are_asked_first(scenario_b):
     """As in a campaign, the scenario's seed behaviours come first, on every morphology,
-    then the optimiser's batches (custom costs: no simulation)."""
-    s = scenario_b.with_population([1.6, 1.85], [20.0, 28.0])
+    then the optimiser's batches (custom costs: no simulation). Without the statics, whose
+    stances at rest would add seeds of their own."""
+    d = scenario_b.to_dict()
+    d["campaign"]["statics"] = False
+    s = wsm.Scenario.from_dict(d).with_population([1.6, 1.85], [20.0, 28.0])
     opt = wsm.optimizers.Random(s, seed=2, budget=6, batch_size=2)
     genomes, tasks = opt.ask()
     assert tasks.tolist() == [0, 1, 2, 3]
@@ -615,6 +618,7 @@ def test_ctrl_c_stops_a_run_directory_campaign_after_its_batch(scenario_b, tmp_p
     d["population"]["heights"] = {"min": 1.60, "max": 1.85, "count": 2}
     d["population"]["bmis"] = {"min": 20.0, "max": 28.0, "count": 2}
     d["campaign"]["record"] = []
+    d["campaign"]["statics"] = False  # the first batch is the 4 seeds, no stance seeds
     scen = tmp_path / "small_seeded.toml"
     scen.write_text(wsm.Scenario.from_dict(d).to_toml())
     out = tmp_path / "run"
