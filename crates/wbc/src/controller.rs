@@ -658,13 +658,7 @@ fn posture_acceleration_errors(
             n[g] += 1;
         }
     }
-    std::array::from_fn(|g| {
-        if n[g] > 0 {
-            (sq[g] / n[g] as f64).sqrt()
-        } else {
-            0.0
-        }
-    })
+    crate::tasks::posture::rms_by_group(&sq, &n)
 }
 
 /// The Cholesky factor of `mass`, from `cache` when it holds the factor of this very

@@ -55,13 +55,7 @@ impl PostureTask {
                 n[g] += 1;
             }
         }
-        std::array::from_fn(|g| {
-            if n[g] > 0 {
-                (sq[g] / n[g] as f64).sqrt()
-            } else {
-                0.0
-            }
-        })
+        rms_by_group(&sq, &n)
     }
 
     /// Weight of DoF j.
@@ -69,4 +63,16 @@ impl PostureTask {
     pub fn weight(&self, j: usize) -> f64 {
         self.group[j].map_or(0.0, |g| self.weights[g])
     }
+}
+
+/// The root mean square of each of the 5 posture groups from its sum of squares `sq[g]`
+/// over `n[g]` joints (0 for an empty group).
+pub(crate) fn rms_by_group(sq: &[f64; 5], n: &[usize; 5]) -> [f64; 5] {
+    std::array::from_fn(|g| {
+        if n[g] > 0 {
+            (sq[g] / n[g] as f64).sqrt()
+        } else {
+            0.0
+        }
+    })
 }

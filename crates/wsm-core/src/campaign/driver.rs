@@ -159,7 +159,8 @@ impl RunDriver {
         )
         .with_budget(state.budget)
         .with_stop(stop.clone())
-        .with_settle(settle);
+        .with_settle(settle)
+        .with_statics(statics.clone());
         let rescued = writer.rescues();
         let settled = writer.settled();
         let options = CampaignOptions {

@@ -618,7 +618,8 @@ pub struct RunWriter {
     settle: Option<super::SettleRule>,
     /// Why the campaign stopped settled ([`RunWriter::settled`]).
     settled: Arc<Mutex<Option<String>>>,
-    /// The run's static map (`reach.json`), read at the first batch.
+    /// The run's static map: given ([`RunWriter::with_statics`]) or read from `reach.json`
+    /// at the first batch.
     statics: Option<Option<crate::statics::StaticMap>>,
     /// Every failed write so far.
     pub failures: Vec<String>,
@@ -674,6 +675,14 @@ impl RunWriter {
     /// never).
     pub fn with_settle(mut self, rule: Option<super::SettleRule>) -> Self {
         self.settle = rule;
+        self
+    }
+
+    /// The same writer, labelling the cells with the campaign's static map (`None`: the
+    /// campaign has none); without this call it reads the run directory's `reach.json` at
+    /// the first batch.
+    pub fn with_statics(mut self, statics: Option<crate::statics::StaticMap>) -> Self {
+        self.statics = Some(statics);
         self
     }
 

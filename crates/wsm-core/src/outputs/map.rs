@@ -127,6 +127,27 @@ pub fn map_caption(results: &CampaignResults, sex: Option<dhm::Sex>) -> (String,
     (title, sub)
 }
 
+/// The title and subtitle of a map figure of `MAP_SIZE`, centred at its top.
+pub(crate) fn draw_caption<DB: DrawingBackend>(
+    area: &Area<DB>,
+    title: &str,
+    sub: &str,
+) -> Result<(), OutputError> {
+    let cx = (MAP_SIZE.0 / 2) as i32;
+    text(
+        area,
+        title,
+        (cx, 24),
+        &font(22.0, BLACK, HPos::Center, VPos::Center),
+    )?;
+    text(
+        area,
+        sub,
+        (cx, 54),
+        &font(16.0, BLACK, HPos::Center, VPos::Center),
+    )
+}
+
 /// Draws the whole map (title, cells, axes, contours, colour bars, legend) on `area`,
 /// with the colour ranges `(f_perf, f_ergo)` of [`map_scales`]; `sex` labels a panel of a
 /// campaign of both sexes.
@@ -137,20 +158,8 @@ pub(crate) fn draw_suitability_map<DB: DrawingBackend>(
     (perf, ergo): (Normaliser, Normaliser),
     sex: Option<dhm::Sex>,
 ) -> Result<(), OutputError> {
-    let cx = (MAP_SIZE.0 / 2) as i32;
     let (title, sub) = map_caption(results, sex);
-    text(
-        area,
-        &title,
-        (cx, 24),
-        &font(22.0, BLACK, HPos::Center, VPos::Center),
-    )?;
-    text(
-        area,
-        &sub,
-        (cx, 54),
-        &font(16.0, BLACK, HPos::Center, VPos::Center),
-    )?;
+    draw_caption(area, &title, &sub)?;
 
     draw_cells(area, results, layout, perf, ergo)?;
     draw_axes(area, results, layout)?;

@@ -13,7 +13,7 @@ use super::atomic::write_atomic;
 use super::draw::{Area, fill_rect, font, line, save_png, save_svg, text};
 use super::error::OutputError;
 use super::layout::MapLayout;
-use super::map::{MAP_MARGINS, MAP_SIZE, draw_grid_axes};
+use super::map::{MAP_MARGINS, MAP_SIZE, draw_caption, draw_grid_axes};
 use crate::scenario::Scenario;
 use crate::statics::{CellStatics, Factor, StaticMap, StaticVerdict};
 
@@ -198,13 +198,6 @@ fn draw_reach_panel<DB: DrawingBackend>(
     cells: &[CellStatics],
 ) -> Result<(), OutputError> {
     let layout = MapLayout::new(heights.len(), bmis.len(), MAP_SIZE, MAP_MARGINS);
-    let cx = (MAP_SIZE.0 / 2) as i32;
-    text(
-        area,
-        title,
-        (cx, 24),
-        &font(22.0, BLACK, HPos::Center, VPos::Center),
-    )?;
     let counts = |v: StaticVerdict| cells.iter().filter(|c| c.verdict == v).count();
     let sub = format!(
         "{} proven unable · {} reachable at rest · {} open",
@@ -212,12 +205,7 @@ fn draw_reach_panel<DB: DrawingBackend>(
         counts(StaticVerdict::ReachableAtRest),
         counts(StaticVerdict::Open)
     );
-    text(
-        area,
-        &sub,
-        (cx, 54),
-        &font(16.0, BLACK, HPos::Center, VPos::Center),
-    )?;
+    draw_caption(area, title, &sub)?;
     let small = layout.cell_height() < 40.0 || layout.cell_width() < 60.0;
     let size = if small { 10.0 } else { 12.0 };
     for (i, c) in cells.iter().enumerate() {
