@@ -67,6 +67,36 @@ fn main() -> Result<(), String> {
     Ok(())
 }
 
+/// The `wsm simulate` arguments of one genome and how its runs at `dt` and `dt / 2`
+/// (`runs`) ended.
+fn print_genome(base: &Scenario, dt: f64, runs: [&Outcome; 2], (h, bmi, g): (f64, f64, &[f64])) {
+    let params: Vec<String> = wbc::params::OPTIMISED_NAMES
+        .iter()
+        .zip(base.search.to_physical(g))
+        .map(|(n, v)| format!("{n}={v:.4}"))
+        .collect();
+    println!(
+        "  --height {h:.3} --bmi {bmi:.2} --params {}",
+        params.join(",")
+    );
+    for (o, step) in runs.into_iter().zip([dt, 0.5 * dt]) {
+        if let Some(e) = &o.ended {
+            let reason = e.reason.as_str();
+            println!("  dt {step:.4}: {reason} at {:.3} s: {}", e.time, e.detail);
+        }
+    }
+}
+
+/// The median and the largest of `v` (NaN, NaN when empty).
+fn median_max(mut v: Vec<f64>) -> (f64, f64) {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        (f64::NAN, f64::NAN)
+    } else {
+        (v[v.len() / 2], v[v.len() - 1])
+    }
+}
+
 /// `n` random (height, BMI, genome) triples, each evaluated at `dt` and `dt / 2`.
 fn random_genomes(base: &Scenario, dt: f64, n: usize) -> Result<(), String> {
     // Seeded: the same draws on every run.
@@ -108,21 +138,7 @@ fn random_genomes(base: &Scenario, dt: f64, n: usize) -> Result<(), String> {
             .as_deref()
             .is_some_and(|d| d == "all" || ending(a) != ending(b));
         if shown && (a.ended.is_some() || b.ended.is_some()) {
-            let params: Vec<String> = wbc::params::OPTIMISED_NAMES
-                .iter()
-                .zip(base.search.to_physical(g))
-                .map(|(n, v)| format!("{n}={v:.4}"))
-                .collect();
-            println!(
-                "  --height {h:.3} --bmi {bmi:.2} --params {}",
-                params.join(",")
-            );
-            for (o, step) in [(a, dt), (b, 0.5 * dt)] {
-                if let Some(e) = &o.ended {
-                    let reason = e.reason.as_str();
-                    println!("  dt {step:.4}: {reason} at {:.3} s: {}", e.time, e.detail);
-                }
-            }
+            print_genome(base, dt, [a, b], (*h, *bmi, g));
         }
         if a.ended.is_none() && b.ended.is_none() {
             d_ergo.push(100.0 * ((b.costs.f_ergo - a.costs.f_ergo) / a.costs.f_ergo).abs());
@@ -137,16 +153,8 @@ fn random_genomes(base: &Scenario, dt: f64, n: usize) -> Result<(), String> {
     for ((a, b), k) in &table {
         println!("  {a:>20} -> {b:<20} {k}");
     }
-    let stats = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        if v.is_empty() {
-            (f64::NAN, f64::NAN)
-        } else {
-            (v[v.len() / 2], v[v.len() - 1])
-        }
-    };
     let both = d_ergo.len();
-    let ((me, xe), (mp, xp)) = (stats(d_ergo), stats(d_eps));
+    let ((me, xe), (mp, xp)) = (median_max(d_ergo), median_max(d_eps));
     println!(
         "completed at both ({both}): |d f_ergo| median {me:.3} % max {xe:.3} %; |d eps_p| median {mp:.3} mm max {xp:.3} mm"
     );

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use wsm_core::campaign::{CampaignConfig, CampaignOptimizer};
 use wsm_core::scenario::Scenario;
 
-use super::{Overrides, at_least_one};
+use super::{Overrides, SearchArgs};
 
 /// Arguments of `wsm campaign`.
 #[derive(clap::Args, Debug)]
@@ -17,26 +17,14 @@ pub struct Args {
     /// scenario's).
     #[arg(long)]
     pub algorithm: Option<String>,
-    /// Evaluation budget (default: the scenario's), at least 1. With --resume: raise
-    /// the campaign's budget to this many evaluations (a finished campaign goes on).
-    #[arg(long, value_parser = at_least_one)]
-    pub evaluations: Option<u64>,
-    /// RNG seed (default: the scenario's).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Evaluation threads (default: all cores). The archive does not depend on it.
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub search: SearchArgs,
     /// Run directory (default: runs/<scenario file stem>-<algorithm>-<seed>).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Continue the campaign of this run directory from its checkpoint.
     #[arg(long, conflicts_with_all = ["scenario", "algorithm", "seed", "out", "init_from", "set"])]
     pub resume: Option<PathBuf>,
-    /// No progress bar (or, when standard error is not a terminal, no progress line per
-    /// batch); warnings still show.
-    #[arg(long)]
-    pub quiet: bool,
     /// Warm start: evaluate this run directory's elites first, each morphology getting
     /// those of the source's nearest morphology (a new workstation reuses what was
     /// learnt on the previous one).
@@ -53,17 +41,17 @@ pub struct Args {
 
 /// Runs `wsm campaign`.
 pub fn run(args: &Args) -> Result<(), String> {
-    super::warn_about_threads(args.threads);
-    let progress = crate::progress::on_stderr(args.quiet);
+    super::warn_about_threads(args.search.threads);
+    let progress = crate::progress::on_stderr(args.search.quiet);
     let stop = crate::interrupt::stop_on_signal();
     let (run, dir, done_before) = match &args.resume {
         Some(dir) => {
             let before = evaluations_in_checkpoint(dir);
             let run = wsm_core::campaign::resume_to(
                 dir,
-                args.threads,
+                args.search.threads,
                 &progress,
-                args.evaluations,
+                args.search.evaluations,
                 &stop,
             )
             .map_err(|e| e.to_string())?;
@@ -84,13 +72,13 @@ pub fn run(args: &Args) -> Result<(), String> {
                 config.algorithm =
                     wsm_core::mtme::AlgorithmConfig::named(a).map_err(|e| e.to_string())?;
             }
-            if let Some(n) = args.evaluations {
+            if let Some(n) = args.search.evaluations {
                 config.evaluations = n;
             }
-            if let Some(s) = args.seed {
+            if let Some(s) = args.search.seed {
                 config.seed = s;
             }
-            config.threads = args.threads;
+            config.threads = args.search.threads;
             config.progress = progress;
             config.init_from = args.init_from.clone();
             config.stop = stop.clone();

@@ -28,6 +28,26 @@ pub struct Overrides {
     pub set: Vec<(String, String)>,
 }
 
+/// The options of the subcommands that run campaigns (`wsm campaign`, `wsm sweep`).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SearchArgs {
+    /// Evaluation budget of each campaign (default: the scenario's), at least 1. With
+    /// `wsm campaign --resume`: raise the campaign's budget to this many evaluations (a
+    /// finished campaign goes on).
+    #[arg(long, value_parser = at_least_one)]
+    pub evaluations: Option<u64>,
+    /// RNG seed (default: the scenario's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Evaluation threads (default: all cores). The archive does not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// No progress bar (or, when standard error is not a terminal, no progress line per
+    /// batch); warnings still show.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
 /// One `KEY=VALUE` override, split at the first `=`.
 pub fn parse_override(item: &str) -> Result<(String, String), String> {
     item.split_once('=')

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use wsm_core::sweep::{self, SweepSpec};
 
-use super::{at_least_one, parse_override};
+use super::{SearchArgs, parse_override};
 
 /// Arguments of `wsm sweep`.
 #[derive(clap::Args, Debug)]
@@ -20,22 +20,11 @@ pub struct Args {
         required = true
     )]
     pub set: Vec<String>,
-    /// Evaluations per campaign (default: the scenario's).
-    #[arg(long, value_parser = at_least_one)]
-    pub evaluations: Option<u64>,
-    /// RNG seed (default: the scenario's).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Evaluation threads (default: all cores).
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub search: SearchArgs,
     /// Sweep directory (default runs/sweep-<scenario stem>-<key>).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// No progress bar (or, when standard error is not a terminal, no progress line per
-    /// batch); warnings still show.
-    #[arg(long)]
-    pub quiet: bool,
 }
 
 /// Runs `wsm sweep`.
@@ -45,7 +34,7 @@ pub fn run(args: &Args) -> Result<(), String> {
     for &v in &spec.axis.values {
         sweep::scenario_at(&spec, v).map_err(|e| e.to_string())?;
     }
-    super::warn_about_threads(args.threads);
+    super::warn_about_threads(args.search.threads);
     let out = args.out.clone().unwrap_or_else(|| {
         let stem = (args.scenario.file_stem())
             .and_then(|s| s.to_str())
@@ -54,19 +43,26 @@ pub fn run(args: &Args) -> Result<(), String> {
     });
     let n = spec.axis.values.len();
     let stop = crate::interrupt::stop_on_signal();
-    let progress = crate::progress::on_stderr(args.quiet);
-    let points = sweep::run_sweep(&spec, &out, args.threads, &progress, &stop, |i, c, dir| {
-        let r = wsm_core::campaign::results(c);
-        println!(
-            "[{}/{n}] {} = {}: {} ({} evaluations, {})",
-            i + 1,
-            spec.axis.key,
-            spec.axis.values[i],
-            wsm_core::outputs::status_counts(&r).fail_text(),
-            c.state.evaluations,
-            dir.display()
-        );
-    })
+    let progress = crate::progress::on_stderr(args.search.quiet);
+    let points = sweep::run_sweep(
+        &spec,
+        &out,
+        args.search.threads,
+        &progress,
+        &stop,
+        |i, c, dir| {
+            let r = wsm_core::campaign::results(c);
+            println!(
+                "[{}/{n}] {} = {}: {} ({} evaluations, {})",
+                i + 1,
+                spec.axis.key,
+                spec.axis.values[i],
+                wsm_core::outputs::status_counts(&r).fail_text(),
+                c.state.evaluations,
+                dir.display()
+            );
+        },
+    )
     .map_err(|e| e.to_string())?;
     let ok = sweep::all_suitable_values(&points);
     match (ok.first(), ok.last()) {
@@ -110,7 +106,7 @@ fn spec_of(args: &Args) -> Result<SweepSpec, String> {
         scenario: args.scenario.clone(),
         axis,
         overrides,
-        evaluations: args.evaluations,
-        seed: args.seed,
+        evaluations: args.search.evaluations,
+        seed: args.search.seed,
     })
 }

@@ -219,6 +219,11 @@ fn a_small_real_campaign_writes_every_output() {
             .min_by(|a, b| a.f_suit.total_cmp(&b.f_suit))
             .unwrap();
         assert_eq!(best.evaluation, m.found_at);
+        // The verdict is final since the morphology's first suitable evaluation.
+        let first_suitable = (evals.iter())
+            .find(|e| e.task == task && e.status == wsm_core::results::Status::Suitable)
+            .map(|e| e.evaluation);
+        assert_eq!(m.settled_at, first_suitable, "task {task}");
         assert_eq!(best.f_suit, m.f_suit);
         assert_eq!(best.status, m.status);
         assert_eq!((best.height_m, best.bmi), (m.height_m, m.bmi));

@@ -101,6 +101,7 @@ fn synthetic() -> CampaignResults {
                 found_at: (i * N + j + 1) as u64 * 37,
                 label: (status != Status::Suitable).then_some(wsm_core::labels::Label::Open),
                 why: (status != Status::Suitable).then(|| format!("cell {i} {j}: open")),
+                settled_at: (status == Status::Suitable).then_some((i + j) as u64 * 11),
             });
         }
     }
@@ -145,11 +146,10 @@ fn archive_csv_parses_back_to_the_input() {
         .map(|s| s.to_string())
         .collect();
     expected.extend(r.parameter_names.iter().cloned());
-    expected.push("found_at".into());
-    expected.extend(["label".into(), "why".into()]);
+    expected.extend(["found_at", "settled_at", "label", "why"].map(String::from));
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(header, expected);
-    assert_eq!(header.len(), 6 + 12 + 10 + 1 + 2);
+    assert_eq!(header.len(), 6 + 12 + 10 + 2 + 2);
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
     assert_eq!(rows.len(), 100);
     let at = |name: &str| header.iter().position(|c| c == name).unwrap();
@@ -168,8 +168,10 @@ fn archive_csv_parses_back_to_the_input() {
         let params: Vec<f64> = (18..28).map(f).collect();
         assert_eq!(params, m.parameters);
         assert_eq!(row[28].parse::<u64>().unwrap(), m.found_at);
-        assert_eq!(&row[29], m.label.map_or("", |l| l.as_str()));
-        assert_eq!(&row[30], m.why.as_deref().unwrap_or(""));
+        let settled = m.settled_at.map(|n| n.to_string()).unwrap_or_default();
+        assert_eq!(row[29], settled);
+        assert_eq!(&row[30], m.label.map_or("", |l| l.as_str()));
+        assert_eq!(&row[31], m.why.as_deref().unwrap_or(""));
     }
     // A measure not measured is an empty cell.
     let mut r = r;

@@ -182,6 +182,7 @@ fn result(sex: wsm_core::dhm::Sex, weight: f64, status: Status) -> MorphologyRes
         found_at: 1,
         label: None,
         why: None,
+        settled_at: None,
     }
 }
 

@@ -30,6 +30,10 @@ def _stub_names() -> tuple[set[str], dict[str, set[str]]]:
                     members.add(item.name)
                 elif isinstance(item, ast.AnnAssign) and isinstance(item.target, ast.Name):
                     members.add(item.target.id)
+            # Members declared on a stub-only base class (`_RecordColumns`) count too.
+            for base in node.bases:
+                if isinstance(base, ast.Name):
+                    members |= classes.get(base.id, set())
             classes[node.name] = members
         elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
             top.add(node.name)
@@ -60,6 +64,8 @@ def test_the_stub_lists_every_public_name_of_the_module_and_nothing_else():
     batch = _empty_batch()
     record = set(_native.METADATA)
     for name, declared in classes.items():
+        if name.startswith("_"):
+            continue  # a stub-only base
         cls = getattr(_native, name)
         declared = _public(declared)
         missing = declared - _public(dir(cls))

@@ -23,6 +23,13 @@ pub struct Elite<M> {
     pub error: Option<String>,
     /// 1-based index of the evaluation (in the campaign) that produced it.
     pub found_at: u64,
+    /// 1-based index of the evaluation since which this slot's elites have all been
+    /// feasible (the task has met its constraint since then); `None` while the elite is
+    /// infeasible, and in archives written before this field existed. An infeasible elite
+    /// replacing a feasible one resets it (impossible when every infeasible cost exceeds
+    /// every feasible one, as with f_suit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub feasible_since: Option<u64>,
 }
 
 /// Summary statistics of an archive, as logged per batch.
@@ -79,6 +86,10 @@ impl<M: Clone> Archive<M> {
         {
             return false;
         }
+        let feasible_since = match slot {
+            Some(elite) if elite.feasible && evaluation.feasible => elite.feasible_since,
+            _ => evaluation.feasible.then_some(found_at),
+        };
         *slot = Some(Elite {
             genome: genome.to_vec(),
             cost: evaluation.cost,
@@ -87,6 +98,7 @@ impl<M: Clone> Archive<M> {
             secondary: evaluation.secondary,
             error: evaluation.error,
             found_at,
+            feasible_since,
         });
         true
     }
@@ -223,6 +235,23 @@ mod tests {
             (e.genome[0], e.cost, e.feasible, e.found_at),
             (0.4, 0.5, true, 4)
         );
+    }
+
+    #[test]
+    fn feasible_since_is_the_first_of_an_unbroken_run_of_feasible_elites() {
+        let mut a = Archive::new(1);
+        a.insert(0, &[0.1], ev(3.0, false), 1);
+        assert_eq!(a.get(0).unwrap().feasible_since, None);
+        a.insert(0, &[0.2], ev(2.0, true), 5);
+        a.insert(0, &[0.3], ev(1.0, true), 9);
+        assert_eq!(a.get(0).unwrap().found_at, 9);
+        assert_eq!(a.get(0).unwrap().feasible_since, Some(5));
+        // An infeasible elite with a lower cost (a cost that does not rank feasibility)
+        // breaks the run.
+        a.insert(0, &[0.4], ev(0.5, false), 12);
+        assert_eq!(a.get(0).unwrap().feasible_since, None);
+        a.insert(0, &[0.5], ev(0.2, true), 14);
+        assert_eq!(a.get(0).unwrap().feasible_since, Some(14));
     }
 
     #[test]

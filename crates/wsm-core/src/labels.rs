@@ -196,6 +196,9 @@ pub fn apply(
             Some((l, s)) => (Some(l), Some(s)),
             None => (None, None),
         };
+        if m.label == Some(Label::ProvenUnable) {
+            m.settled_at = Some(0);
+        }
     }
 }
 
@@ -220,6 +223,7 @@ mod tests {
             found_at: 1,
             label: None,
             why: None,
+            settled_at: None,
         }
     }
 

@@ -265,6 +265,12 @@ pub struct MorphologyResult {
     /// The label in words, one sentence ([`crate::labels::sentence`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub why: Option<String>,
+    /// Evaluations after which the cell's verdict was final: the 1-based index of the
+    /// evaluation that first found it a suitable behaviour (later elites only improve
+    /// f_ergo), 0 for a cell proven unable before any evaluation; `None` while the
+    /// verdict can still change (and for runs written before this was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settled_at: Option<u64>,
 }
 
 /// One point of a campaign's progress curve.

@@ -4,7 +4,7 @@
 //! here once for `run_campaign` and the ask/tell `Optimizer`.
 
 use std::ops::ControlFlow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -122,45 +122,62 @@ pub(crate) fn run_campaign(
     let mut config = campaign_config(s, algorithm, None, evaluations, seed)?;
     config.threads = threads.unwrap_or(0);
     config.progress = Reporter::new(StderrProgress::new(progress));
-    if let Some(dir) = out_dir {
-        // resolved_scenario.toml (which --resume reads) stores the algorithm's name only.
-        let name = config.algorithm.name();
-        if config.algorithm
-            != AlgorithmConfig::named(name).map_err(|e| value_error(e.to_string()))?
-        {
-            return Err(value_error(
-                "a run directory (out_dir) needs an algorithm name with its default settings; \
-                 run custom settings without out_dir, then Campaign.save(dir)",
-            ));
-        }
-        // Ctrl-C (Python's signal check, asked after every batch) stops the campaign
-        // after that batch with its checkpoint; `wsm campaign --resume` continues it.
-        config.stop = wsm_core::campaign::StopRequest::new(|| {
-            Python::attach(|py| check_interrupt(py).is_err())
-        });
-        let stop = config.stop.clone();
-        let c = py.detach(|| {
-            let c = wsm_core::campaign::run(s.clone(), &config, &dir)?;
-            if !stop.fired() {
-                for f in wsm_core::campaign::write_outputs(&c, &dir).failures {
-                    config.progress.warning(&format!("output skipped: {f}"));
-                }
-            }
-            Ok::<_, wsm_core::Error>(c)
-        });
-        let c = c.map_err(core_error)?;
-        if let Some(message) = stop.interruption(&c, &dir, "wsm campaign --resume") {
-            return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(message));
-        }
-        return Ok(PyCampaign::of(&c, c.wall_time));
+    match out_dir {
+        Some(dir) => campaign_in_dir(py, s, config, &dir),
+        None => campaign_in_memory(py, s, &config),
     }
+}
+
+/// [`run_campaign`] with a run directory `dir`: exactly `wsm campaign`.
+fn campaign_in_dir(
+    py: Python<'_>,
+    s: &Scenario,
+    mut config: CampaignConfig,
+    dir: &Path,
+) -> PyResult<PyCampaign> {
+    // resolved_scenario.toml (which --resume reads) stores the algorithm's name only.
+    let name = config.algorithm.name();
+    if config.algorithm != AlgorithmConfig::named(name).map_err(|e| value_error(e.to_string()))? {
+        return Err(value_error(
+            "a run directory (out_dir) needs an algorithm name with its default settings; \
+             run custom settings without out_dir, then Campaign.save(dir)",
+        ));
+    }
+    // Ctrl-C (Python's signal check, asked after every batch) stops the campaign
+    // after that batch with its checkpoint; `wsm campaign --resume` continues it.
+    config.stop =
+        wsm_core::campaign::StopRequest::new(|| Python::attach(|py| check_interrupt(py).is_err()));
+    let stop = config.stop.clone();
+    let c = py.detach(|| {
+        let c = wsm_core::campaign::run(s.clone(), &config, dir)?;
+        if !stop.fired() {
+            for f in wsm_core::campaign::write_outputs(&c, dir).failures {
+                config.progress.warning(&format!("output skipped: {f}"));
+            }
+        }
+        Ok::<_, wsm_core::Error>(c)
+    });
+    let c = c.map_err(core_error)?;
+    if let Some(message) = stop.interruption(&c, dir, "wsm campaign --resume") {
+        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(message));
+    }
+    Ok(PyCampaign::of(&c, c.wall_time))
+}
+
+/// [`run_campaign`] without a run directory: no file written; Ctrl-C stops it at the
+/// next batch and raises `KeyboardInterrupt`.
+fn campaign_in_memory(
+    py: Python<'_>,
+    s: &Scenario,
+    config: &CampaignConfig,
+) -> PyResult<PyCampaign> {
     let start = Instant::now();
     let Campaign {
         evaluator,
         state,
         statics,
         ..
-    } = wsm_core::campaign::new_campaign(s, &config).map_err(core_error)?;
+    } = wsm_core::campaign::new_campaign(s, config).map_err(core_error)?;
     let options = CampaignOptions {
         threads: config.threads,
         ..CampaignOptions::default()
@@ -186,13 +203,8 @@ pub(crate) fn run_campaign(
     }
     let state = result.map_err(|e| core_error(e.into()))?;
     let c = Campaign {
-        evaluator,
-        state,
         wall_time: start.elapsed().as_secs_f64(),
-        rescued: Vec::new(),
-        lock: None,
-        statics,
-        settled: None,
+        ..Campaign::new(evaluator, state, statics)
     };
     Ok(PyCampaign::of(&c, c.wall_time))
 }
@@ -604,6 +616,8 @@ fn record_number_columns() -> Vec<&'static str> {
 /// * `parameters`: shape (n, 10), the elite's controller parameters in physical units
 ///   (`parameter_names`);
 /// * `found_at`: 1-based evaluation index at which the elite was found (0: none);
+/// * `settled_at`: evaluations after which the verdict was final (the first suitable
+///   evaluation; 0: proven unable before the search), NaN while it can still change;
 /// * `genomes`: shape (n, 10), the normalised genomes (exact — `exact_genomes` — for a
 ///   campaign of this process or a run directory with its checkpoint; otherwise
 ///   computed from `parameters`).
@@ -768,6 +782,16 @@ impl Archive {
         column(py, &self.results.morphologies, |m| m.found_at as i64)
     }
 
+    /// Evaluations after which each verdict was final: the 1-based index of the first
+    /// suitable evaluation, 0 for a cell proven unable before the search, NaN while the
+    /// verdict can still change.
+    #[getter]
+    fn settled_at<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, &self.results.morphologies, |m| {
+            m.settled_at.map_or(f64::NAN, |n| n as f64)
+        })
+    }
+
     /// The elites' normalised genomes, shape (n, 10) (NaN rows: no elite).
     #[getter]
     fn genomes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -838,7 +862,7 @@ impl Archive {
         // Every per-morphology column, then one column per parameter.
         let mut fields = vec!["height", "bmi", "status", "f_suit"];
         fields.extend(EvaluationRecord::COLUMNS);
-        fields.extend(["found_at", "label", "why"]);
+        fields.extend(["found_at", "settled_at", "label", "why"]);
         for name in fields {
             cols.set_item(name, slf.getattr(name)?)?;
         }

@@ -138,15 +138,7 @@ impl PyOptimizer {
                 state.optimizer.genome_dim()
             )));
         }
-        Ok(Campaign {
-            evaluator,
-            state,
-            wall_time: 0.0,
-            rescued: Vec::new(),
-            lock: None,
-            statics: None,
-            settled: None,
-        })
+        Ok(Campaign::new(evaluator, state, None))
     }
 }
 

@@ -51,12 +51,7 @@ impl RunDriver {
     /// is [`RunDriver::evaluate_locally`]'s business, not the driver's.
     pub fn create(scenario: Scenario, config: &CampaignConfig, dir: &Path) -> Result<Self, Error> {
         let start = Instant::now();
-        let Campaign {
-            evaluator,
-            state,
-            statics,
-            ..
-        } = new_campaign(&scenario, config)?;
+        let campaign = new_campaign(&scenario, config)?;
         let lock = RunLock::acquire(dir)?;
         if checkpoint_path(dir).exists() {
             return Err(Error::RunDirectory(format!(
@@ -74,25 +69,15 @@ impl RunDriver {
         }
         // A log without a checkpoint is a start killed before its first checkpoint: anew.
         reconcile_evaluations(dir, None, &parameter_names())?;
-        outputs::write_atomic(
-            &dir.join(RESOLVED_SCENARIO),
-            evaluator.scenario().to_toml_string().as_bytes(),
-        )?;
-        if let Some(map) = &statics {
-            outputs::write_reach_outputs(map, evaluator.scenario(), dir)?;
+        let scenario = campaign.evaluator.scenario();
+        let resolved = scenario.to_toml_string();
+        outputs::write_atomic(&dir.join(RESOLVED_SCENARIO), resolved.as_bytes())?;
+        if let Some(map) = &campaign.statics {
+            outputs::write_reach_outputs(map, scenario, dir)?;
         }
         let progress = config.progress.clone();
-        progress.start(state.budget, 0);
-        Self::start(
-            evaluator,
-            state,
-            statics,
-            dir,
-            lock,
-            progress,
-            &config.stop,
-            start,
-        )
+        progress.start(campaign.state.budget, 0);
+        Self::start(campaign, dir, lock, progress, &config.stop, start)
     }
 
     /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
@@ -112,12 +97,8 @@ impl RunDriver {
             )));
         }
         let lock = RunLock::acquire(dir)?;
-        let Campaign {
-            evaluator,
-            mut state,
-            statics,
-            ..
-        } = load(dir)?;
+        let mut campaign = load(dir)?;
+        let state = &mut campaign.state;
         if let Some(b) = budget {
             state
                 .extend_budget(b)
@@ -126,29 +107,24 @@ impl RunDriver {
         // The evaluations past the checkpoint are regenerated exactly: drop their rows.
         reconcile_evaluations(dir, Some(state.evaluations), &parameter_names())?;
         progress.start(state.budget, state.evaluations);
-        Self::start(
-            evaluator,
-            state,
-            statics,
-            dir,
-            lock,
-            progress.clone(),
-            stop,
-            start,
-        )
+        Self::start(campaign, dir, lock, progress.clone(), stop, start)
     }
 
-    #[allow(clippy::too_many_arguments)] // the parts of a campaign, moved in once
+    /// The driver of `campaign` in `dir` (locked by `lock`), reporting to `progress`.
     fn start(
-        evaluator: ActivityEvaluator,
-        state: CampaignState<CampaignOptimizer>,
-        statics: Option<StaticMap>,
+        campaign: Campaign,
         dir: &Path,
         lock: RunLock,
         progress: Reporter,
         stop: &StopRequest,
         start: Instant,
     ) -> Result<Self, Error> {
+        let Campaign {
+            evaluator,
+            state,
+            statics,
+            ..
+        } = campaign;
         let evaluator = Arc::new(evaluator);
         let settle = SettleRule::of(evaluator.scenario(), statics.as_ref());
         let writer = RunWriter::new(

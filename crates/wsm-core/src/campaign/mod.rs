@@ -251,6 +251,26 @@ pub struct Campaign {
     pub settled: Option<String>,
 }
 
+impl Campaign {
+    /// A campaign of `evaluator` in `state` with the static map `statics`, outside any run
+    /// directory (no lock), nothing rescued, not settled, no wall time yet.
+    pub fn new(
+        evaluator: ActivityEvaluator,
+        state: CampaignState<CampaignOptimizer>,
+        statics: Option<StaticMap>,
+    ) -> Self {
+        Campaign {
+            evaluator,
+            state,
+            wall_time: 0.0,
+            rescued: Vec::new(),
+            lock: None,
+            statics,
+            settled: None,
+        }
+    }
+}
+
 fn checkpoint_path(dir: &Path) -> PathBuf {
     dir.join(CHECKPOINT)
 }
@@ -329,15 +349,7 @@ pub fn new_campaign(scenario: &Scenario, config: &CampaignConfig) -> Result<Camp
         };
     let mut state = CampaignState::with_seeds(optimizer, budget, seeds);
     state.fingerprint = Some(evaluator.scenario().to_toml_string());
-    Ok(Campaign {
-        evaluator,
-        state,
-        wall_time: 0.0,
-        rescued: Vec::new(),
-        lock: None,
-        statics,
-        settled: None,
-    })
+    Ok(Campaign::new(evaluator, state, statics))
 }
 
 /// Checks that a checkpoint loaded from run directory `dir` fits the morphologies and
@@ -476,15 +488,11 @@ pub fn load(dir: &Path) -> Result<Campaign, Error> {
     let state: CampaignState<CampaignOptimizer> = mtme::load_checkpoint(&checkpoint_path(dir))?;
     check_fingerprint(&state, &scenario, dir)?;
     check_state(&state, &scenario, dir)?;
-    Ok(Campaign {
-        evaluator: ActivityEvaluator::new(scenario),
+    Ok(Campaign::new(
+        ActivityEvaluator::new(scenario),
         state,
-        wall_time: 0.0,
-        rescued: Vec::new(),
-        lock: None,
-        statics: read_statics(dir),
-        settled: None,
-    })
+        read_statics(dir),
+    ))
 }
 
 /// Continues the campaign of run directory `dir` from its checkpoint, exactly as if it
@@ -553,6 +561,7 @@ pub fn results_of(
                 found_at: 0,
                 label: None,
                 why: None,
+                settled_at: None,
             },
             Some(e) => MorphologyResult {
                 height_m: m.height_m,
@@ -573,6 +582,7 @@ pub fn results_of(
                 found_at: e.found_at,
                 label: None,
                 why: None,
+                settled_at: e.feasible_since,
             },
         })
         .collect();

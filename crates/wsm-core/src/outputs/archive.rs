@@ -15,8 +15,8 @@ use crate::results::{CampaignResults, CurvePoint, EvaluationRecord, MorphologyRe
 /// Writes one CSV row per morphology ([`archive_columns`]): `height_m, bmi, sex, weight`
 /// (share of the workforce, empty without a reference population), `status, f_suit`, the
 /// elite's record ([`EvaluationRecord::COLUMNS`], empty where not measured), one column
-/// per parameter named by `parameter_names` (physical units), then `found_at`, then `label`
-/// and `why` (why a cell is not suitable, [`crate::labels`]; empty when suitable). Floats are
+/// per parameter named by `parameter_names` (physical units), then `found_at` and
+/// `settled_at` (empty while the verdict can change), then `label` and `why` (why a cell is not suitable, [`crate::labels`]; empty when suitable). Floats are
 /// written in Rust's shortest round-trip form, so they parse back to the same values.
 pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), OutputError> {
     let n_par = results.parameter_names.len();
@@ -41,6 +41,7 @@ pub fn write_archive_csv(results: &CampaignResults, path: &Path) -> Result<(), O
         row.extend(m.record.cells());
         row.extend(m.parameters.iter().map(f64::to_string));
         row.push(m.found_at.to_string());
+        row.push(m.settled_at.map(|n| n.to_string()).unwrap_or_default());
         row.push(m.label.map_or("", crate::labels::Label::as_str).to_string());
         row.push(m.why.clone().unwrap_or_default());
         w.write_record(&row)?;
@@ -53,8 +54,7 @@ pub fn archive_columns(parameter_names: &[String]) -> Vec<&str> {
     let mut h = vec!["height_m", "bmi", "sex", "weight", "status", "f_suit"];
     h.extend(EvaluationRecord::COLUMNS);
     h.extend(parameter_names.iter().map(String::as_str));
-    h.push("found_at");
-    h.extend(["label", "why"]);
+    h.extend(["found_at", "settled_at", "label", "why"]);
     h
 }
 
@@ -240,6 +240,8 @@ struct RawMorphology {
     label: Option<crate::labels::Label>,
     #[serde(default)]
     why: Option<String>,
+    #[serde(default)]
+    settled_at: Option<u64>,
 }
 
 #[derive(Deserialize)]
@@ -272,6 +274,7 @@ impl From<RawResults> for CampaignResults {
                     found_at: m.found_at,
                     label: m.label,
                     why: m.why,
+                    settled_at: m.settled_at,
                 })
                 .collect(),
             grids: r.grids,

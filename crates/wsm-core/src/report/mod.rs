@@ -83,7 +83,8 @@ const SCRIPT: &str = r#"
       ['termination', m.termination || 'none'], ['f_suit', m.f_suit], ['f_perf', m.f_perf],
       ['f_ergo', m.f_ergo], ['ε_p [m]', m.eps_p], ['ε_r [deg]', m.eps_r],
       ['arm/tool on belt [s]', m.belt_contact_time], ['REBA peak', m.reba_peak],
-      ['REBA mean', m.reba_mean], ['found at evaluation', m.found_at]];
+      ['REBA mean', m.reba_mean], ['found at evaluation', m.found_at],
+      ['verdict final after evaluation', m.settled_at === undefined ? 'not yet' : m.settled_at]];
     data.parameter_names.forEach(function (n, i) { rows.push([n, m.parameters[i]]); });
     var table = document.createElement('table');
     rows.forEach(function (r) {

@@ -354,29 +354,7 @@ pub fn cell_statics_from(
         );
         return Ok(cell);
     }
-    let mut stances: Vec<[f64; 4]> = neighbour.into_iter().collect();
-    for f in candidate_stances(scenario) {
-        let near = |g: &[f64; 4]| (0..4).all(|k| (g[k] - f[k]).abs() < 1e-3);
-        if !stances.iter().any(near) {
-            stances.push(f);
-        }
-    }
-    for feet in stances {
-        let Some(p) = search_stance(&sm, scenario, feet) else {
-            continue;
-        };
-        let done = p.failures(scenario).is_empty();
-        let better = cell
-            .posture
-            .as_ref()
-            .is_none_or(|b| p.score(scenario) < b.score(scenario));
-        if better {
-            cell.posture = Some(p);
-        }
-        if done {
-            break;
-        }
-    }
+    cell.posture = best_posture(&sm, scenario, neighbour);
     match cell.posture.as_ref().map(|p| p.failures(scenario)) {
         Some(f) if f.is_empty() => {
             cell.verdict = StaticVerdict::ReachableAtRest;
@@ -395,6 +373,47 @@ pub fn cell_statics_from(
         prove(&mut cell, Factor::Balance, worst_balance, false);
     }
     Ok(cell)
+}
+
+/// The stances the posture search tries, in order: `neighbour` (a neighbouring cell's
+/// stance at rest) first, then [`candidate_stances`] without those within 1 mm of one
+/// already listed. Each stance is `[dx, dy, x_root, y_root]` [m].
+fn stance_order(scenario: &Scenario, neighbour: Option<[f64; 4]>) -> Vec<[f64; 4]> {
+    let mut stances: Vec<[f64; 4]> = neighbour.into_iter().collect();
+    for f in candidate_stances(scenario) {
+        let near = |g: &[f64; 4]| (0..4).all(|k| (g[k] - f[k]).abs() < 1e-3);
+        if !stances.iter().any(near) {
+            stances.push(f);
+        }
+    }
+    stances
+}
+
+/// The best static posture found from the stances of [`stance_order`]: the first that
+/// passes every check, else the one of least [`StaticPosture::score`] (`None`: the search
+/// converged from no stance).
+fn best_posture(
+    sm: &StaticsModel,
+    scenario: &Scenario,
+    neighbour: Option<[f64; 4]>,
+) -> Option<StaticPosture> {
+    let mut best: Option<StaticPosture> = None;
+    for feet in stance_order(scenario, neighbour) {
+        let Some(p) = search_stance(sm, scenario, feet) else {
+            continue;
+        };
+        let done = p.failures(scenario).is_empty();
+        if best
+            .as_ref()
+            .is_none_or(|b| p.score(scenario) < b.score(scenario))
+        {
+            best = Some(p);
+        }
+        if done {
+            break;
+        }
+    }
+    best
 }
 
 /// The statics of every morphology of the scenario, in task order. The rows of the grid
