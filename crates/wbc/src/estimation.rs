@@ -52,21 +52,8 @@ pub fn contact_consistent_velocity(
         .clone()
         .cholesky()
         .ok_or_else(|| WbcError::Model("mass matrix not positive definite".into()))?;
-    contact_consistent_velocity_with(model, data, &m, contacts, locked, v)
-}
-
-/// [`contact_consistent_velocity`] with the Cholesky factor of `data.mass_matrix` already
-/// computed (`mass`).
-pub fn contact_consistent_velocity_with(
-    model: &Model,
-    data: &Data,
-    mass: &Cholesky<f64, Dyn>,
-    contacts: &[FrameId],
-    locked: &[usize],
-    v: &DVector<f64>,
-) -> Result<DVector<f64>, WbcError> {
     let mut work = ProjectionWorkspace::default();
-    contact_consistent_velocity_in(model, data, mass, contacts, locked, v, &mut work)
+    contact_consistent_velocity_in(model, data, &m, contacts, locked, v, &mut work)
 }
 
 /// The matrices of the projection, kept between calls so that a control loop does not
@@ -94,8 +81,9 @@ impl Default for ProjectionWorkspace {
     }
 }
 
-/// [`contact_consistent_velocity_with`] in the matrices of `work` (resized when the
-/// number of contacts or locked DoFs changes): only the returned vector is allocated.
+/// [`contact_consistent_velocity`] with the Cholesky factor of `data.mass_matrix` already
+/// computed (`mass`), in the matrices of `work` (resized when the number of contacts or
+/// locked DoFs changes): only the returned vector is allocated.
 pub fn contact_consistent_velocity_in(
     model: &Model,
     data: &Data,
