@@ -36,6 +36,16 @@ pub const OPTIMISED_BOUNDS: [[f64; 2]; N_OPTIMISED] = [
     [0.1, 0.6],
 ];
 
+/// Physical values of a normalised genome on per-parameter ranges `[lo, hi]`:
+/// xᵢ = loᵢ + clamp(gᵢ, 0, 1)·(hiᵢ − loᵢ) for the first [`N_OPTIMISED`] genes (the
+/// genome must have at least that many).
+pub fn genome_to_physical(genome: &[f64], ranges: &[[f64; 2]; N_OPTIMISED]) -> [f64; N_OPTIMISED] {
+    std::array::from_fn(|i| {
+        let [lo, hi] = ranges[i];
+        lo + genome[i].clamp(0.0, 1.0) * (hi - lo)
+    })
+}
+
 /// All parameters of the whole-body controller ([method §5.4](../../../docs/method.md#54-table-i-controller-parameters)).
 ///
 /// Defaults of the ten optimised parameters are the centre of their search box
@@ -162,11 +172,7 @@ impl ControllerParams {
     /// Sets the ten optimised parameters from a normalised genome in [0, 1]^10
     /// (values are clipped to [0, 1] and mapped linearly onto [`OPTIMISED_BOUNDS`]).
     pub fn set_optimised(&mut self, genome: &[f64; N_OPTIMISED]) {
-        let v: [f64; N_OPTIMISED] = std::array::from_fn(|i| {
-            let [lo, hi] = OPTIMISED_BOUNDS[i];
-            lo + genome[i].clamp(0.0, 1.0) * (hi - lo)
-        });
-        self.set_optimised_physical(&v);
+        self.set_optimised_physical(&genome_to_physical(genome, &OPTIMISED_BOUNDS));
     }
 
     /// Sets the ten optimised parameters from physical values, in [`OPTIMISED_NAMES`]

@@ -438,8 +438,7 @@ impl Search {
 
     /// Physical parameter values of a normalised genome (clipped to [0, 1]).
     pub fn to_physical(&self, genome: &[f64]) -> [f64; 10] {
-        let r = self.ranges();
-        std::array::from_fn(|i| r[i][0] + genome[i].clamp(0.0, 1.0) * (r[i][1] - r[i][0]))
+        wbc::params::genome_to_physical(genome, &self.ranges())
     }
 
     /// The ten parameters (physical units) of named values, starting from the centre of
