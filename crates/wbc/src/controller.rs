@@ -17,7 +17,7 @@ use crate::solver::{AnyQp, QpProblem, QpSolver, SolveStatus};
 use crate::tasks::com::{com_target, support_extent};
 use crate::tasks::posture::PostureTask;
 use crate::tasks::torque::TorqueTask;
-use crate::tasks::{RowTasks, TaskErrors};
+use crate::tasks::{N_ROW_TASKS, RowTasks, TaskErrors};
 
 /// Relative tolerance of the wrench-constraint output check.
 pub const OUTPUT_TOLERANCE: f64 = 1e-6;
@@ -71,12 +71,12 @@ struct ContactState {
     anchor: Option<Isometry3<f64>>,
 }
 
-/// What the QP's structure depends on: the active feet, and the rows and column support
-/// of every row task.
+/// What the QP's structure depends on: the active feet, and the column support of every
+/// row task (their rows are fixed, [`RowTasks::ROWS`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 struct Structure {
     active: [bool; 2],
-    tasks: Vec<(usize, Vec<usize>)>,
+    supports: [Vec<usize>; N_ROW_TASKS],
 }
 
 /// The TSID-style QP whole-body controller ([method §5](../../../docs/method.md#5-the-qp-whole-body-controller)).
@@ -200,9 +200,7 @@ impl<S: QpSolver> Controller<S> {
     /// Replaces the parameters (gains, weights, bounds). Solver settings take effect at
     /// the next structure change (the solver method is fixed at construction).
     pub fn set_params(&mut self, p: ControllerParams) {
-        for task in self.tasks.list_mut() {
-            task.set_params(&p);
-        }
+        self.tasks.set_params(&p);
         self.posture.gain = p.posture_gain;
         self.posture.weights = [
             p.torso_posture_weight,
@@ -407,25 +405,24 @@ impl<S: QpSolver> Controller<S> {
     /// Rebuilds the formulation when the structure (active feet, task rows and supports)
     /// changed.
     fn ensure_structure(&mut self, model: &Model, data: &Data) {
-        let tasks = self.tasks.list();
         let active = [self.contacts[0].active, self.contacts[1].active];
         if let (Some(s), true) = (&self.structure, self.formulation.is_some()) {
             let support = &mut self.work.support;
             let same = s.active == active
-                && s.tasks.len() == tasks.len()
-                && tasks.iter().zip(&s.tasks).all(|(t, (rows, cols))| {
-                    t.support_into(model, support);
-                    t.rows() == *rows && support == cols
+                && s.supports.iter().enumerate().all(|(k, cols)| {
+                    self.tasks.support_into(k, model, support);
+                    support == cols
                 });
             if same {
                 return;
             }
         }
+        let blocks = self.tasks.blocks(model);
         let s = Structure {
             active,
-            tasks: tasks.iter().map(|t| (t.rows(), t.support(model))).collect(),
+            supports: std::array::from_fn(|k| blocks[k].cols.clone()),
         };
-        let terms = Terms::new(model, &tasks);
+        let terms = Terms::new(model, blocks);
         self.formulation = Some(Formulation::new(
             model,
             s.active,
@@ -457,9 +454,8 @@ impl<S: QpSolver> Controller<S> {
             support_extent(&anchors[..n_anchors], self.sole_half),
         ) + self.com_offset;
         if let Some(t) = self.terms.as_mut() {
-            for (task, rows) in self.tasks.list().into_iter().zip(&mut t.tasks) {
-                task.fill(model, data, &mut self.jac, rows, &mut errors);
-            }
+            self.tasks
+                .fill(model, data, &mut self.jac, &mut t.tasks, &mut errors);
         }
         errors.posture = self.diagonal_terms(model, q, v);
         self.bound_terms(model, q, v);
@@ -596,10 +592,7 @@ impl<S: QpSolver> Controller<S> {
         crate::constraints::dynamics::residual_into(r, mass, &data.bias, &dv, &tau, jt_f);
         let dynamics_residual = r.amax();
         // Acceleration-level task errors of the returned ν̇.
-        let dvs = dv.as_slice();
-        for (task, rows) in self.tasks.list().into_iter().zip(&t.tasks) {
-            task.record_residual(rows.residual(dvs), &mut errors);
-        }
+        RowTasks::record_residuals(&t.tasks, dv.as_slice(), &mut errors);
         errors.posture_acceleration =
             posture_acceleration_errors(&self.posture.group[..na], &self.a_post, &dv);
         errors.torque_cost = TorqueTask::cost(tau.as_slice(), t.tau_max.as_slice());

@@ -25,7 +25,7 @@ use crate::constraints::dynamics::mass_matrix_support;
 use crate::elimination::{EliminatedQp, Sources};
 use crate::solver::QpProblem;
 use crate::sparse::{CscPattern, PatternRecorder, Sink, ValueWriter};
-use crate::tasks::{RowTask, TaskRows};
+use crate::tasks::{N_ROW_TASKS, TaskRows};
 
 /// Index layout of the QP's variables and rows.
 #[derive(Debug, Clone, PartialEq)]
@@ -106,9 +106,8 @@ pub struct Terms {
     pub wrench_g: [SMatrix<f64, WRENCH_ROWS, 6>; 2],
     /// Wrench inequality right-hand side per foot.
     pub wrench_rhs: [SVector<f64, WRENCH_ROWS>; 2],
-    /// Row tasks' blocks, in the order of the controller's list
-    /// ([`crate::tasks::RowTasks::list`]).
-    pub tasks: Vec<TaskRows>,
+    /// Row tasks' blocks, in QP order ([`crate::tasks::RowTasks::blocks`]).
+    pub tasks: [TaskRows; N_ROW_TASKS],
     /// Lower joint-acceleration bounds (na).
     pub acc_lb: Vec<f64>,
     /// Upper joint-acceleration bounds (na).
@@ -126,15 +125,15 @@ pub struct Terms {
 }
 
 impl Terms {
-    /// Zeroed terms with a block per row task (its rows and support).
-    pub fn new(model: &Model, tasks: &[&dyn RowTask]) -> Self {
+    /// Zeroed terms with the row tasks' zero blocks (their rows and supports).
+    pub fn new(model: &Model, tasks: [TaskRows; N_ROW_TASKS]) -> Self {
         let (nv, na) = (model.nv(), model.n_actuated());
         Terms {
             contact_jac: [Matrix6xX::zeros(nv), Matrix6xX::zeros(nv)],
             contact_rhs: [Vector6::zeros(); 2],
             wrench_g: [SMatrix::zeros(); 2],
             wrench_rhs: [SVector::zeros(); 2],
-            tasks: tasks.iter().map(|&t| TaskRows::of(t, model)).collect(),
+            tasks,
             acc_lb: vec![0.0; na],
             acc_ub: vec![0.0; na],
             tau_max: vec![1.0; na],

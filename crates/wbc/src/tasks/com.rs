@@ -2,11 +2,10 @@
 //! anterior–posterior extent (−1 heel edge, 0 centre, +1 toe edge), y is the feet
 //! midpoint ([method §5.2](../../../../docs/method.md#52-tasks)).
 
-use dhm::{Data, Model};
-use nalgebra::{Isometry3, Matrix6xX, Point3, Vector2};
+use dhm::Data;
+use nalgebra::{Isometry3, Point3, Vector2};
 
-use super::{RowTask, TaskErrors, TaskRows, kd_of};
-use crate::params::ControllerParams;
+use super::{TaskRows, kd_of};
 
 /// Anterior–posterior extent (world x) of the soles of the given feet placements and the
 /// midpoint of their y: `(x_heel, x_toe, y_mid)`. `half` = (half-length, half-width).
@@ -36,14 +35,17 @@ pub struct ComTask {
     pub gain: f64,
     /// Weight.
     pub weight: f64,
-    /// World horizontal target (x, y) [m] of the next [`RowTask::fill`] (the controller
+    /// World horizontal target (x, y) [m] of the next [`ComTask::fill`] (the controller
     /// sets it every step from the support polygon, [`com_target`]).
     pub target: Vector2<f64>,
 }
 
 impl ComTask {
-    /// Fills the 2 rows toward the world target (x, y); returns the horizontal error [m].
-    pub fn compute(&self, data: &Data, target: &Vector2<f64>, out: &mut TaskRows) -> f64 {
+    /// Fills the 2 rows toward [`ComTask::target`] at the state of `data` (its CoM terms;
+    /// the CoM Jacobian is dense, so `out` spans every column); returns the horizontal
+    /// error [m].
+    pub fn fill(&self, data: &Data, out: &mut TaskRows) -> f64 {
+        let target = &self.target;
         let kd = kd_of(self.gain);
         for k in 0..2 {
             let e = target[k] - data.com[k];
@@ -56,50 +58,6 @@ impl ComTask {
         out.weight = self.weight;
         let e = target - data.com.xy();
         e.norm()
-    }
-}
-
-impl RowTask for ComTask {
-    fn name(&self) -> &'static str {
-        "com"
-    }
-
-    fn rows(&self) -> usize {
-        2
-    }
-
-    fn weight(&self) -> f64 {
-        self.weight
-    }
-
-    fn gain(&self) -> f64 {
-        self.gain
-    }
-
-    fn set_params(&mut self, p: &ControllerParams) {
-        self.gain = p.com_gain;
-        self.weight = p.com_weight;
-    }
-
-    /// Every column: the CoM Jacobian is dense.
-    fn support_into(&self, model: &Model, out: &mut Vec<usize>) {
-        out.clear();
-        out.extend(0..model.nv());
-    }
-
-    fn fill(
-        &self,
-        _model: &Model,
-        data: &Data,
-        _jac: &mut Matrix6xX<f64>,
-        out: &mut TaskRows,
-        errors: &mut TaskErrors,
-    ) {
-        errors.com_position = self.compute(data, &self.target, out);
-    }
-
-    fn record_residual(&self, residual: f64, errors: &mut TaskErrors) {
-        errors.com_acceleration = residual;
     }
 }
 

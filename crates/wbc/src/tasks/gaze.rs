@@ -5,8 +5,7 @@
 use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
 use nalgebra::{Matrix6xX, Vector3};
 
-use super::{RowTask, TaskErrors, TaskRows, frame_support_into, kd_of};
-use crate::params::ControllerParams;
+use super::{TaskRows, kd_of};
 
 /// The gaze task: frame, gain, weight, target.
 #[derive(Debug, Clone)]
@@ -22,9 +21,9 @@ pub struct GazeTask {
 }
 
 impl GazeTask {
-    /// Fills the 2 rows; returns the angle between the gaze axis and the target direction
-    /// [rad].
-    pub fn compute(
+    /// Fills the 2 rows at the state of `data` (`jac`: 6 × nv scratch); returns the angle
+    /// between the gaze axis and the target direction [rad], 0 when the task is off.
+    pub fn fill(
         &self,
         model: &Model,
         data: &Data,
@@ -33,9 +32,7 @@ impl GazeTask {
     ) -> f64 {
         let x = frame_placement(model, data, self.frame);
         let Some(target) = self.target else {
-            out.weight = 0.0;
-            out.jac.fill(0.0);
-            out.target.fill(0.0);
+            out.switch_off();
             return 0.0;
         };
         let rot = x.rotation.to_rotation_matrix();
@@ -66,47 +63,5 @@ impl GazeTask {
         }
         out.weight = self.weight;
         axis.cross(&d).norm().atan2(axis.dot(&d))
-    }
-}
-
-impl RowTask for GazeTask {
-    fn name(&self) -> &'static str {
-        "gaze"
-    }
-
-    fn rows(&self) -> usize {
-        2
-    }
-
-    fn weight(&self) -> f64 {
-        self.weight
-    }
-
-    fn gain(&self) -> f64 {
-        self.gain
-    }
-
-    fn set_params(&mut self, p: &ControllerParams) {
-        self.gain = p.head_gain;
-        self.weight = p.head_weight;
-    }
-
-    fn support_into(&self, model: &Model, out: &mut Vec<usize>) {
-        frame_support_into(model, self.frame, out);
-    }
-
-    fn fill(
-        &self,
-        model: &Model,
-        data: &Data,
-        jac: &mut Matrix6xX<f64>,
-        out: &mut TaskRows,
-        errors: &mut TaskErrors,
-    ) {
-        errors.gaze_angle = self.compute(model, data, jac, out);
-    }
-
-    fn record_residual(&self, residual: f64, errors: &mut TaskErrors) {
-        errors.gaze_acceleration = residual;
     }
 }

@@ -4,8 +4,7 @@
 use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
 use nalgebra::{Matrix6xX, Vector6};
 
-use super::{RowTask, TaskErrors, TaskRows, frame_support_into, kd_of};
-use crate::params::ControllerParams;
+use super::{TaskRows, kd_of};
 use crate::reference::HandReference;
 
 /// The hand task: frame, gain Kp (Kd = 2√Kp), weight and reference.
@@ -30,8 +29,9 @@ fn clamp_norm(v: nalgebra::Vector3<f64>, max: f64) -> nalgebra::Vector3<f64> {
 }
 
 impl HandTask {
-    /// Fills the 6 rows; returns (position error [m], orientation error [rad]).
-    pub fn compute(
+    /// Fills the 6 rows at the state of `data` (`jac`: 6 × nv scratch); returns (position
+    /// error [m], orientation error [rad]), zeros when the task is off.
+    pub fn fill(
         &self,
         model: &Model,
         data: &Data,
@@ -39,9 +39,7 @@ impl HandTask {
         out: &mut TaskRows,
     ) -> (f64, f64) {
         let Some(r) = &self.reference else {
-            out.weight = 0.0;
-            out.jac.fill(0.0);
-            out.target.fill(0.0);
+            out.switch_off();
             return (0.0, 0.0);
         };
         let x = frame_placement(model, data, self.frame);
@@ -59,48 +57,5 @@ impl HandTask {
         out.target.copy_from(&(a_star - drift));
         out.weight = self.weight;
         (ep.norm(), er.norm())
-    }
-}
-
-impl RowTask for HandTask {
-    fn name(&self) -> &'static str {
-        "hand"
-    }
-
-    fn rows(&self) -> usize {
-        6
-    }
-
-    fn weight(&self) -> f64 {
-        self.weight
-    }
-
-    fn gain(&self) -> f64 {
-        self.gain
-    }
-
-    fn set_params(&mut self, p: &ControllerParams) {
-        self.gain = p.hand_gain;
-        self.weight = p.hand_weight;
-        self.max_feedback = (p.hand_max_linear_feedback, p.hand_max_angular_feedback);
-    }
-
-    fn support_into(&self, model: &Model, out: &mut Vec<usize>) {
-        frame_support_into(model, self.frame, out);
-    }
-
-    fn fill(
-        &self,
-        model: &Model,
-        data: &Data,
-        jac: &mut Matrix6xX<f64>,
-        out: &mut TaskRows,
-        errors: &mut TaskErrors,
-    ) {
-        (errors.hand_position, errors.hand_orientation) = self.compute(model, data, jac, out);
-    }
-
-    fn record_residual(&self, residual: f64, errors: &mut TaskErrors) {
-        errors.hand_acceleration = residual;
     }
 }

@@ -1,11 +1,11 @@
 //! Tasks: each turns (Model, Data, reference, gains) into a weighted least-squares term
 //! on the QP variables, with desired accelerations a* = a_ref + Kp·e + Kd·ė, Kd = 2√Kp.
 //!
-//! * Row tasks ([`hand`], [`gaze`], [`com`]) implement [`RowTask`]: each says its name,
-//!   rows, weight, gain and column support, and fills a [`TaskRows`] block
+//! * Row tasks ([`hand`], [`gaze`], [`com`]) each fill a [`TaskRows`] block
 //!   `w‖J ν̇ + J̇ν − a*‖²` (one QP slack per row keeps the QP's P diagonal). [`RowTasks`]
-//!   is the controller's list of them; the layout, the formulation and the controller
-//!   iterate over it.
+//!   holds the three and is the one place that maps them to the QP's structure (names,
+//!   rows, column supports), to the controller's parameters and to [`TaskErrors`]; each
+//!   task keeps only its own error and Jacobian rows.
 //! * Diagonal tasks ([`posture`], [`torque`]) add directly to the diagonal of P and to q.
 
 pub mod com;
@@ -33,7 +33,7 @@ pub fn kd_of(kp: f64) -> f64 {
 /// A block of task rows `w ‖J ν̇ − target‖²`, with `target = a* − J̇ν`.
 #[derive(Debug, Clone)]
 pub struct TaskRows {
-    /// Name of the task that fills the block ([`RowTask::name`]).
+    /// Name of the task that fills the block ([`RowTasks::NAMES`]).
     pub name: &'static str,
     /// Weight w (0 disables the task without changing the QP's structure).
     pub weight: f64,
@@ -57,9 +57,12 @@ impl TaskRows {
         }
     }
 
-    /// The zero block of a task: its name, rows and support for `model`.
-    pub fn of(task: &dyn RowTask, model: &Model) -> Self {
-        TaskRows::new(task.name(), task.rows(), model.nv(), task.support(model))
+    /// Turns the block off: weight 0, zero Jacobian and target (the QP keeps its
+    /// structure).
+    pub fn switch_off(&mut self) {
+        self.weight = 0.0;
+        self.jac.fill(0.0);
+        self.target.fill(0.0);
     }
 
     /// Number of rows.
@@ -81,46 +84,6 @@ impl TaskRows {
     }
 }
 
-/// A task that yields rows `w ‖J ν̇ − (a* − J̇ν)‖²` of the QP's objective, as TSID's tasks
-/// each yield a constraint object. The formulation gives every row a slack, so the rows
-/// of any number of tasks keep P diagonal; a task with weight 0 is off without changing
-/// the QP's structure.
-pub trait RowTask {
-    /// Name, e.g. `"hand"`.
-    fn name(&self) -> &'static str;
-    /// Number of rows (part of the QP's structure).
-    fn rows(&self) -> usize;
-    /// Weight w.
-    fn weight(&self) -> f64;
-    /// Proportional gain Kp [1/s²] (Kd = 2√Kp).
-    fn gain(&self) -> f64;
-    /// Takes its weight, gain and settings from the controller's parameters.
-    fn set_params(&mut self, p: &ControllerParams);
-    /// Columns of ν̇ its Jacobian can touch, ascending, written into `out` (cleared first;
-    /// no allocation once `out` has the capacity). Part of the QP's structure: the QP is
-    /// rebuilt when it changes.
-    fn support_into(&self, model: &Model, out: &mut Vec<usize>);
-    /// [`RowTask::support_into`] into a new vector.
-    fn support(&self, model: &Model) -> Vec<usize> {
-        let mut out = Vec::with_capacity(model.nv());
-        self.support_into(model, &mut out);
-        out
-    }
-    /// Fills `out` at the state of `data`: the Jacobian on `out.cols`, the target a* − J̇ν
-    /// and the weight (0, with zero rows, when the task is off); writes its position-level
-    /// errors into `errors`. `jac` is a 6 × nv scratch.
-    fn fill(
-        &self,
-        model: &Model,
-        data: &Data,
-        jac: &mut Matrix6xX<f64>,
-        out: &mut TaskRows,
-        errors: &mut TaskErrors,
-    );
-    /// Writes the acceleration residual ‖J ν̇ − target‖ of the returned ν̇ into `errors`.
-    fn record_residual(&self, residual: f64, errors: &mut TaskErrors);
-}
-
 /// Number of row tasks in [`RowTasks`].
 pub const N_ROW_TASKS: usize = 3;
 
@@ -136,6 +99,12 @@ pub struct RowTasks {
 }
 
 impl RowTasks {
+    /// Names of the tasks, in QP order.
+    pub const NAMES: [&'static str; N_ROW_TASKS] = ["hand", "gaze", "com"];
+    /// Rows of each task, in QP order: the 6D hand pose, the 2 gaze directions
+    /// perpendicular to the line of sight, the horizontal CoM.
+    pub const ROWS: [usize; N_ROW_TASKS] = [6, 2, 2];
+
     /// The tasks, off (zero gains and weights, no references): the hand on `right_grip`,
     /// the gaze on `gaze`.
     pub fn new(model: &Model) -> Result<Self, WbcError> {
@@ -166,14 +135,64 @@ impl RowTasks {
         })
     }
 
-    /// The tasks in QP order.
-    pub fn list(&self) -> [&dyn RowTask; N_ROW_TASKS] {
-        [&self.hand, &self.gaze, &self.com]
+    /// Takes the tasks' gains, weights and settings from the controller's parameters.
+    pub fn set_params(&mut self, p: &ControllerParams) {
+        self.hand.gain = p.hand_gain;
+        self.hand.weight = p.hand_weight;
+        self.hand.max_feedback = (p.hand_max_linear_feedback, p.hand_max_angular_feedback);
+        self.gaze.gain = p.head_gain;
+        self.gaze.weight = p.head_weight;
+        self.com.gain = p.com_gain;
+        self.com.weight = p.com_weight;
     }
 
-    /// The tasks in QP order, mutable.
-    pub fn list_mut(&mut self) -> [&mut dyn RowTask; N_ROW_TASKS] {
-        [&mut self.hand, &mut self.gaze, &mut self.com]
+    /// Columns of ν̇ the Jacobian of task `k` (QP order) can touch, ascending, written into
+    /// `out` (cleared first; no allocation once `out` has the capacity): the frame path of
+    /// the hand and the gaze, every column for the CoM (its Jacobian is dense). Part of the
+    /// QP's structure: the QP is rebuilt when it changes.
+    pub fn support_into(&self, k: usize, model: &Model, out: &mut Vec<usize>) {
+        match k {
+            0 => frame_support_into(model, self.hand.frame, out),
+            1 => frame_support_into(model, self.gaze.frame, out),
+            _ => {
+                out.clear();
+                out.extend(0..model.nv());
+            }
+        }
+    }
+
+    /// The zero blocks of the tasks, in QP order: names, rows and supports for `model`.
+    pub fn blocks(&self, model: &Model) -> [TaskRows; N_ROW_TASKS] {
+        std::array::from_fn(|k| {
+            let mut cols = Vec::with_capacity(model.nv());
+            self.support_into(k, model, &mut cols);
+            TaskRows::new(Self::NAMES[k], Self::ROWS[k], model.nv(), cols)
+        })
+    }
+
+    /// Fills `blocks` (from [`RowTasks::blocks`]) at the state of `data`: each task's
+    /// Jacobian on its support, target a* − J̇ν and weight (0, with zero rows, when the task
+    /// is off); writes the position-level errors into `errors`. `jac` is a 6 × nv scratch.
+    pub fn fill(
+        &self,
+        model: &Model,
+        data: &Data,
+        jac: &mut Matrix6xX<f64>,
+        blocks: &mut [TaskRows; N_ROW_TASKS],
+        errors: &mut TaskErrors,
+    ) {
+        let [hand, gaze, com] = blocks;
+        (errors.hand_position, errors.hand_orientation) = self.hand.fill(model, data, jac, hand);
+        errors.gaze_angle = self.gaze.fill(model, data, jac, gaze);
+        errors.com_position = self.com.fill(data, com);
+    }
+
+    /// Writes the acceleration residual ‖J ν̇ − target‖ of each block at ν̇ = `dv` into
+    /// `errors`.
+    pub fn record_residuals(blocks: &[TaskRows; N_ROW_TASKS], dv: &[f64], errors: &mut TaskErrors) {
+        errors.hand_acceleration = blocks[0].residual(dv);
+        errors.gaze_acceleration = blocks[1].residual(dv);
+        errors.com_acceleration = blocks[2].residual(dv);
     }
 }
 
