@@ -17,21 +17,10 @@
 //! timed warm and cold, interleaved, with the mean active-set changes per step.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dhm::{Data, Morphology, Sex, build_human, compute_all_terms};
-use nalgebra::{DVector, Vector3};
 use std::hint::black_box;
 use std::time::Instant;
-use wbc::{ContactPlant, Controller, ControllerParams, MinJerk, QpMethod};
-
-const DT: f64 = 0.002;
-
-struct MidReach {
-    model: dhm::Model,
-    data: Data,
-    q: DVector<f64>,
-    v: DVector<f64>,
-    ctrl: Controller,
-}
+use wbc::scenes::{DT, Reach};
+use wbc::{ControllerParams, QpMethod};
 
 fn params(method: QpMethod, warm: bool) -> ControllerParams {
     let mut params = ControllerParams::default();
@@ -40,55 +29,27 @@ fn params(method: QpMethod, warm: bool) -> ControllerParams {
     params
 }
 
-/// Runs `steps` control steps of the reach from rest (1.75 m / BMI 24 human, feet fixed
-/// by the contact plant); returns the state after them, the hand's trajectory, and the
-/// controller time of the steps [ms] and their active-set changes.
-fn reach(method: QpMethod, warm: bool, steps: usize) -> (MidReach, MinJerk, f64, u64) {
-    let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
-    let mut data = Data::new(&model);
-    let mut q = model.neutral.clone();
-    let mut v = DVector::zeros(model.nv());
-    compute_all_terms(&model, &mut data, &q, &v);
-    let mut plant = ContactPlant::new(&model, DT).unwrap();
-    plant.fix_feet_here(&model, &data);
-    let mut ctrl = Controller::new(&model, params(method, warm)).unwrap();
-    let grip = model.frame_id("right_grip").unwrap();
-    let start = dhm::frame_placement(&model, &data, grip);
-    let mut end = start;
-    end.translation.vector += Vector3::new(0.35, 0.0, 0.10);
-    let traj = MinJerk {
-        start,
-        end,
-        duration: 1.5,
-    };
-    ctrl.set_gaze_target(Some(end.translation.vector));
+/// Runs `steps` control steps of the reach from rest ([`Reach`]: 1.75 m / BMI 24 human,
+/// feet fixed by the contact plant); returns the scene after them, and the controller
+/// time of the steps [ms] and their active-set changes.
+fn reach(method: QpMethod, warm: bool, steps: usize) -> (Reach, f64, u64) {
+    let mut s = Reach::new(params(method, warm)).expect("scene");
     let (mut time, mut iters) = (0.0, 0u64);
     for i in 0..steps {
-        ctrl.set_hand_reference(Some(traj.sample(i as f64 * DT)));
-        compute_all_terms(&model, &mut data, &q, &v);
+        s.prepare(i as f64 * DT);
         let t0 = Instant::now();
-        let out = ctrl.step(&model, &data, &q, &v).expect("step");
+        let out = s.ctrl.step(&s.model, &s.data, &s.q, &s.v).expect("step");
         time += t0.elapsed().as_secs_f64() * 1e3;
         iters += u64::from(out.iterations);
-        plant
-            .step(&model, &data, &mut q, &mut v, &out.tau)
-            .expect("plant");
+        s.advance(&out.tau).expect("plant");
     }
-    let state = MidReach {
-        model,
-        data,
-        q,
-        v,
-        ctrl,
-    };
-    (state, traj, time, iters)
+    (s, time, iters)
 }
 
-/// The state 0.75 s into the reach, with the reference of that instant set.
-fn mid_reach(method: QpMethod, warm: bool) -> MidReach {
-    let (mut s, traj, _, _) = reach(method, warm, 375);
-    s.ctrl.set_hand_reference(Some(traj.sample(0.75)));
-    compute_all_terms(&s.model, &mut s.data, &s.q, &s.v);
+/// The scene 0.75 s into the reach, with the reference of that instant set.
+fn mid_reach(method: QpMethod, warm: bool) -> Reach {
+    let (mut s, _, _) = reach(method, warm, 375);
+    s.prepare(0.75);
     s
 }
 
@@ -99,7 +60,7 @@ fn percentile(xs: &mut [f64], p: f64) -> f64 {
 
 /// Plain sampling loop, the two set-ups interleaved: median / p95 of wall time,
 /// breakdown, iterations.
-fn report(setups: &mut [(&str, &mut MidReach)]) {
+fn report(setups: &mut [(&str, &mut Reach)]) {
     let n = 3000;
     let k = setups.len();
     let mut wall = vec![vec![]; k];
@@ -174,7 +135,7 @@ fn qp_step(c: &mut Criterion) {
     let mut mean_iters = [0.0; 2];
     for _ in 0..5 {
         for (k, warm) in [true, false].into_iter().enumerate() {
-            let (_, _, t, it) = reach(QpMethod::DualActiveSet, warm, 750);
+            let (_, t, it) = reach(QpMethod::DualActiveSet, warm, 750);
             runs[k].push(t);
             mean_iters[k] = it as f64 / 750.0;
         }

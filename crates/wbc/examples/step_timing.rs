@@ -4,81 +4,50 @@
 //! Run: `cargo run --release -p wbc --example step_timing [name filter]`.
 
 use clarabel::solver::DefaultSettings;
-use dhm::{Data, Model, Morphology, Sex, build_human, compute_all_terms};
-use nalgebra::{DVector, Vector3};
 use std::time::Instant;
-use wbc::{
-    AnyQp, ClarabelQp, ContactPlant, Controller, ControllerParams, MinJerk, QpMethod, StepOutput,
-};
+use wbc::scenes::{DT, Reach};
+use wbc::{AnyQp, ClarabelQp, Controller, ControllerParams, QpMethod, StepOutput};
 
-const DT: f64 = 0.002;
 /// Timed steps per variant.
 const ROUNDS: usize = 2000;
 
-/// The mid-reach state every variant steps from.
+/// The mid-reach state every variant steps from: the [`Reach`] scene 0.75 s into the
+/// reach, driven by the default controller (`scene.ctrl`, whose foot anchors are shared).
 struct MidReach {
-    model: Model,
-    data: Data,
-    q: DVector<f64>,
-    v: DVector<f64>,
-    /// The controller that drove the reach (its foot anchors are shared).
-    driver: Controller,
-    traj: MinJerk,
+    scene: Reach,
 }
 
 impl MidReach {
     /// Drives the human with the default controller and the rigid-contact plant 0.75 s
-    /// into a 1.5 s reach 35 cm ahead and 10 cm up, gaze on the target.
+    /// into the reach.
     fn new() -> Self {
-        let model = build_human(&Morphology::new(1.75, 24.0, Sex::Male).unwrap()).unwrap();
-        let mut data = Data::new(&model);
-        let mut q = model.neutral.clone();
-        let mut v = DVector::zeros(model.nv());
-        compute_all_terms(&model, &mut data, &q, &v);
-        let mut plant = ContactPlant::new(&model, DT).unwrap();
-        plant.fix_feet_here(&model, &data);
-        let mut driver = Controller::new(&model, ControllerParams::default()).unwrap();
-        let grip = model.frame_id("right_grip").unwrap();
-        let start = dhm::frame_placement(&model, &data, grip);
-        let mut end = start;
-        end.translation.vector += Vector3::new(0.35, 0.0, 0.10);
-        let traj = MinJerk {
-            start,
-            end,
-            duration: 1.5,
-        };
-        driver.set_gaze_target(Some(end.translation.vector));
+        let mut scene = Reach::new(ControllerParams::default()).unwrap();
         for i in 0..375 {
-            driver.set_hand_reference(Some(traj.sample(i as f64 * DT)));
-            compute_all_terms(&model, &mut data, &q, &v);
-            let out = driver.step(&model, &data, &q, &v).expect("step");
-            plant.step(&model, &data, &mut q, &mut v, &out.tau).unwrap();
+            scene.prepare(i as f64 * DT);
+            let s = &mut scene;
+            let out = s.ctrl.step(&s.model, &s.data, &s.q, &s.v).expect("step");
+            scene.advance(&out.tau).unwrap();
         }
-        compute_all_terms(&model, &mut data, &q, &v);
-        MidReach {
-            model,
-            data,
-            q,
-            v,
-            driver,
-            traj,
-        }
+        scene.prepare(0.75);
+        MidReach { scene }
     }
 
     /// A controller with solver `s` set up like the driver at mid-reach.
     fn controller(&self, s: AnyQp) -> Controller {
-        let mut c = Controller::with_solver(&self.model, ControllerParams::default(), s).unwrap();
+        let scene = &self.scene;
+        let mut c = Controller::with_solver(&scene.model, ControllerParams::default(), s).unwrap();
         for f in wbc::Foot::BOTH {
-            c.set_foot_placement(f, self.driver.foot_placement(f).unwrap());
+            c.set_foot_placement(f, scene.ctrl.foot_placement(f).unwrap());
         }
-        c.set_gaze_target(Some(self.traj.end.translation.vector));
-        c.set_hand_reference(Some(self.traj.sample(0.75)));
+        c.set_gaze_target(Some(scene.traj.end.translation.vector));
+        c.set_hand_reference(Some(scene.traj.sample(0.75)));
         c
     }
 
     /// One step of `c` at the mid-reach state.
     fn step(&self, c: &mut Controller) -> Result<StepOutput, wbc::WbcError> {
-        c.step(&self.model, &self.data, &self.q, &self.v)
+        let s = &self.scene;
+        c.step(&s.model, &s.data, &s.q, &s.v)
     }
 }
 

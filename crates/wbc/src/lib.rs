@@ -37,6 +37,8 @@ pub mod params;
 pub mod plant;
 pub mod reduced;
 pub mod reference;
+#[doc(hidden)]
+pub mod scenes;
 pub mod solver;
 pub mod sparse;
 pub mod tasks;
