@@ -2,10 +2,10 @@
 //! point. Two rows: the angular acceleration about the two axes perpendicular to the line
 //! of sight (the roll about it is left to the neck posture).
 
-use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
-use nalgebra::{Matrix6xX, Vector3};
+use dhm::FrameId;
+use nalgebra::Vector3;
 
-use super::{TaskRows, kd_of};
+use super::{FrameTerms, TaskRows, kd_of};
 
 /// The gaze task: frame, gain, weight, target.
 #[derive(Debug, Clone)]
@@ -16,25 +16,15 @@ pub struct GazeTask {
     pub gain: f64,
     /// Weight.
     pub weight: f64,
-    /// World point to look at; `None` turns the task off.
+    /// World point to look at; `None` turns the task off ([`super::RowTasks::fill`]).
     pub target: Option<Vector3<f64>>,
 }
 
 impl GazeTask {
-    /// Fills the 2 rows at the state of `data` (`jac`: 6 × nv scratch); returns the angle
-    /// between the gaze axis and the target direction [rad], 0 when the task is off.
-    pub fn fill(
-        &self,
-        model: &Model,
-        data: &Data,
-        jac: &mut Matrix6xX<f64>,
-        out: &mut TaskRows,
-    ) -> f64 {
-        let x = frame_placement(model, data, self.frame);
-        let Some(target) = self.target else {
-            out.switch_off();
-            return 0.0;
-        };
+    /// Fills the 2 rows toward the world point `target` from the terms `f` of the frame;
+    /// returns the angle between the gaze axis and the target direction [rad].
+    pub fn fill(&self, target: &Vector3<f64>, f: &FrameTerms, out: &mut TaskRows) -> f64 {
+        let x = &f.placement;
         let rot = x.rotation.to_rotation_matrix();
         let axis = rot.matrix().column(0).into_owned();
         let to = target - x.translation.vector;
@@ -45,15 +35,11 @@ impl GazeTask {
         };
         // Rotating ω ∝ axis × d turns the axis toward d.
         let e = axis.cross(&d);
-        let w = frame_velocity(model, data, self.frame)
-            .fixed_rows::<3>(3)
-            .into_owned();
+        let w = f.velocity.fixed_rows::<3>(3).into_owned();
         let w_perp = w - axis * axis.dot(&w);
         let a_star = e * self.gain - w_perp * kd_of(self.gain);
-        let drift = frame_drift(model, data, self.frame)
-            .fixed_rows::<3>(3)
-            .into_owned();
-        frame_jacobian(model, data, self.frame, jac);
+        let drift = f.drift.fixed_rows::<3>(3).into_owned();
+        let jac = f.jacobian;
         for k in 0..2 {
             let u = rot.matrix().column(k + 1).into_owned();
             for &c in &out.cols {

@@ -1,10 +1,10 @@
 //! 6D hand task on a named frame (the grip, or the tool tip after the grasp): the frame's
 //! pose follows a [`HandReference`] (world axes).
 
-use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
-use nalgebra::{Matrix6xX, Vector6};
+use dhm::FrameId;
+use nalgebra::Vector6;
 
-use super::{TaskRows, kd_of};
+use super::{FrameTerms, TaskRows, kd_of};
 use crate::reference::HandReference;
 
 /// The hand task: frame, gain Kp (Kd = 2√Kp), weight and reference.
@@ -16,7 +16,7 @@ pub struct HandTask {
     pub gain: f64,
     /// Weight.
     pub weight: f64,
-    /// Reference; `None` turns the task off (weight 0).
+    /// Reference; `None` turns the task off (weight 0, [`super::RowTasks::fill`]).
     pub reference: Option<HandReference>,
     /// Norm limits of the feedback acceleration (linear [m/s²], angular [rad/s²]).
     pub max_feedback: (f64, f64),
@@ -29,32 +29,20 @@ fn clamp_norm(v: nalgebra::Vector3<f64>, max: f64) -> nalgebra::Vector3<f64> {
 }
 
 impl HandTask {
-    /// Fills the 6 rows at the state of `data` (`jac`: 6 × nv scratch); returns (position
-    /// error [m], orientation error [rad]), zeros when the task is off.
-    pub fn fill(
-        &self,
-        model: &Model,
-        data: &Data,
-        jac: &mut Matrix6xX<f64>,
-        out: &mut TaskRows,
-    ) -> (f64, f64) {
-        let Some(r) = &self.reference else {
-            out.switch_off();
-            return (0.0, 0.0);
-        };
-        let x = frame_placement(model, data, self.frame);
+    /// Fills the 6 rows toward the reference `r` from the terms `f` of the frame; returns
+    /// (position error [m], orientation error [rad]).
+    pub fn fill(&self, r: &HandReference, f: &FrameTerms, out: &mut TaskRows) -> (f64, f64) {
+        let x = &f.placement;
         let ep = r.pose.translation.vector - x.translation.vector;
         let er = (r.pose.rotation * x.rotation.inverse()).scaled_axis();
         let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
-        let ed = r.velocity - frame_velocity(model, data, self.frame);
+        let ed = r.velocity - f.velocity;
         let fb = e * self.gain + ed * kd_of(self.gain);
         let lin = clamp_norm(fb.fixed_rows::<3>(0).into_owned(), self.max_feedback.0);
         let ang = clamp_norm(fb.fixed_rows::<3>(3).into_owned(), self.max_feedback.1);
         let a_star = r.acceleration + Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
-        let drift = frame_drift(model, data, self.frame);
-        frame_jacobian(model, data, self.frame, jac);
-        out.jac.copy_from(jac);
-        out.target.copy_from(&(a_star - drift));
+        out.jac.copy_from(f.jacobian);
+        out.target.copy_from(&(a_star - f.drift));
         out.weight = self.weight;
         (ep.norm(), er.norm())
     }

@@ -14,8 +14,8 @@ pub mod hand;
 pub mod posture;
 pub mod torque;
 
-use dhm::{Data, FrameId, Model};
-use nalgebra::{DMatrix, DVector, Matrix6xX, Vector2};
+use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6xX, Vector2, Vector6};
 use serde::{Deserialize, Serialize};
 
 use crate::error::WbcError;
@@ -182,8 +182,24 @@ impl RowTasks {
         errors: &mut TaskErrors,
     ) {
         let [hand, gaze, com] = blocks;
-        (errors.hand_position, errors.hand_orientation) = self.hand.fill(model, data, jac, hand);
-        errors.gaze_angle = self.gaze.fill(model, data, jac, gaze);
+        (errors.hand_position, errors.hand_orientation) = match &self.hand.reference {
+            Some(r) => self
+                .hand
+                .fill(r, &FrameTerms::at(model, data, self.hand.frame, jac), hand),
+            None => {
+                hand.switch_off();
+                (0.0, 0.0)
+            }
+        };
+        errors.gaze_angle = match &self.gaze.target {
+            Some(t) => self
+                .gaze
+                .fill(t, &FrameTerms::at(model, data, self.gaze.frame, jac), gaze),
+            None => {
+                gaze.switch_off();
+                0.0
+            }
+        };
         errors.com_position = self.com.fill(data, com);
     }
 
@@ -193,6 +209,34 @@ impl RowTasks {
         errors.hand_acceleration = blocks[0].residual(dv);
         errors.gaze_acceleration = blocks[1].residual(dv);
         errors.com_acceleration = blocks[2].residual(dv);
+    }
+}
+
+/// What a frame task reads of its frame at the state of a [`Data`] (world axes, linear
+/// then angular): placement, spatial velocity J ν, drift J̇ν and the 6 × nv Jacobian J.
+#[derive(Debug)]
+pub struct FrameTerms<'a> {
+    /// Frame placement in the world.
+    pub placement: Isometry3<f64>,
+    /// Spatial velocity J ν (6).
+    pub velocity: Vector6<f64>,
+    /// Drift J̇ ν (6), the acceleration at ν̇ = 0.
+    pub drift: Vector6<f64>,
+    /// Jacobian J (6 × nv).
+    pub jacobian: &'a Matrix6xX<f64>,
+}
+
+impl<'a> FrameTerms<'a> {
+    /// The terms of `frame` at the state of `data` (kinematics, velocities and drifts
+    /// computed, as by `dhm::compute_all_terms`); the Jacobian is written into `jac`.
+    pub fn at(model: &Model, data: &Data, frame: FrameId, jac: &'a mut Matrix6xX<f64>) -> Self {
+        frame_jacobian(model, data, frame, jac);
+        FrameTerms {
+            placement: frame_placement(model, data, frame),
+            velocity: frame_velocity(model, data, frame),
+            drift: frame_drift(model, data, frame),
+            jacobian: jac,
+        }
     }
 }
 
