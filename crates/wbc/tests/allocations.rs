@@ -7,10 +7,8 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-mod common;
-
-use nalgebra::Vector3;
-use wbc::{ControllerParams, MinJerk};
+use wbc::ControllerParams;
+use wbc::scenes::{DT, Reach};
 
 struct Counting;
 
@@ -43,44 +41,26 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn a_control_step_allocates_only_its_outputs() {
     // The reach of the `qp_step` benchmark: 35 cm ahead and 10 cm up in 1.5 s.
-    let mut sim = common::Sim::new(1.75, 24.0, Some(ControllerParams::default()));
-    let start = sim.placement("right_grip");
-    let mut end = start;
-    end.translation.vector += Vector3::new(0.35, 0.0, 0.10);
-    let traj = MinJerk {
-        start,
-        end,
-        duration: 1.5,
-    };
-    sim.ctrl.set_gaze_target(Some(end.translation.vector));
+    let mut s = Reach::new(ControllerParams::default()).expect("scene");
     // The toes locked, as in the activity (their rows enter the velocity estimate).
-    let toes = ["left_toe_extension", "right_toe_extension"].map(|n| sim.model.dof_id(n).unwrap());
-    sim.ctrl.set_locked_dofs(&toes);
+    let toes = ["left_toe_extension", "right_toe_extension"].map(|n| s.model.dof_id(n).unwrap());
+    s.ctrl.set_locked_dofs(&toes);
     let (warm_up, counted) = (50, 200);
     let mut per_step = Vec::new();
     for i in 0..warm_up + counted {
-        let common::Sim {
-            model,
-            data,
-            q,
-            v,
-            ctrl,
-            plant,
-            ..
-        } = &mut sim;
-        ctrl.set_hand_reference(Some(traj.sample(i as f64 * common::DT)));
-        dhm::compute_all_terms(model, data, q, v);
+        s.prepare(i as f64 * DT);
         let before = ALLOCATIONS.load(Ordering::Relaxed);
         COUNTING.with(|c| c.set(true));
-        let v_est = ctrl
-            .contact_consistent_velocity(model, data, v)
+        let v_est = s
+            .ctrl
+            .contact_consistent_velocity(&s.model, &s.data, &s.v)
             .expect("estimate");
-        let out = ctrl.step(model, data, q, &v_est).expect("step");
+        let out = s.ctrl.step(&s.model, &s.data, &s.q, &v_est).expect("step");
         COUNTING.with(|c| c.set(false));
         if i >= warm_up {
             per_step.push(ALLOCATIONS.load(Ordering::Relaxed) - before);
         }
-        plant.step(model, data, q, v, &out.tau).expect("plant");
+        s.advance(&out.tau).expect("plant");
     }
     let max = per_step.iter().max().copied().unwrap_or(0);
     let mean = per_step.iter().sum::<u64>() as f64 / per_step.len() as f64;
