@@ -5,7 +5,8 @@
 //!   `w‖J ν̇ + J̇ν − a*‖²` (one QP slack per row keeps the QP's P diagonal). [`RowTasks`]
 //!   holds the three and is the one place that maps them to the QP's structure (names,
 //!   rows, column supports), to the controller's parameters and to [`TaskErrors`]; each
-//!   task keeps only its own error and Jacobian rows.
+//!   task keeps only its own error and Jacobian rows. The frame tasks (hand, gaze) read
+//!   their frame through [`FrameTerms`].
 //! * Diagonal tasks ([`posture`], [`torque`]) add directly to the diagonal of P and to q.
 
 pub mod com;
