@@ -1,11 +1,10 @@
 //! 6D hand task on a named frame (the grip, or the tool tip after the grasp): the frame's
 //! pose follows a [`HandReference`] (world axes).
 
-use dhm::{Data, FrameId, Model, frame_drift, frame_jacobian, frame_placement, frame_velocity};
-use nalgebra::{Matrix6xX, Vector6};
+use dhm::FrameId;
+use nalgebra::Vector6;
 
-use super::{RowTask, TaskErrors, TaskRows, frame_support_into, kd_of};
-use crate::params::ControllerParams;
+use super::{FrameTerms, TaskRows, kd_of};
 use crate::reference::HandReference;
 
 /// The hand task: frame, gain Kp (Kd = 2√Kp), weight and reference.
@@ -17,7 +16,7 @@ pub struct HandTask {
     pub gain: f64,
     /// Weight.
     pub weight: f64,
-    /// Reference; `None` turns the task off (weight 0).
+    /// Reference; `None` turns the task off (weight 0, [`super::RowTasks::fill`]).
     pub reference: Option<HandReference>,
     /// Norm limits of the feedback acceleration (linear [m/s²], angular [rad/s²]).
     pub max_feedback: (f64, f64),
@@ -30,77 +29,21 @@ fn clamp_norm(v: nalgebra::Vector3<f64>, max: f64) -> nalgebra::Vector3<f64> {
 }
 
 impl HandTask {
-    /// Fills the 6 rows; returns (position error [m], orientation error [rad]).
-    pub fn compute(
-        &self,
-        model: &Model,
-        data: &Data,
-        jac: &mut Matrix6xX<f64>,
-        out: &mut TaskRows,
-    ) -> (f64, f64) {
-        let Some(r) = &self.reference else {
-            out.weight = 0.0;
-            out.jac.fill(0.0);
-            out.target.fill(0.0);
-            return (0.0, 0.0);
-        };
-        let x = frame_placement(model, data, self.frame);
+    /// Fills the 6 rows toward the reference `r` from the terms `f` of the frame; returns
+    /// (position error [m], orientation error [rad]).
+    pub fn fill(&self, r: &HandReference, f: &FrameTerms, out: &mut TaskRows) -> (f64, f64) {
+        let x = &f.placement;
         let ep = r.pose.translation.vector - x.translation.vector;
         let er = (r.pose.rotation * x.rotation.inverse()).scaled_axis();
         let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
-        let ed = r.velocity - frame_velocity(model, data, self.frame);
+        let ed = r.velocity - f.velocity;
         let fb = e * self.gain + ed * kd_of(self.gain);
         let lin = clamp_norm(fb.fixed_rows::<3>(0).into_owned(), self.max_feedback.0);
         let ang = clamp_norm(fb.fixed_rows::<3>(3).into_owned(), self.max_feedback.1);
         let a_star = r.acceleration + Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
-        let drift = frame_drift(model, data, self.frame);
-        frame_jacobian(model, data, self.frame, jac);
-        out.jac.copy_from(jac);
-        out.target.copy_from(&(a_star - drift));
+        out.jac.copy_from(f.jacobian);
+        out.target.copy_from(&(a_star - f.drift));
         out.weight = self.weight;
         (ep.norm(), er.norm())
-    }
-}
-
-impl RowTask for HandTask {
-    fn name(&self) -> &'static str {
-        "hand"
-    }
-
-    fn rows(&self) -> usize {
-        6
-    }
-
-    fn weight(&self) -> f64 {
-        self.weight
-    }
-
-    fn gain(&self) -> f64 {
-        self.gain
-    }
-
-    fn set_params(&mut self, p: &ControllerParams) {
-        self.gain = p.hand_gain;
-        self.weight = p.hand_weight;
-        self.max_feedback = (p.hand_max_linear_feedback, p.hand_max_angular_feedback);
-    }
-
-    fn support_into(&self, model: &Model, out: &mut Vec<usize>) {
-        frame_support_into(model, self.frame, out);
-    }
-
-    fn fill(
-        &self,
-        model: &Model,
-        data: &Data,
-        jac: &mut Matrix6xX<f64>,
-        out: &mut TaskRows,
-        errors: &mut TaskErrors,
-    ) {
-        (errors.hand_position, errors.hand_orientation) = self.compute(model, data, jac, out);
-    }
-
-    fn record_residual(&self, residual: f64, errors: &mut TaskErrors) {
-        errors.hand_acceleration = residual;
     }
 }
