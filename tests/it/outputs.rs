@@ -231,10 +231,12 @@ fn archive_json_writes_a_measure_not_measured_as_null_and_reads_older_archives()
     } else {
         0
     };
+    let settled = usize::from(r.morphologies[0].settled_at.is_some());
     assert_eq!(
         json["morphologies"][0].as_object().unwrap().len(),
-        20 + labelled,
-        "height_m, bmi, sex, weight, status, f_suit, the 12 measures, parameters, found_at"
+        20 + labelled + settled,
+        "height_m, bmi, sex, weight, status, f_suit, the 12 measures, parameters, found_at \
+         (label, why and settled_at when set)"
     );
     // An archive.json written before REBA, the simulated time and the labels were kept
     // (no such keys) reads, those not measured, everything else as written.
@@ -242,7 +244,8 @@ fn archive_json_writes_a_measure_not_measured_as_null_and_reads_older_archives()
     for m in json["morphologies"].as_array_mut().unwrap() {
         let m = m.as_object_mut().unwrap();
         m.retain(|k, _| {
-            !k.starts_with("reba_") && !["simulated", "label", "why"].contains(&k.as_str())
+            !k.starts_with("reba_")
+                && !["simulated", "label", "why", "settled_at"].contains(&k.as_str())
         });
         assert_eq!(m.len(), 15);
     }
@@ -258,6 +261,7 @@ fn archive_json_writes_a_measure_not_measured_as_null_and_reads_older_archives()
             ..b.record.clone()
         };
         assert_eq!(a.record, measured);
+        assert_eq!(a.settled_at, None);
         assert_eq!(
             (a.f_suit, a.found_at, &a.parameters),
             (b.f_suit, b.found_at, &b.parameters)

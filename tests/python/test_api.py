@@ -543,6 +543,11 @@ def test_run_campaign_arrays(reference):
     assert a.grid("reba_peak").shape == (2, 2)
     assert a.genomes.shape == (n, 10)
     assert a.found_at.dtype == np.int64 and np.all((a.found_at >= 1) & (a.found_at <= BUDGET))
+    # A suitable cell settled at its first suitable evaluation, at or before its elite's;
+    # the others (no statics in this campaign: none proven) have not settled.
+    ok = a.suitable
+    assert np.all((a.settled_at[ok] >= 1) & (a.settled_at[ok] <= a.found_at[ok])), a.settled_at
+    assert np.all(np.isnan(a.settled_at[~ok])), a.settled_at
     assert a.status.dtype.kind == "U" and a.termination.dtype == object
     assert set(a.status) <= {"suitable", "inaccurate", "terminated"}
     assert a.height.tolist() == [1.6, 1.6, 1.85, 1.85] and a.bmi.tolist() == [20, 28, 20, 28]
