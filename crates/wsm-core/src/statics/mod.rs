@@ -140,6 +140,24 @@ impl StaticPosture {
         let tip: f64 = self.checks.iter().map(|c| c.tip_error).sum();
         (self.failures(scenario).len(), tip)
     }
+
+    /// Keeps `p` in `best` when it scores lower (fewer failed checks, then a smaller tip
+    /// error) or `best` is empty; returns whether `p` passes every check (the search can
+    /// stop).
+    fn keep_better(
+        best: &mut Option<StaticPosture>,
+        p: StaticPosture,
+        scenario: &Scenario,
+    ) -> bool {
+        let done = p.failures(scenario).is_empty();
+        if best
+            .as_ref()
+            .is_none_or(|b| p.score(scenario) < b.score(scenario))
+        {
+            *best = Some(p);
+        }
+        done
+    }
 }
 
 /// The statics of one morphology.
@@ -279,14 +297,7 @@ fn search_stance(sm: &StaticsModel, scenario: &Scenario, feet: [f64; 4]) -> Opti
             q: qs.iter().map(|q| q.iter().copied().collect()).collect(),
             checks,
         };
-        let done = p.failures(scenario).is_empty();
-        if best
-            .as_ref()
-            .is_none_or(|b| p.score(scenario) < b.score(scenario))
-        {
-            best = Some(p);
-        }
-        if done {
+        if StaticPosture::keep_better(&mut best, p, scenario) {
             break;
         }
     }
@@ -402,14 +413,7 @@ fn best_posture(
         let Some(p) = search_stance(sm, scenario, feet) else {
             continue;
         };
-        let done = p.failures(scenario).is_empty();
-        if best
-            .as_ref()
-            .is_none_or(|b| p.score(scenario) < b.score(scenario))
-        {
-            best = Some(p);
-        }
-        if done {
+        if StaticPosture::keep_better(&mut best, p, scenario) {
             break;
         }
     }
