@@ -52,6 +52,8 @@ impl<M: Meta> CmaAll<M> {
 }
 
 impl<M: Meta> Strategy<M> for CmaAll<M> {
+    const NAME: &'static str = "cma-all";
+
     fn base_mut(&mut self) -> &mut Base<M> {
         &mut self.base
     }
@@ -92,9 +94,5 @@ impl<M: Meta> Strategy<M> for CmaAll<M> {
 }
 
 impl<M: Meta> Optimizer<M> for CmaAll<M> {
-    fn name(&self) -> &'static str {
-        "cma-all"
-    }
-
     crate::optimizer::base_methods!();
 }

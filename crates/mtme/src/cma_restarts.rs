@@ -211,6 +211,9 @@ impl<M: Meta> CmaRestarts<M> {
 }
 
 impl<M: Meta> Strategy<M> for CmaRestarts<M> {
+    const NAME: &'static str = "cma-restarts";
+    const SPLITS_BUDGET: bool = true;
+
     fn base_mut(&mut self) -> &mut Base<M> {
         &mut self.base
     }
@@ -276,14 +279,6 @@ impl<M: Meta> Strategy<M> for CmaRestarts<M> {
 }
 
 impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
-    fn splits_budget(&self) -> bool {
-        true
-    }
-
-    fn name(&self) -> &'static str {
-        "cma-restarts"
-    }
-
     /// Injected evaluations (seeds) enter the archive and become starting points of their
     /// task; they do not count against the task's share of the budget.
     fn inject(

@@ -102,6 +102,9 @@ impl<M: Meta> CmaSingle<M> {
 }
 
 impl<M: Meta> Strategy<M> for CmaSingle<M> {
+    const NAME: &'static str = "cma-single";
+    const SPLITS_BUDGET: bool = true;
+
     fn base_mut(&mut self) -> &mut Base<M> {
         &mut self.base
     }
@@ -144,13 +147,5 @@ impl<M: Meta> Strategy<M> for CmaSingle<M> {
 }
 
 impl<M: Meta> Optimizer<M> for CmaSingle<M> {
-    fn splits_budget(&self) -> bool {
-        true
-    }
-
-    fn name(&self) -> &'static str {
-        "cma-single"
-    }
-
     crate::optimizer::base_methods!();
 }

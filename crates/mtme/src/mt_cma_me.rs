@@ -184,6 +184,26 @@ impl<M: Meta> MtCmaMe<M> {
         )
     }
 
+    /// Runs `f` on the emitters, the [`Context`] they see now (the archive, the task
+    /// geometry, the home tasks of the CMA emitters as `busy`, and the task `pool`) and the
+    /// generator.
+    fn with_context<R>(
+        &mut self,
+        pool: &[usize],
+        f: impl FnOnce(&mut [AnyEmitter], &Context<'_, M>, &mut ChaCha8Rng) -> R,
+    ) -> R {
+        let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
+        let ctx = Context {
+            archive: &self.base.archive,
+            task_coords: &self.task_coords,
+            neighbours: &self.neighbours,
+            genome_dim: self.base.genome_dim,
+            busy: &busy,
+            pool,
+        };
+        f(&mut self.emitters, &ctx, &mut self.rng)
+    }
+
     /// The next batch and who proposed which part of it.
     fn compose(&mut self) -> (Vec<Candidate>, Vec<Slice>) {
         let initial = self.base.archive.filled() == 0;
@@ -207,16 +227,8 @@ impl<M: Meta> MtCmaMe<M> {
             if n == 0 && !matches!(self.emitters[i], AnyEmitter::Cma(_)) {
                 continue;
             }
-            let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
-            let ctx = Context {
-                archive: &self.base.archive,
-                task_coords: &self.task_coords,
-                neighbours: &self.neighbours,
-                genome_dim: self.base.genome_dim,
-                busy: &busy,
-                pool: &pool,
-            };
-            let proposed = self.emitters[i].ask(&ctx, n, &mut self.rng);
+            let proposed =
+                self.with_context(&pool, |emitters, ctx, rng| emitters[i].ask(ctx, n, rng));
             slices.push(Slice {
                 emitter: i,
                 start: batch.len(),
@@ -229,6 +241,8 @@ impl<M: Meta> MtCmaMe<M> {
 }
 
 impl<M: Meta> Strategy<M> for MtCmaMe<M> {
+    const NAME: &'static str = "mt-cma-me";
+
     fn base_mut(&mut self) -> &mut Base<M> {
         &mut self.base
     }
@@ -246,30 +260,20 @@ impl<M: Meta> Strategy<M> for MtCmaMe<M> {
         _: &mut TellReport,
         _: bool,
     ) -> Result<(), MtmeError> {
-        let busy: Vec<usize> = self.emitters.iter().filter_map(AnyEmitter::home).collect();
         let pool = task_pool(&self.base.archive, &self.excluded, self.config.focus_open);
-        let ctx = Context {
-            archive: &self.base.archive,
-            task_coords: &self.task_coords,
-            neighbours: &self.neighbours,
-            genome_dim: self.base.genome_dim,
-            busy: &busy,
-            pool: &pool,
-        };
-        for s in std::mem::take(&mut self.slices) {
-            let start = s.start.min(told.len());
-            let end = (s.start + s.len).min(told.len());
-            self.emitters[s.emitter].tell(&ctx, &told[start..end], &mut self.rng);
-        }
+        let slices = std::mem::take(&mut self.slices);
+        self.with_context(&pool, |emitters, ctx, rng| {
+            for s in slices {
+                let start = s.start.min(told.len());
+                let end = (s.start + s.len).min(told.len());
+                emitters[s.emitter].tell(ctx, &told[start..end], rng);
+            }
+        });
         Ok(())
     }
 }
 
 impl<M: Meta> Optimizer<M> for MtCmaMe<M> {
-    fn name(&self) -> &'static str {
-        "mt-cma-me"
-    }
-
     fn exclude_tasks(&mut self, excluded: &[bool]) -> bool {
         self.excluded = excluded.to_vec();
         true

@@ -210,6 +210,8 @@ pub(crate) fn iso_line_child<M>(
 }
 
 impl<M: Meta> Strategy<M> for Mtme<M> {
+    const NAME: &'static str = "mtme";
+
     fn base_mut(&mut self) -> &mut Base<M> {
         &mut self.base
     }
@@ -247,10 +249,6 @@ impl<M: Meta> Strategy<M> for Mtme<M> {
 }
 
 impl<M: Meta> Optimizer<M> for Mtme<M> {
-    fn name(&self) -> &'static str {
-        "mtme"
-    }
-
     crate::optimizer::base_methods!();
 }
 

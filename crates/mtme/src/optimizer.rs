@@ -133,9 +133,16 @@ impl Pending {
 /// What makes one optimiser differ from the others: how it proposes a batch and what it
 /// learns from the results. The shared bookkeeping (the pending batch, the prefix check, the
 /// archive, the evaluation counter) lives in [`Base`]; [`base_methods!`] writes the
-/// [`Optimizer`] methods from these two, so a new optimiser is a new `Strategy` (and a
-/// `name`), not another copy of ask/tell.
+/// [`Optimizer`] methods from these (and from its `NAME`), so a new optimiser is a new
+/// `Strategy`, not another copy of ask/tell.
 pub(crate) trait Strategy<M: Meta> {
+    /// The algorithm's name ([`Optimizer::name`]).
+    const NAME: &'static str;
+
+    /// Whether the optimiser plans its work from the campaign's total budget
+    /// ([`Optimizer::splits_budget`]; default false).
+    const SPLITS_BUDGET: bool = false;
+
     /// The shared bookkeeping.
     fn base_mut(&mut self) -> &mut Base<M>;
 
@@ -180,8 +187,8 @@ pub(crate) fn tell_strategy<M: Meta, S: Strategy<M>>(
     Ok(report)
 }
 
-/// The [`Optimizer`] methods every optimiser writes the same way: `ask` and `tell` from its
-/// [`Strategy`], and `genome_dim`, `archive`, `evaluations` and, unless the optimiser
+/// The [`Optimizer`] methods every optimiser writes the same way: `name`, `splits_budget`,
+/// `ask` and `tell` from its [`Strategy`], and `genome_dim`, `archive`, `evaluations` and, unless the optimiser
 /// passes `custom_inject`, `inject` (results enter the archive and count as evaluations)
 /// from its `base: Base<M>` field.
 macro_rules! base_methods {
@@ -197,6 +204,14 @@ macro_rules! base_methods {
         }
     };
     (custom_inject) => {
+        fn name(&self) -> &'static str {
+            <Self as $crate::optimizer::Strategy<M>>::NAME
+        }
+
+        fn splits_budget(&self) -> bool {
+            <Self as $crate::optimizer::Strategy<M>>::SPLITS_BUDGET
+        }
+
         fn ask(&mut self) -> Vec<Candidate> {
             $crate::optimizer::ask_strategy(self)
         }

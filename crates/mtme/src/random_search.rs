@@ -53,6 +53,8 @@ impl<M: Meta> RandomSearch<M> {
 }
 
 impl<M: Meta> Strategy<M> for RandomSearch<M> {
+    const NAME: &'static str = "random";
+
     fn base_mut(&mut self) -> &mut Base<M> {
         &mut self.base
     }
@@ -79,9 +81,5 @@ impl<M: Meta> Strategy<M> for RandomSearch<M> {
 }
 
 impl<M: Meta> Optimizer<M> for RandomSearch<M> {
-    fn name(&self) -> &'static str {
-        "random"
-    }
-
     crate::optimizer::base_methods!();
 }
