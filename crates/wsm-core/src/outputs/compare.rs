@@ -11,6 +11,7 @@ use super::atomic::write_atomic;
 use super::color::{self, Normaliser, diverging};
 use super::draw::{Area, colour_bar, fill_rect, font, save_png, text};
 use super::error::OutputError;
+use super::layout::MapLayout;
 use super::map::{MAP_SIZE, draw_axes, draw_suitability_map, map_layout, map_scales};
 use super::stats::{check_grid, mean_sd, status_counts};
 use crate::results::{CampaignResults, MorphologyResult, Status};
@@ -196,6 +197,13 @@ fn panel_summary(a: &CampaignResults, b: &CampaignResults) -> Result<String, Out
             mean(&ergo(b, &col))
         );
     }
+    flips_summary(&mut s, a, b);
+    Ok(s)
+}
+
+/// The flips of [`compare_summary`]'s panel: how many morphologies move between M_p+ and
+/// M_p− from `a` to `b` (each way), then one line per flip with its status in both.
+fn flips_summary(s: &mut String, a: &CampaignResults, b: &CampaignResults) {
     let flips: Vec<(&MorphologyResult, &MorphologyResult)> = a
         .morphologies
         .iter()
@@ -219,7 +227,6 @@ fn panel_summary(a: &CampaignResults, b: &CampaignResults) -> Result<String, Out
             y.status.as_str()
         );
     }
-    Ok(s)
 }
 
 fn diverging01(t: f64) -> RGBColor {
@@ -244,6 +251,45 @@ fn draw_difference<DB: DrawingBackend>(
         .filter(|d| d.is_finite())
         .fold(0.0, f64::max);
     let m = if max_diff > 0.0 { max_diff } else { 1.0 };
+    let (lost, gained) = difference_cells(area, &layout, &pairs, m)?;
+    draw_axes(area, a, &layout)?;
+    let cx = (MAP_SIZE.0 / 2) as i32;
+    let mut title = format!(
+        "Difference B − A: {} · {} vs {} · {}",
+        b.scenario, b.algorithm, a.scenario, a.algorithm
+    );
+    if let Some(sex) = sex {
+        title.push_str(&format!(" · {}", crate::results::sex_plural(sex)));
+    }
+    text(
+        area,
+        &title,
+        (cx, 24),
+        &font(22.0, BLACK, HPos::Center, VPos::Center),
+    )?;
+    let sub = format!(
+        "{} flips: {lost} M_p+ → M_p−, {gained} M_p− → M_p+",
+        lost + gained
+    );
+    text(
+        area,
+        &sub,
+        (cx, 54),
+        &font(17.0, BLACK, HPos::Center, VPos::Center),
+    )?;
+    difference_legend(area, &layout, m)
+}
+
+/// The cells of [`draw_difference`] (`pairs` of A's and B's results, laid out as `layout`):
+/// Δ f_ergo = f_ergo(B) − f_ergo(A) over ±`m` (diverging) where both are in M_p+, a mark
+/// where a morphology flips between M_p+ and M_p−. Returns how many flip each way (M_p+ →
+/// M_p−, M_p− → M_p+).
+fn difference_cells<DB: DrawingBackend>(
+    area: &Area<DB>,
+    layout: &MapLayout,
+    pairs: &[(&MorphologyResult, &MorphologyResult)],
+    m: f64,
+) -> Result<(usize, usize), OutputError> {
     let (mut lost, mut gained) = (0, 0);
     let mark = font(22.0, WHITE, HPos::Center, VPos::Center);
     for (i, (x, y)) in pairs.iter().enumerate() {
@@ -276,31 +322,16 @@ fn draw_difference<DB: DrawingBackend>(
             text(area, sign, layout.cell_center(row, col), &mark)?;
         }
     }
-    draw_axes(area, a, &layout)?;
-    let cx = (MAP_SIZE.0 / 2) as i32;
-    let mut title = format!(
-        "Difference B − A: {} · {} vs {} · {}",
-        b.scenario, b.algorithm, a.scenario, a.algorithm
-    );
-    if let Some(sex) = sex {
-        title.push_str(&format!(" · {}", crate::results::sex_plural(sex)));
-    }
-    text(
-        area,
-        &title,
-        (cx, 24),
-        &font(22.0, BLACK, HPos::Center, VPos::Center),
-    )?;
-    let sub = format!(
-        "{} flips: {lost} M_p+ → M_p−, {gained} M_p− → M_p+",
-        lost + gained
-    );
-    text(
-        area,
-        &sub,
-        (cx, 54),
-        &font(17.0, BLACK, HPos::Center, VPos::Center),
-    )?;
+    Ok((lost, gained))
+}
+
+/// The legend of [`draw_difference`] right of the grid (`layout`): the Δ f_ergo colour
+/// bar over −`m`..`m`, then a swatch per flip kind and for the not-evaluated cells.
+fn difference_legend<DB: DrawingBackend>(
+    area: &Area<DB>,
+    layout: &MapLayout,
+    m: f64,
+) -> Result<(), OutputError> {
     let bar_bottom = layout.y1 as i32 - 150;
     colour_bar(
         area,

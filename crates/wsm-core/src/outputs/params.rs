@@ -87,6 +87,8 @@ pub fn parameter_maps(results: &CampaignResults, png_path: &Path) -> Result<(), 
     })
 }
 
+/// The panel of parameter `k`: its name and range, the grid of cells coloured by the
+/// elites' values (a dot on M_p− cells), the ticks and the range bar.
 fn parameter_panel<DB: DrawingBackend>(
     area: &Area<DB>,
     results: &CampaignResults,
@@ -130,6 +132,19 @@ fn parameter_panel<DB: DrawingBackend>(
         layout.y1 as i32,
     );
     outline_rect(area, ((x0, y0), (x1, y1)), BLACK)?;
+    panel_ticks(area, results, &layout)?;
+    range_bar(area, (x0, x1), y1, (lo, hi))
+}
+
+/// The first and last height and BMI ticks of a parameter panel whose grid is laid out
+/// as `layout`, and the names of the axes.
+fn panel_ticks<DB: DrawingBackend>(
+    area: &Area<DB>,
+    results: &CampaignResults,
+    layout: &MapLayout,
+) -> Result<(), OutputError> {
+    let (x0, y0, y1) = (layout.x0 as i32, layout.y0 as i32, layout.y1 as i32);
+    let mid = ((layout.x0 + layout.x1) / 2.0) as i32;
     let small = |h, v| font(11.0, BLACK, h, v);
     let (nh, nb) = (results.heights.len(), results.bmis.len());
     for i in [0, nh - 1] {
@@ -152,8 +167,18 @@ fn parameter_panel<DB: DrawingBackend>(
         "H [m]",
         (4, y0 - 10),
         &small(HPos::Left, VPos::Center),
-    )?;
-    // Horizontal colour bar of the parameter's range.
+    )
+}
+
+/// The horizontal viridis bar of a parameter's range, `lo` to `hi`, under a panel's grid
+/// (from `x0` to `x1` px, 22 px below the grid's bottom `y1`), with its end values.
+fn range_bar<DB: DrawingBackend>(
+    area: &Area<DB>,
+    (x0, x1): (i32, i32),
+    y1: i32,
+    (lo, hi): (f64, f64),
+) -> Result<(), OutputError> {
+    let small = |h, v| font(11.0, BLACK, h, v);
     let (by0, by1) = (y1 + 22, y1 + 32);
     let steps = 60;
     for s in 0..steps {

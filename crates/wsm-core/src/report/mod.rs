@@ -20,22 +20,10 @@ use crate::results::{CampaignResults, Status};
 use crate::scenario::Scenario;
 
 pub use svg::escape;
-
-/// The suitability map as inline SVG with its `<svg>` id (as in the report).
-pub fn svg_suitability_map(results: &CampaignResults, id: &str) -> String {
-    svg::suitability_map(results, id)
-}
-
 /// A line plot as inline SVG (as the report's curves), y over `y_range` when given.
-pub fn svg_line_plot(
-    id: &str,
-    title: &str,
-    xlabel: &str,
-    points: &[(f64, f64)],
-    y_range: Option<(f64, f64)>,
-) -> String {
-    svg::line_plot(id, title, xlabel, points, y_range)
-}
+pub use svg::line_plot as svg_line_plot;
+/// The suitability map as inline SVG with its `<svg>` id (as in the report).
+pub use svg::suitability_map as svg_suitability_map;
 
 /// The report's file name in a run directory.
 pub const REPORT: &str = "report.html";

@@ -178,15 +178,21 @@ fn cell_colour(m: &MorphologyResult, perf: (f64, f64), ergo: (f64, f64)) -> Stri
     }
 }
 
+/// The smallest and the largest of `values`; (+∞, −∞) when there is none.
+fn extent(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    })
+}
+
 fn range_of(r: &CampaignResults, status: Status, f: fn(&MorphologyResult) -> f64) -> (f64, f64) {
-    r.morphologies
-        .iter()
-        .filter(|m| m.status == status)
-        .map(f)
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        })
+    extent(
+        r.morphologies
+            .iter()
+            .filter(|m| m.status == status)
+            .map(f)
+            .filter(|v| v.is_finite()),
+    )
 }
 
 /// The suitability map: heights as rows (tallest on top), BMIs as columns; each cell is a
@@ -227,11 +233,64 @@ fn panel_maps(
     out
 }
 
-/// The height and BMI ticks and the axis titles of a map of `r` drawn with its top-left
-/// corner at (`left`, `top`), square cells of `cell` px, in an SVG `h` px high; closes
+/// Where the cells of a map of `r` go: `nr` height rows (tallest on top) by `nc` BMI
+/// columns of square cells of `cell` px, the grid's top-left corner at (`left`, `top`), in
+/// an SVG of `w` × `h` px (room for the axes on the left and below).
+struct Grid {
+    nr: usize,
+    nc: usize,
+    cell: f64,
+    left: f64,
+    top: f64,
+    w: f64,
+    h: f64,
+}
+
+impl Grid {
+    /// The layout of the suitability and REBA maps of `r`: cells of 440 px / the larger
+    /// grid side, clamped to 24–60 px.
+    fn of(r: &CampaignResults) -> Self {
+        let (nr, nc) = (r.heights.len(), r.bmis.len());
+        let cell = (440.0 / nc.max(nr) as f64).clamp(24.0, 60.0);
+        let (left, top) = (60.0, 10.0);
+        let (w, h) = (
+            left + cell * nc as f64 + 10.0,
+            top + cell * nr as f64 + 40.0,
+        );
+        Self {
+            nr,
+            nc,
+            cell,
+            left,
+            top,
+            w,
+            h,
+        }
+    }
+
+    /// The opening `<svg>` tag of the map, with its `id` and `class`.
+    fn open(&self, id: &str, class: &str) -> String {
+        let (w, h) = (self.w, self.h);
+        format!(
+            r#"<svg id="{id}" class="{class}" xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}">"#
+        )
+    }
+
+    /// The top-left corner (x, y) of the cell of morphology `k` (row-major, shortest
+    /// height first).
+    fn corner(&self, k: usize) -> (f64, f64) {
+        let (row, col) = (k / self.nc.max(1), k % self.nc.max(1));
+        (
+            self.left + col as f64 * self.cell,
+            self.top + (self.nr - 1 - row) as f64 * self.cell,
+        )
+    }
+}
+
+/// The height and BMI ticks and the axis titles of a map of `r` laid out as `g`; closes
 /// the `<svg>`.
-fn grid_axes(out: &mut String, r: &CampaignResults, (left, top, cell, h): (f64, f64, f64, f64)) {
-    let (nr, nc) = (r.heights.len(), r.bmis.len());
+fn grid_axes(out: &mut String, r: &CampaignResults, g: &Grid) {
+    let (nr, nc, cell, left, top, h) = (g.nr, g.nc, g.cell, g.left, g.top, g.h);
     for (row, hgt) in r.heights.iter().enumerate() {
         let y = top + (nr - 1 - row) as f64 * cell + 0.5 * cell + 4.0;
         let _ = write!(
@@ -261,26 +320,18 @@ fn grid_axes(out: &mut String, r: &CampaignResults, (left, top, cell, h): (f64, 
 
 /// [`suitability_map`] with cell indices starting at `offset`.
 fn suitability_map_at(r: &CampaignResults, id: &str, offset: usize) -> String {
-    let (nr, nc) = (r.heights.len(), r.bmis.len());
-    let cell = (440.0 / nc.max(nr) as f64).clamp(24.0, 60.0);
-    let (left, top) = (60.0, 10.0);
-    let (w, h) = (
-        left + cell * nc as f64 + 10.0,
-        top + cell * nr as f64 + 40.0,
-    );
+    let g = Grid::of(r);
+    let cell = g.cell;
     let perf = range_of(r, Status::Inaccurate, |m| {
         crate::results::nan(m.record.f_perf)
     });
     let ergo = range_of(r, Status::Suitable, |m| {
         crate::results::nan(m.record.f_ergo)
     });
-    let mut out = format!(
-        r#"<svg id="{id}" class="suitability-map" xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}">"#
-    );
+    let mut out = g.open(id, "suitability-map");
     for (k, m) in r.morphologies.iter().enumerate() {
-        let (row, col) = (k / nc.max(1), k % nc.max(1));
         let i = offset + k;
-        let (x, y) = (left + col as f64 * cell, top + (nr - 1 - row) as f64 * cell);
+        let (x, y) = g.corner(k);
         let class = m.status.as_str().replace('_', "-");
         let term = m.record.termination.clone().unwrap_or_default();
         let _ = write!(
@@ -308,7 +359,7 @@ fn suitability_map_at(r: &CampaignResults, id: &str, offset: usize) -> String {
             },
         );
     }
-    grid_axes(&mut out, r, (left, top, cell, h));
+    grid_axes(&mut out, r, &g);
     out
 }
 
@@ -321,20 +372,12 @@ pub fn reba_map(r: &CampaignResults, id: &str) -> String {
 
 /// The REBA map of one grid, cell indices starting at `offset`.
 fn reba_map_at(r: &CampaignResults, id: &str, offset: usize) -> String {
-    let (nr, nc) = (r.heights.len(), r.bmis.len());
-    let cell = (440.0 / nc.max(nr) as f64).clamp(24.0, 60.0);
-    let (left, top) = (60.0, 10.0);
-    let (w, h) = (
-        left + cell * nc as f64 + 10.0,
-        top + cell * nr as f64 + 40.0,
-    );
-    let mut out = format!(
-        r#"<svg id="{id}" class="reba-map" xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}">"#
-    );
+    let g = Grid::of(r);
+    let cell = g.cell;
+    let mut out = g.open(id, "reba-map");
     for (k, m) in r.morphologies.iter().enumerate() {
-        let (row, col) = (k / nc.max(1), k % nc.max(1));
         let i = offset + k;
-        let (x, y) = (left + col as f64 * cell, top + (nr - 1 - row) as f64 * cell);
+        let (x, y) = g.corner(k);
         let v = if m.status == Status::NotEvaluated {
             f64::NAN
         } else {
@@ -367,7 +410,7 @@ fn reba_map_at(r: &CampaignResults, id: &str, offset: usize) -> String {
             );
         }
     }
-    grid_axes(&mut out, r, (left, top, cell, h));
+    grid_axes(&mut out, r, &g);
     out
 }
 
@@ -392,6 +435,26 @@ pub fn reba_legend() -> String {
     out
 }
 
+/// The frame of [`line_plot`]: an SVG of `w` × `h` px, the data area inset by `l`, `b`,
+/// `t` and `r` px (left, bottom, top, right).
+struct Frame {
+    w: f64,
+    h: f64,
+    l: f64,
+    b: f64,
+    t: f64,
+    r: f64,
+}
+
+const LINE_PLOT: Frame = Frame {
+    w: 420.0,
+    h: 240.0,
+    l: 56.0,
+    b: 36.0,
+    t: 24.0,
+    r: 12.0,
+};
+
 /// A line plot of `points` (x, y) with its title and axis labels, `id` on the `<svg>`;
 /// the y axis spans `y_range` when given, else the data.
 pub fn line_plot(
@@ -401,32 +464,13 @@ pub fn line_plot(
     points: &[(f64, f64)],
     y_range: Option<(f64, f64)>,
 ) -> String {
-    let (w, h, l, b, t, r) = (420.0, 240.0, 56.0, 36.0, 24.0, 12.0);
+    let Frame { w, h, l, b, t, r } = LINE_PLOT;
     let finite: Vec<(f64, f64)> = points
         .iter()
         .copied()
         .filter(|(x, y)| x.is_finite() && y.is_finite())
         .collect();
-    let (x0, x1) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-            (a.0.min(p.0), a.1.max(p.0))
-        });
-    let (y0, y1) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-            (a.0.min(p.1), a.1.max(p.1))
-        });
-    let (x0, x1) = if x1 > x0 {
-        (x0, x1)
-    } else {
-        (x0 - 1.0, x0 + 1.0)
-    };
-    let (y0, y1) = match y_range {
-        Some(r) => r,
-        None if y1 > y0 => (y0, y1),
-        None => (y0 - 0.5, y0 + 0.5),
-    };
+    let ((x0, x1), (y0, y1)) = plot_ranges(&finite, y_range);
     let px = |x: f64| l + (x - x0) / (x1 - x0) * (w - l - r);
     let py = |y: f64| h - b - (y - y0) / (y1 - y0) * (h - b - t);
     let mut out = format!(
@@ -461,6 +505,32 @@ pub fn line_plot(
             }
         }
     }
+    plot_axes(&mut out, (x0, x1), (y0, y1), xlabel);
+    out
+}
+
+/// The x and y ranges of [`line_plot`] over its `finite` points: the data's, widened to
+/// ±1 around a single x and ±0.5 around a single y; y is `y_range` when given.
+fn plot_ranges(finite: &[(f64, f64)], y_range: Option<(f64, f64)>) -> ((f64, f64), (f64, f64)) {
+    let (x0, x1) = extent(finite.iter().map(|p| p.0));
+    let (y0, y1) = extent(finite.iter().map(|p| p.1));
+    let x = if x1 > x0 {
+        (x0, x1)
+    } else {
+        (x0 - 1.0, x0 + 1.0)
+    };
+    let y = match y_range {
+        Some(r) => r,
+        None if y1 > y0 => (y0, y1),
+        None => (y0 - 0.5, y0 + 0.5),
+    };
+    (x, y)
+}
+
+/// The end ticks of the x range (`x0`, `x1`) and y range (`y0`, `y1`) of a [`line_plot`]
+/// and its x label; closes the `<svg>`.
+fn plot_axes(out: &mut String, (x0, x1): (f64, f64), (y0, y1): (f64, f64), xlabel: &str) {
+    let Frame { w, h, l, b, t, r } = LINE_PLOT;
     for (v, anchor, x, y) in [
         (num(x0), "start", l, h - b + 14.0),
         (num(x1), "end", w - r, h - b + 14.0),
@@ -484,7 +554,6 @@ pub fn line_plot(
         h - 6.0,
         escape(xlabel)
     );
-    out
 }
 
 /// One small map per optimised parameter: each evaluated morphology's elite value on a
