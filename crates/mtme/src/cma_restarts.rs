@@ -24,7 +24,7 @@ use crate::emitters::{CmaEmitterConfig, CmaRun, Told, latin_hypercube};
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
 use crate::optimizer::{
-    Base, Optimizer, Strategy, TaskGroup, TellReport, round_robin, within_budget,
+    Base, Optimizer, Strategy, TaskGroup, TellReport, budget_shares, round_robin, within_budget,
 };
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
@@ -124,10 +124,9 @@ impl<M: Meta> CmaRestarts<M> {
                 "cma-restarts: batch_size > 0, starts > 0 and sigma0 > 0 are required".into(),
             ));
         }
-        let (share, extra) = (total_budget / n_tasks as u64, total_budget % n_tasks as u64);
-        let tasks = (0..n_tasks as u64)
-            .map(|t| TaskSearch {
-                budget_left: share + u64::from(t < extra),
+        let tasks = budget_shares(total_budget, n_tasks)
+            .map(|budget_left| TaskSearch {
+                budget_left,
                 starts: Vec::new(),
                 sampled: false,
                 used: Vec::new(),

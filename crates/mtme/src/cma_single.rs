@@ -15,7 +15,7 @@ use crate::emitters::Told;
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
 use crate::optimizer::{
-    Base, Optimizer, Strategy, TaskGroup, TellReport, round_robin, within_budget,
+    Base, Optimizer, Strategy, TaskGroup, TellReport, budget_shares, round_robin, within_budget,
 };
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
@@ -73,11 +73,10 @@ impl<M: Meta> CmaSingle<M> {
     ) -> Result<Self, MtmeError> {
         let base = Base::with_batches(genome_dim, n_tasks, config.batch_size)?;
         let es = CmaEs::new(genome_dim, &config.cma)?;
-        let (share, extra) = (total_budget / n_tasks as u64, total_budget % n_tasks as u64);
-        let runs = (0..n_tasks as u64)
-            .map(|t| TaskRun {
+        let runs = budget_shares(total_budget, n_tasks)
+            .map(|budget_left| TaskRun {
                 es: es.clone(),
-                budget_left: share + u64::from(t < extra),
+                budget_left,
             })
             .collect();
         Ok(Self {

@@ -434,6 +434,13 @@ pub(crate) fn round_robin(
     (batch, groups, next)
 }
 
+/// Each task's share of a campaign's `total_budget` split evenly between `n_tasks` tasks:
+/// `⌊B/T⌋` evaluations, one more for the first `B mod T` tasks (the shares sum to `B`).
+pub(crate) fn budget_shares(total_budget: u64, n_tasks: usize) -> impl Iterator<Item = u64> {
+    let (share, extra) = (total_budget / n_tasks as u64, total_budget % n_tasks as u64);
+    (0..n_tasks as u64).map(move |t| share + u64::from(t < extra))
+}
+
 /// `points` cut to what a task's remaining `budget` allows; `None` when nothing is left.
 pub(crate) fn within_budget(mut points: Vec<Vec<f64>>, budget: u64) -> Option<Vec<Vec<f64>>> {
     points.truncate(usize::try_from(budget).unwrap_or(usize::MAX));
