@@ -24,7 +24,7 @@ use crate::emitters::{CmaEmitterConfig, CmaRun, Told, latin_hypercube};
 use crate::error::MtmeError;
 use crate::eval::{Candidate, Evaluation, Meta};
 use crate::optimizer::{
-    Base, Optimizer, Strategy, TaskGroup, TellReport, round_robin, within_budget,
+    Base, Optimizer, Strategy, TaskGroup, TellReport, budget_shares, round_robin, within_budget,
 };
 use crate::sampling::{ChaCha8Rng, rng_from_seed};
 
@@ -124,10 +124,9 @@ impl<M: Meta> CmaRestarts<M> {
                 "cma-restarts: batch_size > 0, starts > 0 and sigma0 > 0 are required".into(),
             ));
         }
-        let (share, extra) = (total_budget / n_tasks as u64, total_budget % n_tasks as u64);
-        let tasks = (0..n_tasks as u64)
-            .map(|t| TaskSearch {
-                budget_left: share + u64::from(t < extra),
+        let tasks = budget_shares(total_budget, n_tasks)
+            .map(|budget_left| TaskSearch {
+                budget_left,
                 starts: Vec::new(),
                 sampled: false,
                 used: Vec::new(),
@@ -211,6 +210,9 @@ impl<M: Meta> CmaRestarts<M> {
 }
 
 impl<M: Meta> Strategy<M> for CmaRestarts<M> {
+    const NAME: &'static str = "cma-restarts";
+    const SPLITS_BUDGET: bool = true;
+
     fn base_mut(&mut self) -> &mut Base<M> {
         &mut self.base
     }
@@ -276,14 +278,6 @@ impl<M: Meta> Strategy<M> for CmaRestarts<M> {
 }
 
 impl<M: Meta> Optimizer<M> for CmaRestarts<M> {
-    fn splits_budget(&self) -> bool {
-        true
-    }
-
-    fn name(&self) -> &'static str {
-        "cma-restarts"
-    }
-
     /// Injected evaluations (seeds) enter the archive and become starting points of their
     /// task; they do not count against the task's share of the budget.
     fn inject(
