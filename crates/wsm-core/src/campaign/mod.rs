@@ -109,9 +109,14 @@ pub fn excluded_tasks(statics: Option<&StaticMap>, n_tasks: usize) -> Vec<bool> 
     }
 }
 
-/// The stance seeds of the statics: for every cell reachable at rest whose stance no seed
-/// behaviour already has (every feet parameter within 2 cm), the scenario's first seed with
-/// the feet parameters of the cell's static posture, on that cell.
+/// The stance seeds of the statics: for every cell reachable at rest, the scenario's first
+/// seed standing where the cell's static posture stands fore-aft (`feet_dx`,
+/// `feet_x_root`), with the seed's own lateral stance (`feet_dy`, `feet_y_root`), on that
+/// cell, unless a seed behaviour already stands there (every feet parameter within 2 cm).
+/// The lateral stance stays the seed's because the statics check balance at rest only: the
+/// posture search settles on narrow stances (feet 10–13 cm apart on B's short workers) that
+/// balance at rest and roll a foot over its edge in motion, while the fore-aft placement is
+/// what reaching the holes needs.
 pub fn stance_seed_candidates(ev: &ActivityEvaluator, statics: &StaticMap) -> Vec<Candidate> {
     let s = &ev.scenario().search;
     let Ok(genomes) = s.seed_genomes() else {
@@ -129,14 +134,16 @@ pub fn stance_seed_candidates(ev: &ActivityEvaluator, statics: &StaticMap) -> Ve
         if cell.verdict != StaticVerdict::ReachableAtRest {
             continue;
         }
+        let mut physical = s.to_physical(first);
+        // feet = [feet_dx, feet_dy, feet_x_root, feet_y_root]: the fore-aft ones.
+        physical[6] = p.feet[0];
+        physical[8] = p.feet[2];
         let known = seeds
             .iter()
-            .any(|q| (0..4).all(|k| (q[6 + k] - p.feet[k]).abs() <= 0.02));
+            .any(|q| (6..10).all(|k| (q[k] - physical[k]).abs() <= 0.02));
         if known {
             continue;
         }
-        let mut physical = s.to_physical(first);
-        physical[6..10].copy_from_slice(&p.feet);
         out.push(Candidate {
             genome: s.to_genome(&physical).map(|g| g.clamp(0.0, 1.0)).to_vec(),
             task,
