@@ -365,3 +365,41 @@ fn the_static_map_is_the_same_on_one_and_two_threads() {
     assert_eq!(one.cells, two.cells);
     assert_eq!(one.grids, two.grids);
 }
+
+/// A stance seed stands where the posture at rest stands fore-aft and keeps the seed's
+/// lateral stance: on B's 1.50 m / BMI 25 worker the posture search settles on feet about
+/// 13 cm apart, which balance at rest but roll a foot over its edge in motion.
+#[test]
+fn a_stance_seed_keeps_the_seeds_width_and_the_postures_fore_aft_stance() {
+    let mut s = scenario_b();
+    s.population.heights = wsm_core::scenario::Axis::List(vec![1.50]);
+    s.population.bmis = wsm_core::scenario::Axis::List(vec![25.0]);
+    let map = statics::StaticMap::compute(&s, 1).unwrap();
+    let cell = &map.cells[0];
+    assert_eq!(cell.verdict, StaticVerdict::ReachableAtRest);
+    let feet = cell.posture.as_ref().unwrap().feet; // [dx, dy, x_root, y_root]
+    let seed = s.search.to_physical(&s.search.seed_genomes().unwrap()[0]);
+    assert!(
+        feet[1] < seed[7] - 0.1,
+        "the posture at rest is narrower than the seed: {feet:?}"
+    );
+    let ev = wsm_core::campaign::ActivityEvaluator::new(s.clone());
+    let seeds = wsm_core::campaign::stance_seed_candidates(&ev, &map);
+    assert_eq!(seeds.len(), 1);
+    assert_eq!(seeds[0].task, 0);
+    let p = s.search.to_physical(&seeds[0].genome);
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    // Everything but the fore-aft feet parameters is the seed's.
+    for k in (0..10).filter(|&k| k != 6 && k != 8) {
+        assert!(
+            close(p[k], seed[k]),
+            "parameter {k}: {} vs {}",
+            p[k],
+            seed[k]
+        );
+    }
+    assert!(
+        close(p[6], feet[0]) && close(p[8], feet[2]),
+        "{p:?} vs {feet:?}"
+    );
+}
