@@ -3,6 +3,7 @@
 //! reachable at rest by a posture that passes an independent check with dhm.
 //! Run with `cargo test --release --test it statics::`.
 
+use dhm::sampling::SplitMix64;
 use dhm::{Data, frame_placement};
 use nalgebra::{DVector, Point3, Vector3};
 use wsm_core::scenario::Scenario;
@@ -14,6 +15,16 @@ fn scenario_b() -> Scenario {
     Scenario::from_file(std::path::Path::new("assets/scenario_b.toml")).expect("scenario B")
 }
 
+/// The neutral pose with every joint uniform within its limits (the pelvis at the origin:
+/// both bounds are relative to the soles).
+fn random_joints(model: &dhm::Model, rng: &mut SplitMix64) -> DVector<f64> {
+    let mut q = model.neutral.clone();
+    for d in &model.dofs {
+        q[d.idx_q] = rng.range(d.lower, d.upper);
+    }
+    q
+}
+
 fn male(h: f64, bmi: f64) -> dhm::Morphology {
     dhm::Morphology::new(h, bmi, dhm::Sex::Male).unwrap()
 }
@@ -22,24 +33,14 @@ fn male(h: f64, bmi: f64) -> dhm::Morphology {
 #[test]
 fn reach_bound_holds_for_random_configurations() {
     let s = scenario_b();
-    // A seeded xorshift: uniform draws in [0, 1).
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = SplitMix64(0x9E37_79B9_7F4A_7C15);
     for m in [male(1.50, 16.0), male(1.95, 34.0)] {
         let sm = StaticsModel::new(&s, &m).unwrap();
         let reach = bound::sole_reach(&sm, &s);
         let mut data = Data::new(&sm.model);
         let mut worst: f64 = 0.0;
         for _ in 0..2000 {
-            let mut q = sm.model.neutral.clone();
-            for d in &sm.model.dofs {
-                q[d.idx_q] = d.lower + (d.upper - d.lower) * uniform();
-            }
+            let q = random_joints(&sm.model, &mut rng);
             dhm::forward_kinematics(&sm.model, &mut data, &q);
             let tip = dhm::algorithms::kinematics::frame_position(&sm.model, &data, sm.tip);
             for (k, p) in sm.sole_placements(&data).iter().enumerate() {
@@ -235,22 +236,13 @@ fn hole_far_over_a_deep_belt_is_proven_unable_by_balance() {
 #[test]
 fn balance_bound_holds_for_random_configurations() {
     let s = scenario_b();
-    let mut state: u64 = 0x2545_F491_4F6C_DD1D;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = SplitMix64(0x2545_F491_4F6C_DD1D);
     for m in [male(1.50, 16.0), male(1.95, 34.0)] {
         let sm = StaticsModel::new(&s, &m).unwrap();
         let mut data = Data::new(&sm.model);
         let (mut slack_sum, mut n, mut tightest) = (0.0, 0usize, f64::INFINITY);
         for _ in 0..60 {
-            let mut q = sm.model.neutral.clone();
-            for d in &sm.model.dofs {
-                q[d.idx_q] = d.lower + (d.upper - d.lower) * uniform();
-            }
+            let q = random_joints(&sm.model, &mut rng);
             let com = dhm::center_of_mass(&sm.model, &mut data, &q);
             let tip = dhm::algorithms::kinematics::frame_position(&sm.model, &data, sm.tip);
             let soles = sm.sole_placements(&data).map(|p| p.translation.vector);
@@ -258,7 +250,7 @@ fn balance_bound_holds_for_random_configurations() {
             let regions = soles.map(|p| (p - cube, p + cube));
             let body = statics::balance::RelaxedBody::new(&sm, &tip, &regions);
             for _ in 0..2 {
-                let a = std::f64::consts::TAU * uniform();
+                let a = std::f64::consts::TAU * rng.uniform();
                 let u = nalgebra::Vector2::new(a.cos(), a.sin());
                 let least = body.least_com_ahead(u);
                 for k in 0..2 {
