@@ -566,7 +566,7 @@ fn add_tool(world: &mut PhysicsWorld, t: &ToolSpec, friction: f64) -> ToolBody {
         name: t.name.clone(),
         body,
         colliders,
-        held: None,
+        attached_to: None,
     }
 }
 

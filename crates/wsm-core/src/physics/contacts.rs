@@ -3,11 +3,12 @@
 //! ([`PhysicsHuman::attach_tool`]).
 
 use nalgebra::{DVector, Isometry3, Rotation3, Unit, Vector3};
+use rapier3d_f64::dynamics::{GenericJointBuilder, JointAxesMask};
 use rapier3d_f64::geometry::{ColliderHandle, ContactPair};
 
 use crate::physics::build::{HELD_TOOL_FILTER, TOOL_GROUP, groups};
 use crate::physics::error::PhysicsError;
-use crate::physics::human::{HeldTool, PhysicsHuman};
+use crate::physics::human::PhysicsHuman;
 use crate::physics::mapping::convert;
 
 /// Contact wrench of the ground on one foot (foot + toes) over the last step.
@@ -238,24 +239,20 @@ impl PhysicsHuman {
     /// World pose of the tool frame, if there is a tool.
     pub fn tool_pose(&self) -> Option<Isometry3<f64>> {
         let t = self.tool.as_ref()?;
-        Some(match &t.held {
-            Some(held) => convert::na_pose(self.world.bodies[held.body].position()) * held.in_body,
-            None => convert::na_pose(self.world.bodies[t.body].position()),
-        })
+        Some(convert::na_pose(self.world.bodies[t.body].position()))
     }
 
     /// Whether the tool is held, and by which dhm body.
     pub fn tool_holder(&self) -> Option<usize> {
-        Some(self.tool.as_ref()?.held.as_ref()?.hand)
+        self.tool.as_ref()?.attached_to
     }
 
-    /// The grasp: welds the tool into dhm body `hand`, the tool frame at `hand_to_tool` in
-    /// the hand's body frame (the tool jumps there). The tool's mass properties are added to
-    /// the hand's Rapier body, its colliders move onto that body and its own body leaves the
-    /// world: the human multibody keeps its links and state sizes, and the held tool costs
-    /// the physics nothing but its colliders. The tool then collides with the ground and the
-    /// solid boxes ([`crate::physics::WorldBuilder::static_box`]), not with panels. The
-    /// controller's model must get the payload (`dhm::Model::add_payload`) at the same time.
+    /// The grasp: welds the tool to dhm body `hand` with a fixed multibody joint, the tool
+    /// frame at `hand_to_tool` in the hand's body frame (the tool jumps there). The tool
+    /// becomes a 0-DoF link of the human multibody (state sizes do not change) and then
+    /// collides with the ground and the solid boxes ([`crate::physics::WorldBuilder::static_box`]),
+    /// not with panels. The controller's model must get the payload
+    /// (`dhm::Model::add_payload`) at the same time.
     pub fn attach_tool(
         &mut self,
         hand: usize,
@@ -270,52 +267,32 @@ impl PhysicsHuman {
             .tool
             .as_mut()
             .ok_or_else(|| PhysicsError::Unknown("tool (the world has none)".into()))?;
-        if tool.held.is_some() {
+        if tool.attached_to.is_some() {
             return Err(PhysicsError::InvalidInput(
                 "the tool is already held".into(),
             ));
         }
+        let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
+            .local_frame1(convert::pose(&in_body))
+            .contacts_enabled(false)
+            .build();
         let hand_body = self.links[r].body;
-        let world = &mut self.world;
-        let pose = convert::pose(&in_body);
-        let tool_mass = world.bodies[tool.body]
-            .mass_properties()
-            .local_mprops
-            .transform_by(&pose);
-        let hand_mass = world.bodies[hand_body].mass_properties().local_mprops;
-        world.bodies[hand_body].set_additional_mass_properties(hand_mass + tool_mass, true);
+        self.world
+            .multibody_joints
+            .insert(hand_body, tool.body, joint, true)
+            .ok_or_else(|| PhysicsError::InvalidInput("cannot attach the tool".into()))?;
+        tool.attached_to = Some(hand);
         for &c in &tool.colliders {
-            let in_tool = *world.colliders[c]
-                .position_wrt_parent()
-                .expect("the tool's colliders have the tool as parent");
-            world
-                .colliders
-                .set_parent(c, Some(hand_body), &mut world.bodies);
-            let collider = &mut world.colliders[c];
-            collider.set_position_wrt_parent(pose * in_tool);
-            collider.set_collision_groups(groups(TOOL_GROUP, HELD_TOOL_FILTER));
+            self.world.colliders[c].set_collision_groups(groups(TOOL_GROUP, HELD_TOOL_FILTER));
         }
-        world.bodies.remove(
-            tool.body,
-            &mut world.islands,
-            &mut world.colliders,
-            &mut world.impulse_joints,
-            &mut world.multibody_joints,
-            &mut world.soft_bodies,
-            false,
-        );
-        world.bodies[hand_body].recompute_mass_properties_from_colliders(&world.colliders);
-        tool.held = Some(HeldTool {
-            hand,
-            body: hand_body,
-            in_body,
-        });
+        let world = &mut self.world;
         let mb = world
             .multibody_joints
             .get_multibody_mut(self.mb)
             .expect("the human multibody exists");
         mb.forward_kinematics(&world.bodies, false);
         crate::physics::human::sync_bodies(mb, &mut world.bodies);
+        self.zero_damping();
         Ok(())
     }
 

@@ -66,19 +66,7 @@ pub(crate) struct ToolBody {
     pub name: String,
     pub body: RigidBodyHandle,
     pub colliders: Vec<ColliderHandle>,
-    /// Set by the grasp ([`PhysicsHuman::attach_tool`]); `body` is removed from the world then.
-    pub held: Option<HeldTool>,
-}
-
-/// The tool welded into a hand.
-#[derive(Debug, Clone)]
-pub(crate) struct HeldTool {
-    /// The dhm body holding it.
-    pub hand: usize,
-    /// The Rapier body that carries its mass and colliders.
-    pub body: RigidBodyHandle,
-    /// The tool frame in that body's frame.
-    pub in_body: Isometry3<f64>,
+    pub attached_to: Option<usize>,
 }
 
 /// The human in the Rapier world: build it with [`crate::physics::WorldBuilder`].
