@@ -13,8 +13,11 @@ fn shipped(name: &str) -> (String, Scenario) {
     (text, s)
 }
 
+/// The shipped scenarios are one workstation at two belt depths: the holes follow the belt's
+/// far edge, and each carries the seed behaviour tuned by hand on its own belt (B's seed
+/// falls on A's deeper belt).
 #[test]
-fn shipped_scenarios_load_and_differ_only_in_belt_depth() {
+fn shipped_scenarios_differ_only_in_belt_depth_and_seed() {
     let (_, a) = shipped("scenario_a.toml");
     let (_, b) = shipped("scenario_b.toml");
     assert_eq!(a.conveyor.depth, 1.00);
@@ -38,6 +41,8 @@ fn shipped_scenarios_load_and_differ_only_in_belt_depth() {
         hb.position = ha.position;
     }
     b2.scenario = a.scenario.clone();
+    assert_ne!(a.search.seeds, b.search.seeds);
+    b2.search.seeds = a.search.seeds.clone();
     assert_eq!(a, b2);
 }
 
