@@ -99,6 +99,22 @@ pub fn behaviour_words(m: &MorphologyResult, eps_p: f64, eps_r_deg: f64) -> Stri
     }
 }
 
+/// `x` with at most `max` decimals and at least `min`, trailing zeros dropped: a grid value
+/// as it was given (1.725 m, not 1.73; BMI 20.5, not 20; 1.50 m and BMI 16 as usual).
+fn decimals(x: f64, min: usize, max: usize) -> String {
+    let mut s = format!("{x:.max$}");
+    if max > 0 {
+        let keep = s.len() - (max - min);
+        while s.len() > keep && s.ends_with('0') {
+            s.pop();
+        }
+        if s.ends_with('.') {
+            s.pop();
+        }
+    }
+    s
+}
+
 /// The sentence of a cell that is not suitable: morphology, statics, behaviour, label.
 pub fn sentence(
     m: &MorphologyResult,
@@ -107,7 +123,11 @@ pub fn sentence(
     eps_p: f64,
     eps_r_deg: f64,
 ) -> String {
-    let mut parts = vec![format!("{:.2} m, BMI {:.0}", m.height_m, m.bmi)];
+    let mut parts = vec![format!(
+        "{} m, BMI {}",
+        decimals(m.height_m, 2, 3),
+        decimals(m.bmi, 0, 1)
+    )];
     let mut rest = Vec::new();
     if let Some(c) = statics {
         rest.push(c.sentence().trim_start_matches("open: ").to_string());
@@ -270,6 +290,10 @@ mod tests {
         assert_eq!(label(&inaccurate, None, true), Some(Label::Open));
         let s = sentence(&inaccurate, Some(&at_rest), Label::Open, 0.05, 5.0);
         assert!(s.starts_with("1.50 m, BMI 16: reachable at rest"), "{s}");
+        let mut other = inaccurate.clone();
+        (other.height_m, other.bmi) = (1.725, 20.5);
+        let s = sentence(&other, Some(&at_rest), Label::Open, 0.05, 5.0);
+        assert!(s.starts_with("1.725 m, BMI 20.5: "), "{s}");
         assert!(
             s.contains("misses the holes by 83 mm on average (ε_p ≤ 50 mm)"),
             "{s}"
